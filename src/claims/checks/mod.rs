@@ -1,0 +1,7 @@
+//! Checkers of the claims catalog, grouped by the mathematics they check.
+
+pub mod attained;
+pub mod families;
+pub mod hadamard;
+pub mod phase;
+pub mod xor2d;

@@ -1,0 +1,25 @@
+//! Checker names, as written in the `checker` field of a claim file, mapped to
+//! the functions that compute a verdict.
+
+use super::params::Params;
+use super::{checks, ClaimError, Outcome};
+
+/// A checker: reads its tier parameters, computes, returns an outcome.
+pub type Checker = fn(&Params) -> Result<Outcome, ClaimError>;
+
+/// Every registered checker.
+pub const CHECKERS: &[(&str, Checker)] = &[
+    ("hadamard_01_bound", checks::hadamard::bound_01),
+    ("hadamard_attained_iff", checks::attained::attained_iff),
+    ("circulant_core", checks::families::circulant_core),
+    ("dmbc_spectrum", checks::families::dmbc_spectrum),
+    ("paley_euler", checks::families::paley_euler),
+    ("quartic_octic_flat", checks::families::quartic_octic_flat),
+    ("phase_array_flat", checks::phase::phase_array_flat),
+    ("xor_2d_flat", checks::xor2d::xor_2d_flat),
+];
+
+/// The checker registered under `name`.
+pub fn lookup(name: &str) -> Option<Checker> {
+    CHECKERS.iter().find(|(n, _)| *n == name).map(|(_, f)| *f)
+}

@@ -1,0 +1,96 @@
+//! `umbra det`: exact determinant of a circulant by a chosen or automatic method.
+
+use super::{fail, print_json};
+use std::time::Instant;
+use umbra::exact::det::{det_circulant, Bareiss, CirculantDet, ClosedForm, Multimodular};
+use umbra::families::Family;
+use umbra::mask::report::summarise_det;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Integer first row, comma separated (e.g. 1,1,0,1,0,0,0 or 1,-1,1).
+    #[arg(long, conflicts_with = "family", allow_hyphen_values = true)]
+    row: Option<String>,
+    /// Use a family's sequence instead (with --n).
+    #[arg(long, requires = "n")]
+    family: Option<String>,
+    /// Length for --family.
+    #[arg(long)]
+    n: Option<u64>,
+    /// Method: auto, bareiss, multimodular or closed-form.
+    #[arg(long, default_value = "auto", value_parser = ["auto", "bareiss", "multimodular", "closed-form"])]
+    method: String,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+    /// Print every digit.
+    #[arg(long)]
+    full: bool,
+}
+
+/// Longest row accepted (memory for the NTT tables).
+const MAX_ROW: u64 = 1 << 22;
+
+pub fn run(a: Args) -> i32 {
+    let row: Vec<i64> = match (&a.row, &a.family) {
+        (Some(r), _) => {
+            let parsed: Result<Vec<i64>, _> = r.split(',').map(|t| t.trim().parse::<i64>()).collect();
+            match parsed {
+                Ok(v) if !v.is_empty() => v,
+                Ok(_) => return fail("--row is empty: give integers separated by commas"),
+                Err(e) => return fail(format!("--row {r:?}: every entry must be an integer ({e})")),
+            }
+        }
+        (None, Some(f)) => {
+            let fam = match Family::parse(f) {
+                Some(f) => f,
+                None => return fail(format!("unknown family {f:?} (see `umbra families`)")),
+            };
+            let n = a.n.unwrap_or(0);
+            if n > MAX_ROW {
+                return fail(format!("n = {n} is too large (at most {MAX_ROW})"));
+            }
+            match fam.construct(n) {
+                Ok(c) => c.seq.iter().map(|&x| x as i64).collect(),
+                Err(e) => return fail(e),
+            }
+        }
+        (None, None) => return fail("give --row 1,1,0,1 or --family paley-zero --n 499"),
+    };
+    if row.iter().any(|x| x.unsigned_abs() > 1 << 40) {
+        return fail("row entries must have |a_j| <= 2^40");
+    }
+    if a.method == "bareiss" && row.len() > 2000 {
+        return fail(format!(
+            "Bareiss at n = {} would take hours; use --method multimodular",
+            row.len()
+        ));
+    }
+    let t = Instant::now();
+    let result = match a.method.as_str() {
+        "auto" => det_circulant(&row).map(|d| (d.value, d.method)),
+        "bareiss" => Bareiss.det(&row).map(|d| (d, Bareiss.method())),
+        "multimodular" => Multimodular.det(&row).map(|d| (d, Multimodular.method())),
+        _ => ClosedForm.det(&row).map(|d| (d, ClosedForm.method())),
+    };
+    let secs = t.elapsed().as_secs_f64();
+    match result {
+        Ok((d, m)) => {
+            let s = summarise_det(&d, m, a.full);
+            if a.json {
+                return print_json(&serde_json::json!({"n": row.len(), "seconds": secs, "det": s}));
+            }
+            let shown = s.value.clone().unwrap_or_else(|| {
+                format!(
+                    "{}{}... ({} digits)",
+                    if s.sign < 0 { "-" } else { "" },
+                    s.leading_digits,
+                    s.digits
+                )
+            });
+            println!("det = {shown}\nmethod {} , n = {}, {secs:.3} s", m.name(), row.len());
+            0
+        }
+        Err(e) => fail(e),
+    }
+}

@@ -1,0 +1,127 @@
+//! `umbra mask check`: exact report of a 0/1 mask.
+
+use super::{fail, print_json};
+use std::path::PathBuf;
+use umbra::mask::{check_mask, npy::parse_npy, parse_seq, parse_text, report::CheckOptions, Mask, MaskError};
+
+#[derive(clap::Subcommand)]
+pub enum MaskCommand {
+    /// Exact flatness, determinant, Hadamard bound and decoding sidelobes.
+    Check {
+        /// A 1D mask given inline, e.g. 1110100.
+        #[arg(long, conflicts_with = "file")]
+        seq: Option<String>,
+        /// A text/CSV file (one row per line) or a NumPy .npy file.
+        file: Option<PathBuf>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+        /// Print the full decimal determinant however long it is.
+        #[arg(long)]
+        full_det: bool,
+    },
+}
+
+/// Read a mask from an inline sequence or a file (.npy by extension or magic bytes).
+pub fn read_mask(seq: Option<String>, file: Option<PathBuf>) -> Result<Mask, MaskError> {
+    match (seq, file) {
+        (Some(s), _) => parse_seq(&s),
+        (None, Some(path)) => {
+            let bytes = std::fs::read(&path).map_err(|e| MaskError::Io(format!("{}: {e}", path.display())))?;
+            if bytes.starts_with(b"\x93NUMPY") || path.extension().is_some_and(|e| e == "npy") {
+                parse_npy(&bytes)
+            } else {
+                let text = String::from_utf8(bytes)
+                    .map_err(|_| MaskError::Io(format!("{} is neither text nor a .npy file", path.display())))?;
+                parse_text(&text)
+            }
+        }
+        (None, None) => Err(MaskError::Io("give a mask with --seq 1110100 or a file path".into())),
+    }
+}
+
+pub fn run(cmd: MaskCommand) -> i32 {
+    let MaskCommand::Check {
+        seq,
+        file,
+        json,
+        full_det,
+    } = cmd;
+    let mask = match read_mask(seq, file) {
+        Ok(m) => m,
+        Err(e) => return fail(e),
+    };
+    let r = check_mask(&mask, CheckOptions { full_det });
+    if json {
+        return print_json(&r);
+    }
+    println!("shape          {} x {}", r.shape.0, r.shape.1);
+    println!(
+        "weight         {} (transmissivity {} = {:.6})",
+        r.weight, r.transmissivity, r.transmissivity_decimal
+    );
+    if let Some(f) = &r.flatness {
+        match f.difference_set {
+            Some((v, k, l)) => println!(
+                "flat           yes: ({v}, {k}, {l}) difference set; |a_hat_j|^2 = {} for j != 0, |a_hat_0|^2 = {}",
+                k - l,
+                k * k
+            ),
+            None => {
+                println!(
+                    "flat           no: off-peak autocorrelation takes {} values {:?}",
+                    f.sidelobe_values.len(),
+                    f.sidelobe_values
+                );
+                println!("               offending shifts (u, R(u)): {:?}", f.offending_shifts);
+            }
+        }
+    }
+    if let Some(s) = &r.spectrum_2d {
+        if s.four_level {
+            println!(
+                "2D spectrum    four-level: |C00|^2 = {}, |C0j|^2 = {:?}, |Ci0|^2 = {:?}, |Cij|^2 = {:?}; fully flat: {}",
+                s.dc_dc,
+                s.dc_ac.unwrap_or(0),
+                s.ac_dc.unwrap_or(0),
+                s.ac_ac.unwrap_or(0),
+                s.fully_flat
+            );
+        } else {
+            println!("2D spectrum    not flat (autocorrelation is not of the four-level form)");
+        }
+    }
+    if let Some(d) = &r.determinant {
+        let shown = d.value.clone().unwrap_or_else(|| {
+            format!(
+                "{}{}... ({} digits)",
+                if d.sign < 0 { "-" } else { "" },
+                d.leading_digits,
+                d.digits
+            )
+        });
+        println!("det circ(a)    {shown}  [{}]", d.method.name());
+    }
+    if let Some(note) = &r.determinant_note {
+        println!("det circ(a)    {note}");
+    }
+    if let Some(h) = &r.hadamard {
+        println!("Hadamard (3.8) {} (|det| / bound = {:.6})", h.comparison, h.ratio);
+    }
+    for d in &r.decoding {
+        if d.perfect {
+            println!(
+                "decoding {:<5} perfect: peak {}, every sidelobe {:?}",
+                d.decoder,
+                d.peak,
+                d.sidelobes.keys().next()
+            );
+        } else {
+            println!(
+                "decoding {:<5} NOT perfect: peak {}, sidelobe values {:?}; offending ((u, v), value): {:?}",
+                d.decoder, d.peak, d.sidelobes, d.offending
+            );
+        }
+    }
+    0
+}

@@ -1,0 +1,70 @@
+//! Command-line interface. Each subcommand lives in its own file; all of them
+//! return an exit code (0 success, 1 a failed check or regression, 2 bad input).
+
+mod det;
+mod families;
+mod mask;
+mod verify;
+
+use clap::{Parser, Subcommand};
+
+/// umbra: checks, evaluates and simulates the theory of occluder-based imaging.
+#[derive(Parser)]
+#[command(name = "umbra", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run the claims catalog (theorems/) and write docs/verdicts.md.
+    Verify(verify::Args),
+    /// Exact checks of a 0/1 mask.
+    Mask {
+        #[command(subcommand)]
+        command: mask::MaskCommand,
+    },
+    /// List the admissible lengths of every difference-set family.
+    Families(families::Args),
+    /// Build one family's sequence and print or save it.
+    Construct(families::ConstructArgs),
+    /// Exact determinant of a circulant.
+    Det(det::Args),
+}
+
+/// Print an error for the user and return exit code 2.
+pub fn fail(msg: impl std::fmt::Display) -> i32 {
+    eprintln!("error: {msg}");
+    2
+}
+
+/// Print a value as pretty JSON.
+pub fn print_json<T: serde::Serialize>(v: &T) -> i32 {
+    match serde_json::to_string_pretty(v) {
+        Ok(s) => {
+            println!("{s}");
+            0
+        }
+        Err(e) => fail(format!("cannot serialise the output: {e}")),
+    }
+}
+
+/// Parse the arguments and run the subcommand.
+pub fn run() -> i32 {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return code;
+        }
+    };
+    match cli.command {
+        Command::Verify(a) => verify::run(a),
+        Command::Mask { command } => mask::run(command),
+        Command::Families(a) => families::run(a),
+        Command::Construct(a) => families::construct(a),
+        Command::Det(a) => det::run(a),
+    }
+}

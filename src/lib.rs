@@ -1,0 +1,14 @@
+//! umbra: checks, evaluates and simulates the theory of occluder-based
+//! (coded-aperture) imaging, after A. B. Yedidia, *Analysis and Optimization of
+//! Occluder-Based Imaging* (MIT PhD thesis, 2020), chapter 3.
+//!
+//! Module map (see `docs/architecture.md`):
+//! - [`numtheory`]: exact `u64` number theory (primality, primitive roots, residue classes).
+
+pub mod claims;
+pub mod exact;
+pub mod families;
+pub mod info;
+pub mod io;
+pub mod mask;
+pub mod numtheory;

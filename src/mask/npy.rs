@@ -1,0 +1,328 @@
+//! Reader for NumPy `.npy` files (format versions 1.0, 2.0 and 3.0) holding a
+//! 1D or 2D array of 0/1 values: `bool`, signed or unsigned integers of 1, 2, 4 or
+//! 8 bytes, or `float32`/`float64`, little- or big-endian, C or Fortran order.
+//!
+//! The header is a Python dict literal; only the three standard keys are read.
+//! Every malformed input gives a [`MaskError::Npy`] naming the problem.
+
+use super::{Mask, MaskError, MAX_CELLS};
+
+const MAGIC: &[u8] = b"\x93NUMPY";
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Kind {
+    Bool,
+    Int,
+    Uint,
+    Float,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Dtype {
+    kind: Kind,
+    size: usize,
+    big_endian: bool,
+}
+
+fn err(s: impl Into<String>) -> MaskError {
+    MaskError::Npy(s.into())
+}
+
+/// Parse the bytes of a `.npy` file into a mask.
+pub fn parse_npy(bytes: &[u8]) -> Result<Mask, MaskError> {
+    if bytes.len() < 10 || &bytes[..6] != MAGIC {
+        return Err(err("missing the \\x93NUMPY magic string at the start of the file"));
+    }
+    let major = bytes[6];
+    let (header_len, start) = match major {
+        1 => (u16::from_le_bytes([bytes[8], bytes[9]]) as usize, 10usize),
+        2 | 3 => {
+            if bytes.len() < 12 {
+                return Err(err("file ends inside the header length"));
+            }
+            (
+                u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]) as usize,
+                12,
+            )
+        }
+        v => {
+            return Err(err(format!(
+                "format version {v}.{} is not supported (1.0, 2.0 and 3.0 are)",
+                bytes[7]
+            )))
+        }
+    };
+    let end = start
+        .checked_add(header_len)
+        .ok_or_else(|| err("header length overflows"))?;
+    if end > bytes.len() {
+        return Err(err(format!(
+            "header claims {header_len} bytes but the file has only {}",
+            bytes.len() - start
+        )));
+    }
+    let header = std::str::from_utf8(&bytes[start..end]).map_err(|_| err("header is not valid text"))?;
+    let descr = dict_value(header, "descr")?;
+    let fortran = dict_value(header, "fortran_order")?;
+    let shape_src = dict_value(header, "shape")?;
+    let dtype = parse_descr(descr)?;
+    let fortran = match fortran.trim() {
+        "True" => true,
+        "False" => false,
+        v => return Err(err(format!("fortran_order is {v:?}; expected True or False"))),
+    };
+    let shape = parse_shape(shape_src)?;
+    let (rows, cols) = match shape.as_slice() {
+        [n] => (1usize, *n),
+        [r, c] => (*r, *c),
+        [] => return Err(err("the array is a scalar (shape ()); a 1D or 2D array is required")),
+        s => {
+            return Err(err(format!(
+                "the array has {} dimensions; a 1D or 2D array is required",
+                s.len()
+            )))
+        }
+    };
+    let cells = rows.checked_mul(cols).ok_or_else(|| err("shape product overflows"))?;
+    if cells > MAX_CELLS {
+        return Err(MaskError::TooLarge { cells });
+    }
+    let need = cells
+        .checked_mul(dtype.size)
+        .ok_or_else(|| err("data size overflows"))?;
+    let data = &bytes[end..];
+    if data.len() < need {
+        return Err(err(format!(
+            "data section has {} bytes; shape {shape:?} of {descr} needs {need}",
+            data.len()
+        )));
+    }
+    let mut out = vec![0u8; cells];
+    for idx in 0..cells {
+        let chunk = &data[idx * dtype.size..(idx + 1) * dtype.size];
+        let v = read_binary(chunk, dtype).ok_or_else(|| MaskError::NonBinary {
+            position: idx,
+            value: describe(chunk, dtype),
+        })?;
+        // Map storage order to row-major.
+        let (i, j) = if fortran {
+            (idx % rows.max(1), idx / rows.max(1))
+        } else {
+            (idx / cols.max(1), idx % cols.max(1))
+        };
+        out[i * cols + j] = v;
+    }
+    Mask::new(rows, cols, out)
+}
+
+/// The text of `'key': value` in the header dict (up to the next top-level comma or brace).
+fn dict_value<'a>(header: &'a str, key: &str) -> Result<&'a str, MaskError> {
+    let pat1 = format!("'{key}'");
+    let pat2 = format!("\"{key}\"");
+    let pos = header
+        .find(&pat1)
+        .or_else(|| header.find(&pat2))
+        .ok_or_else(|| err(format!("header has no '{key}' key")))?;
+    let rest = &header[pos + pat1.len()..];
+    let rest = rest
+        .trim_start()
+        .strip_prefix(':')
+        .ok_or_else(|| err(format!("no ':' after '{key}'")))?;
+    let rest = rest.trim_start();
+    let mut depth = 0i32;
+    for (i, ch) in rest.char_indices() {
+        match ch {
+            '(' | '[' => depth += 1,
+            ')' | ']' => depth -= 1,
+            ',' | '}' if depth == 0 => return Ok(rest[..i].trim()),
+            _ => {}
+        }
+        if depth < 0 {
+            return Err(err(format!("unbalanced brackets in the value of '{key}'")));
+        }
+    }
+    Err(err(format!("value of '{key}' is not terminated")))
+}
+
+fn parse_descr(v: &str) -> Result<Dtype, MaskError> {
+    let s = v.trim().trim_matches(|c| c == '\'' || c == '"');
+    if s.len() < 2 || !s.is_ascii() {
+        return Err(err(format!(
+            "dtype {v} is not supported (bool, integer or float arrays are)"
+        )));
+    }
+    let (order, rest) = s.split_at(1);
+    let big_endian = match order {
+        ">" => true,
+        "<" | "|" | "=" => false,
+        _ => return Err(err(format!("dtype {v} has no byte-order mark"))),
+    };
+    let (k, size) = rest.split_at(1);
+    let size: usize = size.parse().map_err(|_| err(format!("dtype {v}: bad item size")))?;
+    let kind = match (k, size) {
+        ("b", 1) => Kind::Bool,
+        ("i", 1 | 2 | 4 | 8) => Kind::Int,
+        ("u", 1 | 2 | 4 | 8) => Kind::Uint,
+        ("f", 4 | 8) => Kind::Float,
+        _ => {
+            return Err(err(format!(
+                "dtype {v} is not supported (b1, i1-i8, u1-u8, f4 and f8 are)"
+            )))
+        }
+    };
+    Ok(Dtype { kind, size, big_endian })
+}
+
+fn parse_shape(v: &str) -> Result<Vec<usize>, MaskError> {
+    let inner = v
+        .trim()
+        .strip_prefix('(')
+        .and_then(|s| s.strip_suffix(')'))
+        .ok_or_else(|| err(format!("shape {v} is not a tuple")))?;
+    inner
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .map(|s| {
+            s.trim_end_matches('L')
+                .parse::<usize>()
+                .map_err(|_| err(format!("shape entry {s:?} is not a size")))
+        })
+        .collect()
+}
+
+fn raw_u64(chunk: &[u8], big: bool) -> u64 {
+    let mut buf = [0u8; 8];
+    if big {
+        buf[8 - chunk.len()..].copy_from_slice(chunk);
+        u64::from_be_bytes(buf)
+    } else {
+        buf[..chunk.len()].copy_from_slice(chunk);
+        u64::from_le_bytes(buf)
+    }
+}
+
+fn read_binary(chunk: &[u8], d: Dtype) -> Option<u8> {
+    let raw = raw_u64(chunk, d.big_endian);
+    match d.kind {
+        Kind::Bool | Kind::Int | Kind::Uint => match raw {
+            0 => Some(0),
+            1 => Some(1),
+            _ => None,
+        },
+        Kind::Float => {
+            let x = if d.size == 4 {
+                f32::from_bits(raw as u32) as f64
+            } else {
+                f64::from_bits(raw)
+            };
+            if x == 0.0 {
+                Some(0)
+            } else if x == 1.0 {
+                Some(1)
+            } else {
+                None
+            }
+        }
+    }
+}
+
+fn describe(chunk: &[u8], d: Dtype) -> String {
+    let raw = raw_u64(chunk, d.big_endian);
+    match d.kind {
+        Kind::Float if d.size == 4 => format!("{}", f32::from_bits(raw as u32)),
+        Kind::Float => format!("{}", f64::from_bits(raw)),
+        Kind::Int => {
+            let shift = 64 - 8 * d.size as u32;
+            format!("{}", ((raw << shift) as i64) >> shift)
+        }
+        _ => format!("{raw}"),
+    }
+}
+
+/// Serialise a mask as a `.npy` file (`|u1`, C order), for writing masks out.
+pub fn to_npy(mask: &Mask) -> Vec<u8> {
+    let shape = if mask.is_1d() {
+        format!("({},)", mask.cols)
+    } else {
+        format!("({}, {})", mask.rows, mask.cols)
+    };
+    let mut header = format!("{{'descr': '|u1', 'fortran_order': False, 'shape': {shape}, }}");
+    let total = 10 + header.len() + 1;
+    header.push_str(&" ".repeat((64 - total % 64) % 64));
+    header.push('\n');
+    let mut out = Vec::with_capacity(10 + header.len() + mask.cells.len());
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&[1, 0]);
+    out.extend_from_slice(&(header.len() as u16).to_le_bytes());
+    out.extend_from_slice(header.as_bytes());
+    out.extend_from_slice(&mask.cells);
+    out
+}
+
+/// Build a `.npy` file with an arbitrary header and data (for tests and fixtures).
+pub fn npy_bytes(descr: &str, fortran: bool, shape: &str, data: &[u8]) -> Vec<u8> {
+    let mut header = format!(
+        "{{'descr': '{descr}', 'fortran_order': {}, 'shape': {shape}, }}",
+        if fortran { "True" } else { "False" }
+    );
+    let total = 10 + header.len() + 1;
+    header.push_str(&" ".repeat((64 - total % 64) % 64));
+    header.push('\n');
+    let mut out = Vec::new();
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&[1, 0]);
+    out.extend_from_slice(&(header.len() as u16).to_le_bytes());
+    out.extend_from_slice(header.as_bytes());
+    out.extend_from_slice(data);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_every_supported_dtype() {
+        let cells = [1u8, 0, 1, 1, 0, 0];
+        let m = parse_npy(&npy_bytes("|b1", false, "(6,)", &cells)).unwrap();
+        assert_eq!(m.cells, cells);
+        let le8: Vec<u8> = cells.iter().flat_map(|&c| (c as i64).to_le_bytes()).collect();
+        assert_eq!(parse_npy(&npy_bytes("<i8", false, "(6,)", &le8)).unwrap().cells, cells);
+        let be4: Vec<u8> = cells.iter().flat_map(|&c| (c as f32).to_be_bytes()).collect();
+        assert_eq!(parse_npy(&npy_bytes(">f4", false, "(6,)", &be4)).unwrap().cells, cells);
+        let f8: Vec<u8> = cells.iter().flat_map(|&c| (c as f64).to_le_bytes()).collect();
+        assert_eq!(parse_npy(&npy_bytes("<f8", false, "(6,)", &f8)).unwrap().cells, cells);
+    }
+
+    #[test]
+    fn fortran_order_is_transposed() {
+        // Logical 2 x 3 array [[1,0,0],[1,1,0]] stored column by column.
+        let col_major = [1u8, 1, 0, 1, 0, 0];
+        let m = parse_npy(&npy_bytes("|u1", true, "(2, 3)", &col_major)).unwrap();
+        assert_eq!((m.rows, m.cols), (2, 3));
+        assert_eq!(m.cells, vec![1, 0, 0, 1, 1, 0]);
+    }
+
+    #[test]
+    fn round_trip() {
+        let m = Mask::new(2, 3, vec![1, 0, 1, 0, 1, 1]).unwrap();
+        assert_eq!(parse_npy(&to_npy(&m)).unwrap(), m);
+    }
+
+    #[test]
+    fn malformed_headers_are_errors() {
+        assert!(parse_npy(b"not numpy").is_err());
+        assert!(parse_npy(&npy_bytes("<c16", false, "(2,)", &[0; 32])).is_err());
+        assert!(parse_npy(&npy_bytes("|u1", false, "(2, 2, 2)", &[0; 8])).is_err());
+        assert!(parse_npy(&npy_bytes("|u1", false, "(4,)", &[0, 1])).is_err());
+        assert!(matches!(
+            parse_npy(&npy_bytes("<f8", false, "(1,)", &0.5f64.to_le_bytes())),
+            Err(MaskError::NonBinary { .. }) | Err(MaskError::TooSmall)
+        ));
+        assert!(matches!(
+            parse_npy(&npy_bytes("|u1", false, "(100000, 100000)", &[])),
+            Err(MaskError::TooLarge { .. })
+        ));
+    }
+}

@@ -1,0 +1,44 @@
+//! Elementary number theory on `u64`: modular arithmetic that cannot overflow,
+//! deterministic primality, factorisation, primitive roots, Legendre/Jacobi
+//! symbols and cyclotomic (e-th power residue) classes.
+//!
+//! Everything here is exact. It underpins the residue constructions of seed
+//! sections 3.2.2 (Paley, Hall) and 3.9 (quartic and octic residues), and the
+//! choice of primes for the multimodular determinant.
+
+pub mod modarith;
+pub mod primes;
+pub mod residues;
+
+pub use modarith::{mul_mod, pow_mod, Montgomery};
+pub use primes::{factorize, is_prime, next_prime_above, primes_below};
+pub use residues::{cyclotomic_class_index, euler_criterion, jacobi, legendre, primitive_root, CyclotomicClasses};
+
+/// Errors from the number-theory kernel.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum NumberTheoryError {
+    /// The modulus was required to be an odd prime.
+    NotAnOddPrime(u64),
+    /// The order `e` of the cyclotomic classes must divide `p - 1`.
+    OrderDoesNotDivide { e: u64, p: u64 },
+    /// The Jacobi symbol needs an odd positive modulus.
+    EvenModulus(u64),
+}
+
+impl std::fmt::Display for NumberTheoryError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::NotAnOddPrime(p) => write!(f, "{p} is not an odd prime (an odd prime modulus is required)"),
+            Self::OrderDoesNotDivide { e, p } => {
+                write!(
+                    f,
+                    "class order e = {e} does not divide p - 1 = {} (e must divide p - 1)",
+                    p - 1
+                )
+            }
+            Self::EvenModulus(n) => write!(f, "Jacobi symbol modulus {n} is not odd and positive"),
+        }
+    }
+}
+
+impl std::error::Error for NumberTheoryError {}

@@ -1,0 +1,102 @@
+//! The command line: bad input gets a clear error and exit code 2, good input a
+//! report. Runs the built `umbra` binary.
+
+use std::process::Command;
+
+fn umbra(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_umbra"))
+        .args(args)
+        .output()
+        .expect("run umbra");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn tmp(name: &str, bytes: &[u8]) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("umbra-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, bytes).unwrap();
+    p
+}
+
+#[test]
+fn mask_check_reports_a_flat_sequence() {
+    let (code, out, _) = umbra(&["mask", "check", "--seq", "1110100"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("(7, 4, 2) difference set"), "{out}");
+    assert!(out.contains("attained"), "{out}");
+}
+
+#[test]
+fn bad_masks_are_rejected_with_reasons() {
+    for (args, needle) in [
+        (vec!["mask", "check", "--seq", "1102"], "only 0 and 1"),
+        (vec!["mask", "check", "--seq", ""], "empty"),
+        (vec!["mask", "check", "--seq", "1"], "one cell"),
+        (vec!["mask", "check"], "--seq"),
+    ] {
+        let (code, _, err) = umbra(&args);
+        assert_eq!(code, 2, "{args:?}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+    let ragged = tmp("ragged.txt", b"101\n10\n");
+    let (code, _, err) = umbra(&["mask", "check", ragged.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("ragged"), "{err}");
+    let bad_npy = tmp("bad.npy", b"\x93NUMPY\x01\x00\xff\xff{'descr'");
+    let (code, _, err) = umbra(&["mask", "check", bad_npy.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("npy"), "{err}");
+}
+
+#[test]
+fn fake_mura_npy_is_reported_not_flat_with_sidelobes() {
+    // A 2D "MURA" of side 7 whose first row wrongly has ones: must not decode perfectly.
+    let mut cells = umbra::families::mura::mura_2d(7);
+    cells[0] = 1;
+    cells[3] = 1;
+    let bytes = umbra::mask::npy::npy_bytes("|u1", false, "(7, 7)", &cells);
+    let p = tmp("fake_mura.npy", &bytes);
+    let (code, out, _) = umbra(&["mask", "check", p.to_str().unwrap()]);
+    assert_eq!(code, 0);
+    assert!(out.contains("decoding mura  NOT perfect"), "{out}");
+    let good = umbra::mask::npy::npy_bytes("|u1", false, "(7, 7)", &umbra::families::mura::mura_2d(7));
+    let p = tmp("mura.npy", &good);
+    let (_, out, _) = umbra(&["mask", "check", p.to_str().unwrap()]);
+    assert!(out.contains("decoding mura  perfect"), "{out}");
+}
+
+#[test]
+fn families_and_construct_errors() {
+    let (code, _, err) = umbra(&["construct", "paley", "13"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("3 mod 4"), "{err}");
+    let (code, _, err) = umbra(&["construct", "nonsense", "7"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("known:"), "{err}");
+    let (code, out, _) = umbra(&["families", "--below", "100", "--family", "singer"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("[3, 7, 15, 31, 63]"), "{out}");
+}
+
+#[test]
+fn det_command_and_json() {
+    let (code, out, _) = umbra(&["det", "--row", "1,1,0,1,0,0,0", "--method", "multimodular", "--json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["det"]["value"], "24");
+    let (code, _, err) = umbra(&["det", "--row", "1,x"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("integer"), "{err}");
+}
+
+#[test]
+fn verify_rejects_unknown_claims() {
+    let (code, _, err) = umbra(&["verify", "--only", "no-such-claim"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("no claim"), "{err}");
+}

@@ -1,0 +1,36 @@
+//! Every family's first members are difference sets with the promised
+//! parameters (claims `hadamard-circulant-core`, `quartic-octic-flat`).
+
+use umbra::exact::diffset::flatness_1d;
+use umbra::families::{Family, ALL_FAMILIES};
+
+#[test]
+fn first_members_of_every_family_are_certified() {
+    for f in ALL_FAMILIES {
+        let ns = f.admissible_below(30_000);
+        assert!(!ns.is_empty(), "{} has no member below 30000", f.name());
+        for &n in ns.iter().take(4) {
+            let c = f.construct(n).unwrap();
+            let got = flatness_1d(&c.seq).difference_set;
+            assert_eq!(got, Some(c.claimed), "{} at n = {n}", f.name());
+        }
+    }
+}
+
+#[test]
+fn seed_examples_of_quartic_and_octic_families() {
+    // Seed 3.9: 37 and 101 (about 1/4), 73 and 26041 (about 1/8).
+    assert!(Family::ChowlaQuartic.admissible(37).is_ok());
+    assert!(Family::ChowlaQuartic.admissible(101).is_ok());
+    assert!(Family::LehmerOctic.admissible(73).is_ok());
+    assert!(Family::LehmerOcticZero.admissible(26041).is_ok());
+    assert!(Family::LehmerOctic.admissible(26041).is_err());
+}
+
+#[test]
+fn inadmissible_lengths_name_the_condition() {
+    let e = Family::Paley.construct(13).unwrap_err();
+    assert!(e.to_string().contains("3 mod 4"), "{e}");
+    let e = Family::Singer.construct(10).unwrap_err();
+    assert!(e.to_string().contains("2^m - 1"), "{e}");
+}
