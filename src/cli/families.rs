@@ -5,6 +5,9 @@ use std::path::PathBuf;
 use umbra::families::{Family, ALL_FAMILIES};
 use umbra::mask::Mask;
 
+/// Largest `--below` accepted by `families`.
+const MAX_BELOW: u64 = 100_000_000;
+
 #[derive(clap::Args)]
 pub struct Args {
     /// List admissible lengths below this bound.
@@ -28,8 +31,11 @@ fn parse_family(s: &str) -> Result<Family, String> {
 }
 
 pub fn run(a: Args) -> i32 {
-    if a.below > 1 << 40 {
-        return fail(format!("--below {} is too large (at most 2^40)", a.below));
+    if a.below > MAX_BELOW {
+        return fail(format!(
+            "--below {} is too large: at most {MAX_BELOW} (the prime sieve holds one byte per integer)",
+            a.below
+        ));
     }
     let fams: Vec<Family> = match &a.family {
         Some(s) => match parse_family(s) {

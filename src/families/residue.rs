@@ -2,7 +2,7 @@
 //! Chowla and Lehmer (quartic, octic). Seed 3.2.2 and 3.9.
 
 use super::Family;
-use crate::numtheory::{is_prime, legendre, CyclotomicClasses};
+use crate::numtheory::{is_prime, jacobi, pow_mod, CyclotomicClasses};
 use std::collections::BTreeMap;
 
 fn isqrt(n: u64) -> u64 {
@@ -86,30 +86,19 @@ pub fn form_candidates(f: Family, below: u64) -> Vec<u64> {
 }
 
 /// Paley sequence: `a_i = 1` iff `i` is a nonzero quadratic residue mod `p`
-/// (and `a_0 = 1` when `with_zero`). Uses the Legendre symbol.
+/// (and `a_0 = 1` when `with_zero`). Uses the Jacobi symbol (reciprocity), which
+/// equals the Legendre symbol for the prime `p`.
 pub fn paley(p: u64, with_zero: bool) -> Vec<u8> {
     (0..p)
-        .map(|i| {
-            if i == 0 {
-                u8::from(with_zero)
-            } else {
-                u8::from(legendre(i, p).unwrap_or(0) == 1)
-            }
-        })
+        .map(|i| if i == 0 { u8::from(with_zero) } else { u8::from(jacobi(i, p).unwrap_or(0) == 1) })
         .collect()
 }
 
-/// Paley sequence from Euler's criterion `i^((p-1)/2) mod p` (seed 3.2.2), an
+/// Paley sequence from Euler's criterion `i^((p-1)/2) = 1 mod p` (seed 3.2.2), an
 /// independent computation used to check [`paley`].
 pub fn paley_by_euler(p: u64, with_zero: bool) -> Vec<u8> {
     (0..p)
-        .map(|i| {
-            if i == 0 {
-                u8::from(with_zero)
-            } else {
-                u8::from(crate::numtheory::euler_criterion(i, p).unwrap_or(0) == 1)
-            }
-        })
+        .map(|i| if i == 0 { u8::from(with_zero) } else { u8::from(pow_mod(i, (p - 1) / 2, p) == 1) })
         .collect()
 }
 

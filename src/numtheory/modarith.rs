@@ -29,10 +29,20 @@ pub fn sub_mod(a: u64, b: u64, m: u64) -> u64 {
 }
 
 /// `base^exp mod m` by square-and-multiply; exact for every `u64` input, `m > 0`.
-pub fn pow_mod(base: u64, mut exp: u64, m: u64) -> u64 {
+/// Odd moduli below 2^63 go through Montgomery form (no 128-bit division per step).
+pub fn pow_mod(base: u64, exp: u64, m: u64) -> u64 {
     if m == 1 {
         return 0;
     }
+    if m % 2 == 1 && m < (1 << 63) {
+        let mg = Montgomery::new(m);
+        return mg.from_mont(mg.pow(mg.to_mont(base), exp));
+    }
+    pow_mod_plain(base, exp, m)
+}
+
+/// Square-and-multiply with `u128` products and division; any modulus `m > 1`.
+fn pow_mod_plain(base: u64, mut exp: u64, m: u64) -> u64 {
     let mut result = 1u64;
     let mut b = base % m;
     while exp > 0 {
@@ -174,6 +184,13 @@ mod tests {
         // (m-1)^2 = 1 mod m
         assert_eq!(mul_mod(a, a, m), 1);
         assert_eq!(pow_mod(a, 1_000_001, m), a);
+        // Even modulus and modulus above 2^63 take the plain path.
+        assert_eq!(pow_mod(3, 5, 1 << 40), 243);
+        assert_eq!(pow_mod(2, 64, m), pow_mod_plain(2, 64, m));
+        let odd = 1_000_000_007u64;
+        for b in [0u64, 1, 2, 12345, odd - 1] {
+            assert_eq!(pow_mod(b, 987_654_321, odd), pow_mod_plain(b, 987_654_321, odd));
+        }
     }
 
     #[test]
