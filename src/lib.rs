@@ -11,4 +11,5 @@ pub mod families;
 pub mod info;
 pub mod io;
 pub mod mask;
+pub mod maxdet;
 pub mod numtheory;

@@ -4,6 +4,7 @@
 mod det;
 mod families;
 mod mask;
+mod maxdet;
 mod verify;
 
 use clap::{Parser, Subcommand};
@@ -31,6 +32,11 @@ enum Command {
     Construct(families::ConstructArgs),
     /// Exact determinant of a circulant.
     Det(det::Args),
+    /// Maximal determinants of binary circulants: exhaustive search, merge.
+    Maxdet {
+        #[command(subcommand)]
+        command: maxdet::MaxdetCommand,
+    },
 }
 
 /// Print an error for the user and return exit code 2.
@@ -66,5 +72,6 @@ pub fn run() -> i32 {
         Command::Families(a) => families::run(a),
         Command::Construct(a) => families::construct(a),
         Command::Det(a) => det::run(a),
+        Command::Maxdet { command } => maxdet::run(command),
     }
 }

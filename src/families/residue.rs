@@ -90,7 +90,13 @@ pub fn form_candidates(f: Family, below: u64) -> Vec<u64> {
 /// equals the Legendre symbol for the prime `p`.
 pub fn paley(p: u64, with_zero: bool) -> Vec<u8> {
     (0..p)
-        .map(|i| if i == 0 { u8::from(with_zero) } else { u8::from(jacobi(i, p).unwrap_or(0) == 1) })
+        .map(|i| {
+            if i == 0 {
+                u8::from(with_zero)
+            } else {
+                u8::from(jacobi(i, p).unwrap_or(0) == 1)
+            }
+        })
         .collect()
 }
 
@@ -98,7 +104,13 @@ pub fn paley(p: u64, with_zero: bool) -> Vec<u8> {
 /// independent computation used to check [`paley`].
 pub fn paley_by_euler(p: u64, with_zero: bool) -> Vec<u8> {
     (0..p)
-        .map(|i| if i == 0 { u8::from(with_zero) } else { u8::from(pow_mod(i, (p - 1) / 2, p) == 1) })
+        .map(|i| {
+            if i == 0 {
+                u8::from(with_zero)
+            } else {
+                u8::from(pow_mod(i, (p - 1) / 2, p) == 1)
+            }
+        })
         .collect()
 }
 

@@ -1,0 +1,403 @@
+//! Exhaustive maximal-determinant search over Lyndon words (issue 3).
+//!
+//! Words of weight `k <= n/2` are visited once per rotation class. For each,
+//! the screen's proven upper bound on `P` is compared with the current best of
+//! both problems; survivors are confirmed with an exact determinant. Weight
+//! classes whose fixed-weight bound `P <= (k(n-k)/(n-1))^((n-1)/2)` cannot reach an
+//! initial exact lower bound (from seeded greedy runs) are skipped whole.
+//!
+//! Results are deterministic: the maximum, the number of rotation classes that
+//! attain it, the attaining weights, and the lexicographically least certifying
+//! row do not depend on thread count, sharding or resumption.
+
+use super::checkpoint::{self, Checkpoint};
+use super::necklace::{chunks, walk_chunk, Chunk, Visitor};
+use super::screen::Screen;
+use super::SearchError;
+use crate::exact::det::{CirculantDet, Multimodular};
+use num_bigint::BigInt;
+use num_traits::{Signed, ToPrimitive, Zero};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeSet;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+/// Largest `n` the exhaustive search accepts.
+pub const MAX_N: usize = 48;
+
+/// Measured screening rate on the project machine (words per second, 2 cores;
+/// see docs/performance.md), used only to estimate run times.
+pub const NOMINAL_RATE: f64 = 1.8e7;
+
+/// A maximum with its certificate.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Eq)]
+pub struct Best {
+    /// The maximal `|det|`, decimal.
+    pub value: String,
+    /// The lexicographically least first row attaining it (in the problem's own alphabet: 0/1).
+    pub row: Vec<u8>,
+    /// Number of rotation classes attaining it.
+    pub classes: u64,
+    /// Weights (number of ones of the certifying rows) at which it is attained.
+    pub weights: BTreeSet<usize>,
+}
+
+impl Best {
+    fn value_big(&self) -> BigInt {
+        self.value.parse().unwrap_or_default()
+    }
+
+    /// Combine two partial bests: the larger value wins; equal values add classes.
+    pub fn combine(a: Option<Best>, b: Option<Best>) -> Option<Best> {
+        match (a, b) {
+            (None, x) | (x, None) => x,
+            (Some(a), Some(b)) => {
+                let (va, vb) = (a.value_big(), b.value_big());
+                Some(match va.cmp(&vb) {
+                    std::cmp::Ordering::Greater => a,
+                    std::cmp::Ordering::Less => b,
+                    std::cmp::Ordering::Equal => Best {
+                        value: a.value,
+                        row: a.row.min(b.row),
+                        classes: a.classes + b.classes,
+                        weights: a.weights.union(&b.weights).copied().collect(),
+                    },
+                })
+            }
+        }
+    }
+}
+
+/// Options of a search.
+#[derive(Debug, Clone)]
+pub struct SearchOptions {
+    /// Order.
+    pub n: usize,
+    /// Shard `(K, N)`: chunk `i` belongs to shard `K` iff `i mod N = K - 1`.
+    pub shard: (usize, usize),
+    /// Checkpoint file, resumed from when it exists.
+    pub checkpoint: Option<PathBuf>,
+    /// Seconds between checkpoint writes.
+    pub checkpoint_every: f64,
+    /// Seed of the greedy runs that give the initial lower bounds.
+    pub seed: u64,
+}
+
+impl SearchOptions {
+    /// Defaults for order `n`: one shard, no checkpoint.
+    pub fn new(n: usize) -> Self {
+        SearchOptions {
+            n,
+            shard: (1, 1),
+            checkpoint: None,
+            checkpoint_every: 10.0,
+            seed: 1,
+        }
+    }
+}
+
+/// Result of a search (or of one shard, or a partial result in a checkpoint).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct SearchResult {
+    /// Order.
+    pub n: usize,
+    /// Shard `(K, N)`.
+    pub shard: (usize, usize),
+    /// Fingerprint of the search definition.
+    pub fingerprint: String,
+    /// Maximum for {0,1} circulants.
+    pub best01: Option<Best>,
+    /// Maximum for {+-1} circulants (row given as 0/1 with 0 -> +1, 1 -> -1).
+    pub best_pm: Option<Best>,
+    /// Chunks in this shard.
+    pub chunks: usize,
+    /// Chunks finished.
+    pub chunks_done: usize,
+    /// Words screened.
+    pub words: u64,
+    /// Words confirmed exactly.
+    pub exact_checks: u64,
+    /// Weight classes searched (others were excluded by the fixed-weight bound).
+    pub weights_searched: Vec<usize>,
+    /// Whether every chunk of the shard is done.
+    pub complete: bool,
+    /// Wall seconds spent (summed over resumptions).
+    pub seconds: f64,
+}
+
+/// `log` of the fixed-weight bound on `P`: `((n-1)/2) ln(k(n-k)/(n-1))`.
+fn ln_p_bound(n: usize, k: usize) -> f64 {
+    (n as f64 - 1.0) / 2.0 * ((k * (n - k)) as f64 / (n - 1) as f64).ln()
+}
+
+/// Exact `P = |det circ(a)| / k` of a 0/1 row of weight `k`.
+pub fn exact_p(row: &[u8]) -> BigInt {
+    let r: Vec<i64> = row.iter().map(|&b| b as i64).collect();
+    let k: i64 = r.iter().sum();
+    if k == 0 {
+        return BigInt::zero();
+    }
+    Multimodular
+        .det(&r)
+        .map(|d| d.abs() / BigInt::from(k))
+        .unwrap_or_default()
+}
+
+/// The two objectives from `P` at weight `k`: `(n - k) P` and `|n - 2k| 2^(n-1) P`.
+pub fn objectives(n: usize, k: usize, p: &BigInt) -> (BigInt, BigInt) {
+    let v01 = p * BigInt::from(n - k);
+    let vpm = p * BigInt::from((n as i64 - 2 * k as i64).unsigned_abs()) * (BigInt::from(1u8) << (n - 1));
+    (v01, vpm)
+}
+
+fn to_f64_down(x: &BigInt) -> f64 {
+    x.to_f64().unwrap_or(f64::MAX) * (1.0 - 1e-12)
+}
+
+/// Shared lower bounds (as f64 bit patterns) used by the screen.
+struct Thresholds {
+    v01: AtomicU64,
+    vpm: AtomicU64,
+}
+
+impl Thresholds {
+    fn raise(cell: &AtomicU64, v: f64) {
+        let mut cur = cell.load(Ordering::Relaxed);
+        while f64::from_bits(cur) < v {
+            match cell.compare_exchange_weak(cur, v.to_bits(), Ordering::Relaxed, Ordering::Relaxed) {
+                Ok(_) => break,
+                Err(x) => cur = x,
+            }
+        }
+    }
+}
+
+#[derive(Default)]
+struct ChunkOut {
+    best01: Option<Best>,
+    best_pm: Option<Best>,
+    words: u64,
+    exact: u64,
+}
+
+struct ChunkVisitor<'a> {
+    n: usize,
+    k: usize,
+    screen: Screen,
+    th: &'a Thresholds,
+    out: ChunkOut,
+}
+
+impl Visitor for ChunkVisitor<'_> {
+    fn push_one(&mut self, t: usize, ones: usize) {
+        self.screen.push_one(t, ones);
+    }
+    fn pop_one(&mut self, _ones: usize) {}
+    fn leaf(&mut self, a: &[u8]) {
+        self.out.words += 1;
+        let (n, k) = (self.n, self.k);
+        let up = self.screen.upper_p(k);
+        let t01 = f64::from_bits(self.th.v01.load(Ordering::Relaxed)) / (n - k) as f64;
+        let mpm = (n as f64 - 2.0 * k as f64).abs() * 2f64.powi(n as i32 - 1);
+        let tpm = if mpm == 0.0 {
+            f64::INFINITY
+        } else {
+            f64::from_bits(self.th.vpm.load(Ordering::Relaxed)) / mpm
+        };
+        if up < t01 && up < tpm {
+            return;
+        }
+        self.out.exact += 1;
+        let p = exact_p(a);
+        if p.is_zero() {
+            return;
+        }
+        let (v01, vpm) = objectives(n, k, &p);
+        Thresholds::raise(&self.th.v01, to_f64_down(&v01));
+        Thresholds::raise(&self.th.vpm, to_f64_down(&vpm));
+        // {0,1}: the certifying row is the complement (weight n - k) unless k = n/2,
+        // where the word itself and its complement are both enumerated.
+        let comp: Vec<u8> = a.iter().map(|&b| 1 - b).collect();
+        let row01 = if 2 * k == n { a.to_vec() } else { comp };
+        let b01 = Best {
+            value: v01.to_string(),
+            row: row01,
+            classes: 1,
+            weights: [n - k].into(),
+        };
+        self.out.best01 = Best::combine(self.out.best01.take(), Some(b01));
+        if vpm > BigInt::zero() {
+            // The +-1 rows 1 - 2a and 2a - 1 are distinct classes; the second is the
+            // complement, which is enumerated separately only when k = n/2 (then vpm = 0).
+            let bpm = Best {
+                value: vpm.to_string(),
+                row: a.to_vec(),
+                classes: 2,
+                weights: [k, n - k].into(),
+            };
+            self.out.best_pm = Best::combine(self.out.best_pm.take(), Some(bpm));
+        }
+    }
+}
+
+fn weight_classes(n: usize, lb01: &BigInt, lbpm: &BigInt) -> Vec<usize> {
+    let (l01, lpm) = (to_f64_down(lb01).ln(), to_f64_down(lbpm).ln());
+    let mut ks: Vec<usize> = (1..=n / 2)
+        .filter(|&k| {
+            let b = ln_p_bound(n, k) + 1e-9;
+            let c01 = b + ((n - k) as f64).ln();
+            let m = (n as f64 - 2.0 * k as f64).abs();
+            let cpm = if m == 0.0 {
+                f64::NEG_INFINITY
+            } else {
+                b + m.ln() + (n as f64 - 1.0) * std::f64::consts::LN_2
+            };
+            c01 >= l01 || cpm >= lpm
+        })
+        .collect();
+    ks.sort_by(|&a, &b| ln_p_bound(n, b).total_cmp(&ln_p_bound(n, a)).then(a.cmp(&b)));
+    ks
+}
+
+fn chunk_depth(n: usize) -> usize {
+    if n <= 16 {
+        n / 2
+    } else {
+        n.saturating_sub(20).max(8)
+    }
+}
+
+/// Estimated seconds for an exhaustive search of order `n` at [`NOMINAL_RATE`].
+pub fn estimate_seconds(n: usize) -> f64 {
+    2f64.powi(n as i32 - 1) / n as f64 / NOMINAL_RATE
+}
+
+/// Run (or resume) an exhaustive search. `progress(done, total)` is called after each chunk.
+pub fn search(opts: &SearchOptions, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<SearchResult, SearchError> {
+    let n = opts.n;
+    if !(2..=MAX_N).contains(&n) {
+        return Err(SearchError::BadN(format!(
+            "n = {n} is outside 2..={MAX_N} for the exhaustive search{}",
+            if n > MAX_N {
+                format!(
+                    " (it would take about {:.1e} hours at {NOMINAL_RATE:.0e} words/s)",
+                    estimate_seconds(n) / 3600.0
+                )
+            } else {
+                String::new()
+            }
+        )));
+    }
+    let (sk, sn) = opts.shard;
+    if sn == 0 || sk == 0 || sk > sn {
+        return Err(SearchError::BadShard(format!("shard {sk}/{sn}: need 1 <= K <= N")));
+    }
+    let start = Instant::now();
+    // Exact lower bounds from seeded greedy runs (any attained value is a valid bound).
+    let (lb01, lbpm) = super::greedy::lower_bounds(n, opts.seed);
+    let ks = weight_classes(n, &lb01, &lbpm);
+    let depth = chunk_depth(n);
+    let all: Vec<Chunk> = ks.iter().flat_map(|&k| chunks(n, k, depth)).collect();
+    let fp = checkpoint::fingerprint(&format!(
+        "n={n};depth={depth};seed={};weights={ks:?};chunks={}",
+        opts.seed,
+        all.len()
+    ));
+    let mine: Vec<usize> = (0..all.len()).filter(|i| i % sn == sk - 1).collect();
+    let mut state = SearchResult {
+        n,
+        shard: (sk, sn),
+        fingerprint: fp.clone(),
+        best01: None,
+        best_pm: None,
+        chunks: mine.len(),
+        chunks_done: 0,
+        words: 0,
+        exact_checks: 0,
+        weights_searched: ks.clone(),
+        complete: false,
+        seconds: 0.0,
+    };
+    let mut done: BTreeSet<usize> = BTreeSet::new();
+    if let Some(path) = &opts.checkpoint {
+        if let Some(c) = checkpoint::load(path, &fp, n, (sk, sn))? {
+            done = c.done.into_iter().collect();
+            state = c.partial;
+        }
+    }
+    let th = Thresholds {
+        v01: AtomicU64::new(to_f64_down(&lb01).to_bits()),
+        vpm: AtomicU64::new(to_f64_down(&lbpm).to_bits()),
+    };
+    if let Some(b) = &state.best01 {
+        Thresholds::raise(&th.v01, to_f64_down(&b.value_big()));
+    }
+    if let Some(b) = &state.best_pm {
+        Thresholds::raise(&th.vpm, to_f64_down(&b.value_big()));
+    }
+    let prior_seconds = state.seconds;
+    let shared = Mutex::new((state, done, Instant::now()));
+    let todo: Vec<usize> = {
+        let g = shared.lock().expect("lock");
+        mine.iter().copied().filter(|i| !g.1.contains(i)).collect()
+    };
+    let save_err: Mutex<Option<SearchError>> = Mutex::new(None);
+    todo.par_iter().for_each(|&ci| {
+        let c = &all[ci];
+        let mut v = ChunkVisitor {
+            n,
+            k: c.k,
+            screen: Screen::new(n, c.k),
+            th: &th,
+            out: ChunkOut::default(),
+        };
+        walk_chunk(n, c, &mut v);
+        let mut g = shared.lock().expect("lock");
+        let (st, dn, last) = &mut *g;
+        st.best01 = Best::combine(st.best01.take(), v.out.best01);
+        st.best_pm = Best::combine(st.best_pm.take(), v.out.best_pm);
+        st.words += v.out.words;
+        st.exact_checks += v.out.exact;
+        st.chunks_done += 1;
+        dn.insert(ci);
+        progress(st.chunks_done, st.chunks);
+        if let Some(path) = &opts.checkpoint {
+            if last.elapsed().as_secs_f64() >= opts.checkpoint_every {
+                st.seconds = prior_seconds + start.elapsed().as_secs_f64();
+                let cp = Checkpoint {
+                    format: checkpoint::FORMAT.into(),
+                    fingerprint: fp.clone(),
+                    n,
+                    shard: (sk, sn),
+                    done: dn.iter().copied().collect(),
+                    partial: st.clone(),
+                };
+                if let Err(e) = checkpoint::save(path, &cp) {
+                    *save_err.lock().expect("lock") = Some(e);
+                }
+                *last = Instant::now();
+            }
+        }
+    });
+    if let Some(e) = save_err.into_inner().expect("lock") {
+        return Err(e);
+    }
+    let (mut st, dn, _) = shared.into_inner().expect("lock");
+    st.complete = st.chunks_done == st.chunks;
+    st.seconds = prior_seconds + start.elapsed().as_secs_f64();
+    if let Some(path) = &opts.checkpoint {
+        let cp = Checkpoint {
+            format: checkpoint::FORMAT.into(),
+            fingerprint: fp,
+            n,
+            shard: (sk, sn),
+            done: dn.into_iter().collect(),
+            partial: st.clone(),
+        };
+        checkpoint::save(path, &cp)?;
+    }
+    Ok(st)
+}

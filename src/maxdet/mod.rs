@@ -1,0 +1,42 @@
+//! Maximal determinants of binary circulants (seed 3.2.2, 3.3): exhaustive
+//! search over Lyndon words, greedy bit-flip search, random rows, and the
+//! satellite statistics of the greedy landscape.
+//!
+//! For a 0/1 row `a` of weight `k` write `P(a) = prod_{j != 0} |a(w^j)|`. Then
+//! `|det circ(a)| = k P`, `|det circ(1 - a)| = (n - k) P`, and the {+-1} circulant
+//! `1 - 2a` has `|det| = |n - 2k| 2^(n-1) P`. One pass over the aperiodic necklaces
+//! of weight `k <= n/2` therefore solves both the {0,1} and the {+-1} problem.
+
+pub mod checkpoint;
+pub mod exhaustive;
+pub mod greedy;
+pub mod necklace;
+pub mod satellites;
+pub mod screen;
+
+pub use exhaustive::{search, Best, SearchOptions, SearchResult};
+
+/// Errors of the search.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum SearchError {
+    /// `n` is outside the supported range.
+    BadN(String),
+    /// A shard specification is malformed.
+    BadShard(String),
+    /// A checkpoint is unreadable or belongs to another search.
+    Checkpoint(String),
+    /// Shard outputs cannot be merged.
+    Merge(String),
+    /// An output file could not be written.
+    Io(String),
+}
+
+impl std::fmt::Display for SearchError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::BadN(s) | Self::BadShard(s) | Self::Checkpoint(s) | Self::Merge(s) | Self::Io(s) => write!(f, "{s}"),
+        }
+    }
+}
+
+impl std::error::Error for SearchError {}
