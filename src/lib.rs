@@ -13,3 +13,4 @@ pub mod io;
 pub mod mask;
 pub mod maxdet;
 pub mod numtheory;
+pub mod plot;

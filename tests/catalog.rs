@@ -29,6 +29,9 @@ fn catalog_is_well_formed() {
         "phase-array-flat",
         "quartic-octic-flat",
         "xor-2d-flat",
+        "maxdet-table",
+        "greedy-gap",
+        "satellites",
     ] {
         assert!(claims.iter().any(|c| c.id == id), "missing claim {id}");
     }

@@ -17,6 +17,9 @@ pub const CHECKERS: &[(&str, Checker)] = &[
     ("quartic_octic_flat", checks::families::quartic_octic_flat),
     ("phase_array_flat", checks::phase::phase_array_flat),
     ("xor_2d_flat", checks::xor2d::xor_2d_flat),
+    ("maxdet_table", checks::maxdet::maxdet_table),
+    ("greedy_gap", checks::maxdet::greedy_gap),
+    ("satellites", checks::maxdet::satellites),
 ];
 
 /// The checker registered under `name`.

@@ -84,6 +84,11 @@ pub struct SearchOptions {
     pub checkpoint_every: f64,
     /// Seed of the greedy runs that give the initial lower bounds.
     pub seed: u64,
+    /// Stop taking new chunks after this many seconds (the result is then incomplete
+    /// and the checkpoint, if any, lets a later run finish the work).
+    pub budget_seconds: Option<f64>,
+    /// Stop after this many chunks in this run (same effect, deterministic; for tests).
+    pub max_chunks: Option<usize>,
 }
 
 impl SearchOptions {
@@ -95,6 +100,8 @@ impl SearchOptions {
             checkpoint: None,
             checkpoint_every: 10.0,
             seed: 1,
+            budget_seconds: None,
+            max_chunks: None,
         }
     }
 }
@@ -345,7 +352,15 @@ pub fn search(opts: &SearchOptions, progress: &(dyn Fn(usize, usize) + Sync)) ->
         mine.iter().copied().filter(|i| !g.1.contains(i)).collect()
     };
     let save_err: Mutex<Option<SearchError>> = Mutex::new(None);
+    let taken = std::sync::atomic::AtomicUsize::new(0);
     todo.par_iter().for_each(|&ci| {
+        if opts.budget_seconds.is_some_and(|b| start.elapsed().as_secs_f64() > b)
+            || opts
+                .max_chunks
+                .is_some_and(|m| taken.fetch_add(1, Ordering::Relaxed) >= m)
+        {
+            return;
+        }
         let c = &all[ci];
         let mut v = ChunkVisitor {
             n,

@@ -9,6 +9,7 @@
 
 pub mod checkpoint;
 pub mod exhaustive;
+pub mod gap;
 pub mod greedy;
 pub mod necklace;
 pub mod satellites;

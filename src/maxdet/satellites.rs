@@ -101,19 +101,7 @@ pub struct SatelliteRow {
 
 /// Least-squares fit of `ln f(n) = a + n ln g`: returns `(g, 95% interval of g)`.
 pub fn fit_growth(rows: &[SatelliteRow]) -> (f64, (f64, f64)) {
-    use statrs::distribution::{ContinuousCDF, StudentsT};
-    let m = rows.len() as f64;
-    let xs: Vec<f64> = rows.iter().map(|r| r.n as f64).collect();
-    let ys: Vec<f64> = rows.iter().map(|r| r.satellites.ln()).collect();
-    let (mx, my) = (xs.iter().sum::<f64>() / m, ys.iter().sum::<f64>() / m);
-    let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
-    let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
-    let b = sxy / sxx;
-    let a = my - b * mx;
-    let ssr: f64 = xs.iter().zip(&ys).map(|(x, y)| (y - a - b * x).powi(2)).sum();
-    let se = (ssr / (m - 2.0) / sxx).sqrt();
-    let t = StudentsT::new(0.0, 1.0, m - 2.0)
-        .map(|d| d.inverse_cdf(0.975))
-        .unwrap_or(2.0);
-    (b.exp(), ((b - t * se).exp(), (b + t * se).exp()))
+    let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.n as f64, r.satellites)).collect();
+    let (b, (lo, hi)) = super::gap::log_slope(&pts);
+    (b.exp(), (lo.exp(), hi.exp()))
 }

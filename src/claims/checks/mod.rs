@@ -3,5 +3,6 @@
 pub mod attained;
 pub mod families;
 pub mod hadamard;
+pub mod maxdet;
 pub mod phase;
 pub mod xor2d;

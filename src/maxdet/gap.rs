@@ -1,0 +1,86 @@
+//! The data of Fig 3-4: for each `n`, the exact optimum (where the exhaustive
+//! search reaches), greedy search and random rows, each as a ratio to Hadamard's
+//! bound (3.8). Ratios are decimal summaries of exact determinants.
+
+use super::exhaustive::{search, SearchOptions};
+use super::greedy::{exact_abs_det, greedy, random_row};
+use crate::exact::hadamard::ratio_to_hadamard_01;
+use num_bigint::BigInt;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// One `n` of Fig 3-4.
+#[derive(Debug, Clone, Serialize)]
+pub struct GapRow {
+    /// Order.
+    pub n: usize,
+    /// Exact optimum over all {0,1} circulants, as a ratio to the bound (None beyond the exhaustive range).
+    pub optimum: Option<f64>,
+    /// The exact optimum itself (decimal).
+    pub optimum_value: Option<String>,
+    /// Mean ratio of single greedy runs.
+    pub greedy_mean: f64,
+    /// Best ratio among the greedy runs.
+    pub greedy_best: f64,
+    /// Mean ratio of uniformly random rows.
+    pub random_mean: f64,
+    /// Number of greedy runs and random rows.
+    pub samples: (usize, usize),
+}
+
+/// Compute the rows for `n` in `ns`; the exhaustive optimum only for `n <= exhaustive_max`.
+pub fn gap_rows(ns: &[usize], exhaustive_max: usize, restarts: usize, random: usize, seed: u64) -> Vec<GapRow> {
+    ns.par_iter()
+        .map(|&n| {
+            let (optimum, optimum_value) = if n <= exhaustive_max {
+                let r = search(&SearchOptions::new(n), &|_, _| {}).ok();
+                match r.and_then(|r| r.best01) {
+                    Some(b) => {
+                        let v: BigInt = b.value.parse().unwrap_or_default();
+                        (Some(ratio_to_hadamard_01(&v, n as u64)), Some(b.value))
+                    }
+                    None => (None, None),
+                }
+            } else {
+                (None, None)
+            };
+            let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (n as u64) << 20);
+            let g: Vec<f64> = (0..restarts)
+                .map(|_| ratio_to_hadamard_01(&exact_abs_det(&greedy(n, &mut rng)), n as u64))
+                .collect();
+            let r: Vec<f64> = (0..random)
+                .map(|_| ratio_to_hadamard_01(&exact_abs_det(&random_row(n, &mut rng)), n as u64))
+                .collect();
+            GapRow {
+                n,
+                optimum,
+                optimum_value,
+                greedy_mean: g.iter().sum::<f64>() / g.len().max(1) as f64,
+                greedy_best: g.iter().copied().fold(0.0, f64::max),
+                random_mean: r.iter().sum::<f64>() / r.len().max(1) as f64,
+                samples: (restarts, random),
+            }
+        })
+        .collect()
+}
+
+/// Least-squares slope of `ln y` against `n`, with its 95% interval.
+pub fn log_slope(points: &[(f64, f64)]) -> (f64, (f64, f64)) {
+    use statrs::distribution::{ContinuousCDF, StudentsT};
+    let m = points.len() as f64;
+    let (mx, my) = (
+        points.iter().map(|p| p.0).sum::<f64>() / m,
+        points.iter().map(|p| p.1.ln()).sum::<f64>() / m,
+    );
+    let sxx: f64 = points.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let b = points.iter().map(|p| (p.0 - mx) * (p.1.ln() - my)).sum::<f64>() / sxx;
+    let a = my - b * mx;
+    let ssr: f64 = points.iter().map(|p| (p.1.ln() - a - b * p.0).powi(2)).sum();
+    let se = (ssr / (m - 2.0) / sxx).sqrt();
+    let t = StudentsT::new(0.0, 1.0, m - 2.0)
+        .map(|d| d.inverse_cdf(0.975))
+        .unwrap_or(2.0);
+    (b, (b - t * se, b + t * se))
+}
