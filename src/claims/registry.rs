@@ -20,6 +20,15 @@ pub const CHECKERS: &[(&str, Checker)] = &[
     ("maxdet_table", checks::maxdet::maxdet_table),
     ("greedy_gap", checks::maxdet::greedy_gap),
     ("satellites", checks::maxdet::satellites),
+    ("pinhole_mi", checks::info::pinhole_mi),
+    ("lens_mi", checks::info::lens_mi),
+    ("lens_beats_masks", checks::info::lens_beats_masks),
+    ("sf_limit_iid", checks::info::sf_limit_iid),
+    ("sf_limit_correlated", checks::info::sf_limit_correlated),
+    ("random_onoff_limit", checks::info::random_onoff_limit),
+    ("random_uniform_limit", checks::info::random_uniform_limit),
+    ("pstar", checks::info::pstar_claim),
+    ("uniform_vs_onoff", checks::info::uniform_vs_onoff),
 ];
 
 /// The checker registered under `name`.

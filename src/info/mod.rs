@@ -1,4 +1,71 @@
-//! Numerical information theory of masks (seed 3.1, 3.6-3.10): floating-point
-//! spectra, mutual information and MSE. Every function states its accuracy.
+//! Numerical information theory of masks (seed 3.1, 3.6-3.10; conventions.md 1-5).
+//!
+//! Conventions, named everywhere: the transfer matrix is `A = C(a) / n`; eigenvalues of
+//! `A` are `a_hat_k / n` with `a_hat` the unnormalised DFT of the mask; noise variance
+//! `sigma^2 = (W + p J) / n`; MI in bits, by default the seed's `log2 det(I + A Q A^T / sigma^2)`
+//! (no factor 1/2), with Shannon's value (half of it) beside it. Scene normalisation is
+//! explicit: [`model::Normalisation::Total`] (`d_i = theta / n`) or
+//! [`model::Normalisation::PerPixel`] (`d_i = theta`).
 
+pub mod dense;
+pub mod limits;
+pub mod mi;
+pub mod model;
+pub mod montecarlo;
+pub mod quad;
+pub mod special;
 pub mod spectrum;
+
+/// Errors of the information engine: each names the bad parameter and what is accepted.
+#[derive(Debug, Clone, PartialEq)]
+pub enum InfoError {
+    /// A parameter outside its domain.
+    Domain {
+        name: &'static str,
+        value: f64,
+        accepted: &'static str,
+    },
+    /// A mask or prior of the wrong size.
+    Size(String),
+    /// A numerical procedure did not reach its tolerance.
+    Accuracy(String),
+}
+
+impl std::fmt::Display for InfoError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Domain { name, value, accepted } => {
+                write!(f, "{name} = {value} is not accepted: {name} must be {accepted}")
+            }
+            Self::Size(s) | Self::Accuracy(s) => write!(f, "{s}"),
+        }
+    }
+}
+
+impl std::error::Error for InfoError {}
+
+/// Check `x` is finite and `>= 0`.
+pub fn nonneg(name: &'static str, x: f64) -> Result<f64, InfoError> {
+    if x.is_finite() && x >= 0.0 {
+        Ok(x)
+    } else {
+        Err(InfoError::Domain {
+            name,
+            value: x,
+            accepted: "a finite number >= 0",
+        })
+    }
+}
+
+/// Check `x` is finite and `> 0`.
+pub fn positive(name: &'static str, x: f64) -> Result<f64, InfoError> {
+    if x.is_finite() && x > 0.0 {
+        Ok(x)
+    } else {
+        Err(InfoError::Domain {
+            name,
+            value: x,
+            accepted: "a finite number > 0",
+        })
+    }
+}

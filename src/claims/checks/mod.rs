@@ -3,6 +3,7 @@
 pub mod attained;
 pub mod families;
 pub mod hadamard;
+pub mod info;
 pub mod maxdet;
 pub mod phase;
 pub mod xor2d;

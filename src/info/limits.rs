@@ -1,0 +1,128 @@
+//! Closed-form `n -> infinity` limits (seed 3.7; conventions.md 3, 4). All in bits,
+//! seed convention (no factor 1/2). "Per pixel" means `lim I/n` with `d_i = theta`;
+//! "total" means `lim I` with `d_i = theta / n`.
+//!
+//! Accuracy: every function here is accurate to about `1e-14` relative or better
+//! for SNR terms from `1e-8` to `1e8` (the tests probe both ends), except the
+//! quadrature-based [`onoff_correlated_per_pixel`], which returns its error.
+
+use super::quad::{integrate, Integral};
+use super::special::{exp_e1, li2};
+use super::InfoError;
+use std::f64::consts::LN_2;
+
+/// Euler's constant.
+pub const EULER_GAMMA: f64 = 0.577_215_664_901_532_9;
+
+/// `E[ln(1 + c E)]` for `E ~ Exp(1)`: `e^(1/c) E1(1/c)` (0 at `c = 0`).
+pub fn expected_ln1p_exp(c: f64) -> f64 {
+    if c <= 0.0 {
+        0.0
+    } else {
+        exp_e1(1.0 / c)
+    }
+}
+
+/// Flat mask of transmissivity `p`, IID scene, per pixel: `log2(1 + p(1-p) gamma_p)`.
+pub fn flat_per_pixel(p: f64, gamma_p: f64) -> f64 {
+    (p * (1.0 - p) * gamma_p).ln_1p() / LN_2
+}
+
+/// Flat mask (or any mask whose AC power obeys Parseval), IID scene, total normalisation:
+/// `log2(1 + p^2 gamma_p) + p(1-p) gamma_p / ln 2`. At `p = 1/2`: `log2(1 + gamma/4) + gamma/(4 ln 2)`.
+pub fn flat_total(p: f64, gamma_p: f64) -> f64 {
+    (p * p * gamma_p).ln_1p() / LN_2 + p * (1.0 - p) * gamma_p / LN_2
+}
+
+/// Random on-off mask, Bernoulli(`p`), IID scene, per pixel: `E log2(1 + c E)`,
+/// `c = p(1-p) gamma_p`, `E ~ Exp(1)` (the limit law of `|a_hat_k|^2 / (n p(1-p))`).
+pub fn onoff_per_pixel(p: f64, gamma_p: f64) -> f64 {
+    expected_ln1p_exp(p * (1.0 - p) * gamma_p) / LN_2
+}
+
+/// The seed's printed Prop 3.7.2: `E log2(1 + alpha_p gamma_p X^2)` with
+/// `alpha_p = p(1-p)/2` and `X` of density `|x| e^(-x^2)`, so `X^2 ~ Exp(1)`.
+pub fn onoff_per_pixel_as_printed(p: f64, gamma_p: f64) -> f64 {
+    expected_ln1p_exp(p * (1.0 - p) / 2.0 * gamma_p) / LN_2
+}
+
+/// Random uniform mask, entries `U[0,1]`, IID scene, per pixel: `E log2(1 + gamma_(1/2) E / 12)`.
+pub fn uniform_per_pixel(gamma_half: f64) -> f64 {
+    expected_ln1p_exp(gamma_half / 12.0) / LN_2
+}
+
+/// The seed's printed (3.16): `1/24` in place of `1/12`.
+pub fn uniform_per_pixel_as_printed(gamma_half: f64) -> f64 {
+    expected_ln1p_exp(gamma_half / 24.0) / LN_2
+}
+
+/// Random uniform mask, total normalisation (3.17): `log2(1 + gamma/4) + gamma/(12 ln 2)`.
+pub fn uniform_total(gamma_half: f64) -> f64 {
+    (gamma_half / 4.0).ln_1p() / LN_2 + gamma_half / (12.0 * LN_2)
+}
+
+/// Pinhole (one open cell), IID, total normalisation, exact at every `n` (3.10):
+/// `n log2(1 + theta / (n (n W + J)))`.
+pub fn pinhole_total(n: usize, theta: f64, w: f64, j: f64) -> f64 {
+    let nf = n as f64;
+    nf * (theta / (nf * (nf * w + j))).ln_1p() / LN_2
+}
+
+/// Lens (`A = I`, `p = 1`), IID, total normalisation, per pixel: `log2(1 + theta / (W + J))`.
+pub fn lens_total_per_pixel(theta: f64, w: f64, j: f64) -> f64 {
+    (theta / (w + j)).ln_1p() / LN_2
+}
+
+/// Optimal transmissivity of random on-off masks (Remark 1): the maximiser of
+/// `p(1-p)/(W + pJ)`, `p* = (W/J)(sqrt(1 + J/W) - 1) = 1 / (1 + sqrt(1 + J/W))`
+/// (the second form has no cancellation). `p* = 1/2` at `J = 0`, `p* -> 0` as `W -> 0`.
+pub fn pstar(w: f64, j: f64) -> Result<f64, InfoError> {
+    let (w, j) = (super::nonneg("W", w)?, super::nonneg("J", j)?);
+    if w == 0.0 {
+        return if j > 0.0 {
+            Ok(0.0)
+        } else {
+            Err(InfoError::Domain {
+                name: "W + J",
+                value: 0.0,
+                accepted: "positive",
+            })
+        };
+    }
+    Ok(1.0 / (1.0 + (1.0 + j / w).sqrt()))
+}
+
+/// The two approximations of (3.15): `1/2 - J/(8W)` (W >> J) and `sqrt(W/J)` (J >> W).
+pub fn pstar_approximations(w: f64, j: f64) -> (f64, f64) {
+    (0.5 - j / (8.0 * w), (w / j).sqrt())
+}
+
+/// Correlated scene, flat mask, per pixel: `int_0^1 log2(1 + c beta^u) du
+/// = [Li2(-c beta) - Li2(-c)] / (ln(1/beta) ln 2)`, with `c = p(1-p) gamma_p / Z`.
+/// Near `beta = 1` the difference quotient loses digits; within `1e-6` of 1 the IID
+/// value `log2(1 + c)` (the limit) is returned instead.
+pub fn flat_correlated_per_pixel(c: f64, beta: f64) -> f64 {
+    let l = (1.0 / beta).ln();
+    if l < 1e-6 {
+        return c.ln_1p() / LN_2;
+    }
+    (li2(-c * beta) - li2(-c)) / (l * LN_2)
+}
+
+/// Correlated scene, random on-off mask, per pixel: `int_0^1 E log2(1 + c beta^u E) du`
+/// by quadrature (with its error), `c = p(1-p) gamma_p / Z`.
+pub fn onoff_correlated_per_pixel(c: f64, beta: f64) -> Result<Integral, InfoError> {
+    let r = integrate(|u| expected_ln1p_exp(c * beta.powf(u)) / LN_2, 0.0, 1.0, 1e-13)?;
+    Ok(r)
+}
+
+/// High-SNR gap between random on-off (p = 1/2) and random uniform masks, per pixel:
+/// `log2 3` (the ratio of the AC powers, `(1/4) / (1/12)`).
+pub fn gap_onoff_uniform() -> f64 {
+    3f64.log2()
+}
+
+/// High-SNR gap between flat and random on-off masks at the same `p`: `gamma_E / ln 2`.
+pub fn gap_flat_onoff() -> f64 {
+    EULER_GAMMA / LN_2
+}

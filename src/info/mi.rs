@@ -1,0 +1,109 @@
+//! Exact finite-n MI and MSE of circulant masks by FFT, `O(n log n)`.
+//!
+//! With `A = C(a)/n` and `sigma^2 = (W + pJ)/n`, the frequency-`k` SNR is
+//! `s_k = d_k |a_hat_k|^2 / (n (W + p J))`, and
+//! - MI (seed convention, bits) `= sum_k log2(1 + s_k)` (Shannon: half);
+//! - LMMSE error with exposure `t` (noise `sigma^2 / t`) `= sum_k [1/d_k + t |a_hat_k|^2 / (n (W + pJ))]^-1`.
+//!
+//! Sums use `ln_1p`, so nothing overflows or cancels at huge `n` or tiny SNR. Accuracy:
+//! each `|a_hat_k|^2` carries the FFT's absolute error, about `1e-16 |a|_1 log2 n`; the MI
+//! is accurate to about `1e-13` relative for `n <= 10^7`. A frequency with `a_hat_k = 0`
+//! contributes exactly 0 bits (no NaN).
+
+use super::model::{Convention, Model};
+use super::spectrum::dft;
+use super::InfoError;
+use serde::Serialize;
+
+/// The MI of one mask under one model.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MiValue {
+    /// Length `n`.
+    pub n: usize,
+    /// Transmissivity `p = mean(a)`.
+    pub p: f64,
+    /// The seed's convention, `log2 det(I + A Q A^T / sigma^2)`, bits.
+    pub seed_bits: f64,
+    /// Shannon's MI, bits (half of `seed_bits`).
+    pub shannon_bits: f64,
+    /// `seed_bits / n`.
+    pub seed_bits_per_pixel: f64,
+}
+
+impl MiValue {
+    /// The value in a convention.
+    pub fn bits(&self, c: Convention) -> f64 {
+        match c {
+            Convention::Seed => self.seed_bits,
+            Convention::Shannon => self.shannon_bits,
+        }
+    }
+}
+
+/// Validate a grey mask: length >= 2, entries finite in `[0, 1]`, not all zero.
+pub fn check_mask(a: &[f64]) -> Result<f64, InfoError> {
+    if a.len() < 2 {
+        return Err(InfoError::Size(format!(
+            "mask of length {}: at least 2 cells are needed",
+            a.len()
+        )));
+    }
+    if let Some((i, &x)) = a
+        .iter()
+        .enumerate()
+        .find(|(_, x)| !(x.is_finite() && (0.0..=1.0).contains(*x)))
+    {
+        return Err(InfoError::Size(format!(
+            "mask cell {i} is {x}; cells must lie in [0, 1]"
+        )));
+    }
+    let p = a.iter().sum::<f64>() / a.len() as f64;
+    if p == 0.0 {
+        return Err(InfoError::Size(
+            "the mask is entirely closed (p = 0): no light reaches the sensor".into(),
+        ));
+    }
+    Ok(p)
+}
+
+/// `|a_hat_k|^2`, `k = 0..n-1`.
+pub fn power_spectrum(a: &[f64]) -> Vec<f64> {
+    dft(a).iter().map(|c| c.norm_sqr()).collect()
+}
+
+/// Per-frequency SNRs `s_k = d_k |a_hat_k|^2 / (n (W + p J))`.
+pub fn frequency_snrs(a: &[f64], model: &Model) -> Result<Vec<f64>, InfoError> {
+    let p = check_mask(a)?;
+    let n = a.len();
+    let d = model.scene_spectrum(n)?;
+    let denom = n as f64 * model.noise.power(p);
+    Ok(power_spectrum(a).iter().zip(&d).map(|(s, dk)| dk * s / denom).collect())
+}
+
+/// Exact MI of the circulant mask `a` (FFT).
+pub fn mi_circulant(a: &[f64], model: &Model) -> Result<MiValue, InfoError> {
+    let s = frequency_snrs(a, model)?;
+    let p = a.iter().sum::<f64>() / a.len() as f64;
+    let seed_bits = s.iter().map(|x| x.ln_1p()).sum::<f64>() / std::f64::consts::LN_2;
+    Ok(MiValue {
+        n: a.len(),
+        p,
+        seed_bits,
+        shannon_bits: seed_bits / 2.0,
+        seed_bits_per_pixel: seed_bits / a.len() as f64,
+    })
+}
+
+/// LMMSE error (trace of the posterior covariance) with exposure time `t > 0`.
+pub fn mse_circulant(a: &[f64], model: &Model, t: f64) -> Result<f64, InfoError> {
+    super::positive("t", t)?;
+    let p = check_mask(a)?;
+    let n = a.len();
+    let d = model.scene_spectrum(n)?;
+    let denom = n as f64 * model.noise.power(p);
+    Ok(power_spectrum(a)
+        .iter()
+        .zip(&d)
+        .map(|(s, dk)| 1.0 / (1.0 / dk + t * s / denom))
+        .sum())
+}

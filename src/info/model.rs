@@ -1,0 +1,190 @@
+//! The imaging model as types (seed 1.4, 3.1; conventions.md 1, 4).
+
+use super::{nonneg, positive, InfoError};
+use serde::Serialize;
+
+/// Noise: ambient power `W` and total scene intensity `J` (shot noise); `sigma^2 = (W + p J)/n`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Noise {
+    /// Ambient (glare) power `W >= 0`.
+    pub w: f64,
+    /// Total scene intensity `J >= 0`.
+    pub j: f64,
+}
+
+impl Noise {
+    /// Validated noise; `W = J = 0` is refused (noiseless: the MI is infinite).
+    pub fn new(w: f64, j: f64) -> Result<Self, InfoError> {
+        let (w, j) = (nonneg("W", w)?, nonneg("J", j)?);
+        if w == 0.0 && j == 0.0 {
+            return Err(InfoError::Domain {
+                name: "W + J",
+                value: 0.0,
+                accepted: "positive (with no noise the MI is infinite)",
+            });
+        }
+        Ok(Noise { w, j })
+    }
+
+    /// `W + p J`, the noise power at transmissivity `p` (`sigma^2 = (W + p J)/n`).
+    pub fn power(&self, p: f64) -> f64 {
+        self.w + p * self.j
+    }
+
+    /// The SNR term `gamma_p = theta / (W + p J)` (seed 3.7.1).
+    pub fn gamma(&self, theta: f64, p: f64) -> f64 {
+        theta / self.power(p)
+    }
+}
+
+/// Scene normalisation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Normalisation {
+    /// `d_i = theta / n`: the scene's total variance is fixed; the MI stays bounded.
+    Total,
+    /// `d_i = theta`: each pixel has variance `theta`; report `I / n`.
+    PerPixel,
+}
+
+/// MI convention.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Convention {
+    /// The seed's `log2 det(I + A Q A^T / sigma^2)`, no factor 1/2.
+    Seed,
+    /// Shannon's mutual information of the real Gaussian channel: half the seed's value.
+    Shannon,
+}
+
+/// How `u_k` runs over the half spectrum in the exponential-decay prior.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DecayExponent {
+    /// `u_k = 2k / n`.
+    TwoKOverN,
+    /// `u_k = (k - 1) / ((n - 1)/2 - 1)`, running from 0 to 1 exactly.
+    ZeroToOne,
+}
+
+/// Normaliser `Z` of the exponential-decay prior.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DecayNormaliser {
+    /// `Z = 1`.
+    One,
+    /// `Z = (1 - beta) / ln(1/beta)`: the spectrum has unit mean in the limit.
+    UnitMean,
+}
+
+/// Scene prior (the diagonal `D` of `Q = F* D F`), before scaling by `theta` or `theta / n`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Prior {
+    /// IID scene: every `d_i = 1`.
+    Iid,
+    /// Exponential decay (seed 1.4.2): `d_1 = 1`, `d_(k+1) = d_(n-k+1) = beta^(u_k) / Z`.
+    ExpDecay {
+        /// Correlation parameter, `0 < beta < 1`.
+        beta: f64,
+        /// The exponent convention.
+        exponent: DecayExponent,
+        /// The normaliser.
+        normaliser: DecayNormaliser,
+    },
+}
+
+impl Prior {
+    /// Validated exponential-decay prior.
+    pub fn exp_decay(beta: f64, exponent: DecayExponent, normaliser: DecayNormaliser) -> Result<Prior, InfoError> {
+        if !(beta > 0.0 && beta < 1.0) {
+            return Err(InfoError::Domain {
+                name: "beta",
+                value: beta,
+                accepted: "strictly between 0 and 1",
+            });
+        }
+        Ok(Prior::ExpDecay {
+            beta,
+            exponent,
+            normaliser,
+        })
+    }
+
+    /// `Z` of this prior (1 for IID).
+    pub fn z(&self) -> f64 {
+        match *self {
+            Prior::Iid => 1.0,
+            Prior::ExpDecay {
+                normaliser: DecayNormaliser::One,
+                ..
+            } => 1.0,
+            Prior::ExpDecay {
+                beta,
+                normaliser: DecayNormaliser::UnitMean,
+                ..
+            } => (1.0 - beta) / (1.0 / beta).ln(),
+        }
+    }
+
+    /// The unscaled spectrum `d_0..d_(n-1)` (index 0 = DC), symmetric `d_k = d_(n-k)`.
+    pub fn spectrum(&self, n: usize) -> Result<Vec<f64>, InfoError> {
+        if n < 2 {
+            return Err(InfoError::Size(format!("n = {n}: a scene needs at least 2 pixels")));
+        }
+        Ok(match *self {
+            Prior::Iid => vec![1.0; n],
+            Prior::ExpDecay { beta, exponent, .. } => {
+                let z = self.z();
+                let half = (n - 1) / 2;
+                let mut d = vec![0.0; n];
+                d[0] = 1.0;
+                for k in 1..n {
+                    let kk = k.min(n - k); // symmetric index 1..=n/2
+                    let u = match exponent {
+                        DecayExponent::TwoKOverN => 2.0 * kk as f64 / n as f64,
+                        DecayExponent::ZeroToOne if half > 1 => ((kk - 1) as f64 / (half - 1) as f64).min(1.0),
+                        DecayExponent::ZeroToOne => 0.0,
+                    };
+                    d[k] = beta.powf(u) / z;
+                }
+                d
+            }
+        })
+    }
+}
+
+/// Everything the MI and MSE of a circulant mask depend on.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Model {
+    /// Signal: the scene variance `theta > 0`.
+    pub theta: f64,
+    /// Noise.
+    pub noise: Noise,
+    /// Prior.
+    pub prior: Prior,
+    /// Normalisation.
+    pub normalisation: Normalisation,
+}
+
+impl Model {
+    /// Validated model.
+    pub fn new(theta: f64, noise: Noise, prior: Prior, normalisation: Normalisation) -> Result<Model, InfoError> {
+        positive("theta", theta)?;
+        Ok(Model {
+            theta,
+            noise,
+            prior,
+            normalisation,
+        })
+    }
+
+    /// The scaled scene spectrum `d_i` (`theta` or `theta / n` times the prior).
+    pub fn scene_spectrum(&self, n: usize) -> Result<Vec<f64>, InfoError> {
+        let scale = match self.normalisation {
+            Normalisation::Total => self.theta / n as f64,
+            Normalisation::PerPixel => self.theta,
+        };
+        Ok(self.prior.spectrum(n)?.into_iter().map(|d| d * scale).collect())
+    }
+}
