@@ -3,6 +3,7 @@
 
 mod det;
 mod families;
+mod info;
 mod mask;
 mod maxdet;
 mod verify;
@@ -32,6 +33,12 @@ enum Command {
     Construct(families::ConstructArgs),
     /// Exact determinant of a circulant.
     Det(det::Args),
+    /// Exact finite-n MI and LMMSE error of a mask (FFT).
+    Mi(info::MiArgs),
+    /// Closed-form n -> infinity MI of an aperture.
+    Limit(info::LimitArgs),
+    /// Optimal transmissivity p* of random on-off masks.
+    Pstar(info::PstarArgs),
     /// Maximal determinants of binary circulants: exhaustive search, merge.
     Maxdet {
         #[command(subcommand)]
@@ -73,5 +80,8 @@ pub fn run() -> i32 {
         Command::Construct(a) => families::construct(a),
         Command::Det(a) => det::run(a),
         Command::Maxdet { command } => maxdet::run(command),
+        Command::Mi(a) => info::mi(a),
+        Command::Limit(a) => info::limit(a),
+        Command::Pstar(a) => info::pstar(a),
     }
 }

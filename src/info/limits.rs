@@ -89,7 +89,13 @@ pub fn pstar(w: f64, j: f64) -> Result<f64, InfoError> {
             })
         };
     }
-    Ok(1.0 / (1.0 + (1.0 + j / w).sqrt()))
+    if j == 0.0 {
+        return Ok(0.5);
+    }
+    // 1/(1 + sqrt(1 + J/W)) = s/(s + sqrt(s^2 + 1)) with s = sqrt(W/J): no overflow or
+    // cancellation for any ratio.
+    let s = w.sqrt() / j.sqrt();
+    Ok(s / (s + s.hypot(1.0)))
 }
 
 /// The two approximations of (3.15): `1/2 - J/(8W)` (W >> J) and `sqrt(W/J)` (J >> W).
@@ -99,12 +105,18 @@ pub fn pstar_approximations(w: f64, j: f64) -> (f64, f64) {
 
 /// Correlated scene, flat mask, per pixel: `int_0^1 log2(1 + c beta^u) du
 /// = [Li2(-c beta) - Li2(-c)] / (ln(1/beta) ln 2)`, with `c = p(1-p) gamma_p / Z`.
-/// Near `beta = 1` the difference quotient loses digits; within `1e-6` of 1 the IID
-/// value `log2(1 + c)` (the limit) is returned instead.
+///
+/// The difference quotient loses about `1e-16 / l` relative (`l = ln(1/beta)`), so for
+/// `l < 1e-3` the integral is expanded instead: with `x = c`,
+/// `f(x) - (l/2) h1 + (l^2/6) h2 - (l^3/24) h3`, where `h1 = x/(1+x)`, `h2 = x/(1+x)^2`,
+/// `h3 = x(1-x)/(1+x)^3` (all over `ln 2`), error `O(l^4)` relative. As `beta -> 1` this is
+/// the IID value `log2(1 + c)`.
 pub fn flat_correlated_per_pixel(c: f64, beta: f64) -> f64 {
     let l = (1.0 / beta).ln();
-    if l < 1e-6 {
-        return c.ln_1p() / LN_2;
+    if l < 1e-3 {
+        let x = c;
+        let (h1, h2, h3) = (x / (1.0 + x), x / (1.0 + x).powi(2), x * (1.0 - x) / (1.0 + x).powi(3));
+        return (x.ln_1p() - l * h1 / 2.0 + l * l * h2 / 6.0 - l * l * l * h3 / 24.0) / LN_2;
     }
     (li2(-c * beta) - li2(-c)) / (l * LN_2)
 }

@@ -66,9 +66,17 @@ pub fn check_mask(a: &[f64]) -> Result<f64, InfoError> {
     Ok(p)
 }
 
-/// `|a_hat_k|^2`, `k = 0..n-1`.
+/// `|a_hat_k|^2`, `k = 0..n-1`, from a real-input FFT (realfft; half the work of a
+/// complex FFT), mirrored with `|a_hat_(n-k)| = |a_hat_k|`.
 pub fn power_spectrum(a: &[f64]) -> Vec<f64> {
-    dft(a).iter().map(|c| c.norm_sqr()).collect()
+    let n = a.len();
+    let fft = realfft::RealFftPlanner::<f64>::new().plan_fft_forward(n);
+    let mut input = a.to_vec();
+    let mut out = fft.make_output_vec();
+    if fft.process(&mut input, &mut out).is_err() {
+        return dft(a).iter().map(|c| c.norm_sqr()).collect();
+    }
+    (0..n).map(|k| out[k.min(n - k)].norm_sqr()).collect()
 }
 
 /// Per-frequency SNRs `s_k = d_k |a_hat_k|^2 / (n (W + p J))`.

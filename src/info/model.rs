@@ -139,14 +139,14 @@ impl Prior {
                 let half = (n - 1) / 2;
                 let mut d = vec![0.0; n];
                 d[0] = 1.0;
-                for k in 1..n {
+                for (k, dk) in d.iter_mut().enumerate().skip(1) {
                     let kk = k.min(n - k); // symmetric index 1..=n/2
                     let u = match exponent {
                         DecayExponent::TwoKOverN => 2.0 * kk as f64 / n as f64,
                         DecayExponent::ZeroToOne if half > 1 => ((kk - 1) as f64 / (half - 1) as f64).min(1.0),
                         DecayExponent::ZeroToOne => 0.0,
                     };
-                    d[k] = beta.powf(u) / z;
+                    *dk = beta.powf(u) / z;
                 }
                 d
             }

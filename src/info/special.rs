@@ -10,7 +10,7 @@ use std::f64::consts::PI;
 ///
 /// Accuracy: about `2e-15` relative over `x in (0, 1e300)` (tests compare with quadrature).
 pub fn exp_e1(x: f64) -> f64 {
-    if !(x > 0.0) {
+    if x.is_nan() || x <= 0.0 {
         return f64::NAN;
     }
     if x <= 1.0 {

@@ -1,0 +1,47 @@
+//! FFT MI of a mask (issue 4) and the dense-against-FFT speedup.
+//! Figures in docs/performance.md. Run: `cargo bench --bench info`
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use std::hint::black_box;
+use std::time::Duration;
+use umbra::info::dense::mi_dense;
+use umbra::info::mi::mi_circulant;
+use umbra::info::model::{Model, Noise, Normalisation, Prior};
+
+fn mask(n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| ((i.wrapping_mul(2_654_435_761)) >> 7 & 1) as f64)
+        .collect()
+}
+
+fn bench(c: &mut Criterion) {
+    let m = Model::new(10.0, Noise::new(1.0, 1.0).unwrap(), Prior::Iid, Normalisation::PerPixel).unwrap();
+    let mut g = c.benchmark_group("mi_fft");
+    g.sample_size(20)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(4));
+    for n in [1usize << 16, 1 << 20] {
+        let a = mask(n);
+        g.bench_with_input(BenchmarkId::from_parameter(n), &a, |b, a| {
+            b.iter(|| mi_circulant(black_box(a), &m).unwrap())
+        });
+    }
+    g.finish();
+    let mut g = c.benchmark_group("mi_dense_vs_fft");
+    g.sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(3));
+    for n in [100usize, 500, 1000] {
+        let a = mask(n);
+        g.bench_with_input(BenchmarkId::new("fft", n), &a, |b, a| {
+            b.iter(|| mi_circulant(black_box(a), &m).unwrap())
+        });
+        g.bench_with_input(BenchmarkId::new("dense", n), &a, |b, a| {
+            b.iter(|| mi_dense(black_box(a), &m).unwrap())
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

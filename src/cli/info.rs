@@ -1,0 +1,229 @@
+//! `umbra mi`, `umbra limit`, `umbra pstar`.
+
+use super::{fail, print_json};
+use std::path::PathBuf;
+use umbra::info::limits;
+use umbra::info::mi::{mi_circulant, mse_circulant};
+use umbra::info::model::{DecayExponent, DecayNormaliser, Model, Noise, Normalisation, Prior};
+use umbra::info::InfoError;
+
+/// Scene and noise options shared by `mi` and `limit`.
+#[derive(clap::Args, Clone)]
+pub struct Conditions {
+    /// Scene variance theta (> 0).
+    #[arg(long, allow_hyphen_values = true)]
+    theta: f64,
+    /// Ambient noise power W (>= 0).
+    #[arg(long = "w", default_value_t = 1.0, allow_hyphen_values = true)]
+    w: f64,
+    /// Scene intensity J driving shot noise (>= 0).
+    #[arg(long = "j", default_value_t = 0.0, allow_hyphen_values = true)]
+    j: f64,
+    /// Scene normalisation: total (d_i = theta/n) or per-pixel (d_i = theta).
+    #[arg(long, default_value = "per-pixel", value_parser = ["total", "per-pixel"])]
+    normalisation: String,
+    /// Exponential-decay prior with this beta in (0, 1); IID when absent.
+    #[arg(long, allow_hyphen_values = true)]
+    beta: Option<f64>,
+    /// Exponent convention of the decay prior: 2k/n or zero-to-one.
+    #[arg(long, default_value = "2k/n", value_parser = ["2k/n", "zero-to-one"])]
+    exponent: String,
+    /// Normaliser Z of the decay prior: one or unit-mean.
+    #[arg(long, default_value = "one", value_parser = ["one", "unit-mean"])]
+    z: String,
+}
+
+impl Conditions {
+    fn model(&self) -> Result<Model, InfoError> {
+        let prior = match self.beta {
+            None => Prior::Iid,
+            Some(b) => Prior::exp_decay(
+                b,
+                if self.exponent == "2k/n" {
+                    DecayExponent::TwoKOverN
+                } else {
+                    DecayExponent::ZeroToOne
+                },
+                if self.z == "one" {
+                    DecayNormaliser::One
+                } else {
+                    DecayNormaliser::UnitMean
+                },
+            )?,
+        };
+        let norm = if self.normalisation == "total" {
+            Normalisation::Total
+        } else {
+            Normalisation::PerPixel
+        };
+        Model::new(self.theta, Noise::new(self.w, self.j)?, prior, norm)
+    }
+}
+
+#[derive(clap::Args)]
+pub struct MiArgs {
+    /// A 0/1 mask inline (e.g. 1110100).
+    #[arg(long, conflicts_with_all = ["family", "file"])]
+    seq: Option<String>,
+    /// A family's sequence (with --n).
+    #[arg(long, requires = "n")]
+    family: Option<String>,
+    /// Length for --family.
+    #[arg(long)]
+    n: Option<u64>,
+    /// A text/CSV or .npy mask file (1D).
+    file: Option<PathBuf>,
+    #[command(flatten)]
+    cond: Conditions,
+    /// Exposure time for the MSE (noise variance (W + pJ)/(n t)).
+    #[arg(long, default_value_t = 1.0)]
+    t: f64,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn mi(a: MiArgs) -> i32 {
+    let mask: Vec<f64> = if let Some(f) = &a.family {
+        let Some(fam) = umbra::families::Family::parse(f) else {
+            return fail(format!("unknown family {f:?} (see `umbra families`)"));
+        };
+        let n = a.n.unwrap_or(0);
+        if n > 1 << 26 {
+            return fail(format!("n = {n} is too large (at most 2^26)"));
+        }
+        match fam.construct(n) {
+            Ok(c) => c.seq.iter().map(|&x| x as f64).collect(),
+            Err(e) => return fail(e),
+        }
+    } else {
+        match super::mask::read_mask(a.seq.clone(), a.file.clone()) {
+            Ok(m) if m.is_1d() => m.cells.iter().map(|&x| x as f64).collect(),
+            Ok(_) => return fail("umbra mi takes a 1D mask (one row)"),
+            Err(e) => return fail(e),
+        }
+    };
+    let model = match a.cond.model() {
+        Ok(m) => m,
+        Err(e) => return fail(e),
+    };
+    let t0 = std::time::Instant::now();
+    let mi_result = mi_circulant(&mask, &model);
+    let mi_seconds = t0.elapsed().as_secs_f64();
+    let (v, mse) = match (mi_result, mse_circulant(&mask, &model, a.t)) {
+        (Ok(v), Ok(m)) => (v, m),
+        (Err(e), _) | (_, Err(e)) => return fail(e),
+    };
+    if a.json {
+        return print_json(
+            &serde_json::json!({"model": model, "mi": v, "mse": mse, "t": a.t, "mi_seconds": mi_seconds}),
+        );
+    }
+    println!("n = {}, p = {:.6}, {:?} normalisation", v.n, v.p, model.normalisation);
+    println!(
+        "MI (seed convention, log2 det)  {:.10} bits  ({:.10} per pixel)",
+        v.seed_bits, v.seed_bits_per_pixel
+    );
+    println!("MI (Shannon, half of it)        {:.10} bits", v.shannon_bits);
+    println!("LMMSE error (t = {})             {:.10}", a.t, mse);
+    0
+}
+
+#[derive(clap::Args)]
+pub struct LimitArgs {
+    /// Aperture: flat, onoff, uniform, pinhole or lens.
+    #[arg(value_parser = ["flat", "onoff", "uniform", "pinhole", "lens"])]
+    aperture: String,
+    #[command(flatten)]
+    cond: Conditions,
+    /// Transmissivity p for flat and onoff (default: p* for onoff, 1/2 for flat).
+    #[arg(long, allow_hyphen_values = true)]
+    p: Option<f64>,
+    /// n for the pinhole (its MI depends on n exactly).
+    #[arg(long, default_value_t = 1000)]
+    n: usize,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn limit(a: LimitArgs) -> i32 {
+    let model = match a.cond.model() {
+        Ok(m) => m,
+        Err(e) => return fail(e),
+    };
+    let (w, j, theta) = (model.noise.w, model.noise.j, model.theta);
+    let p = match a.p {
+        Some(p) if !(p > 0.0 && p < 1.0) => return fail(format!("--p {p}: p must lie strictly between 0 and 1")),
+        Some(p) => p,
+        None if a.aperture == "onoff" => limits::pstar(w, j).unwrap_or(0.5),
+        None => 0.5,
+    };
+    let gp = model.noise.gamma(theta, p);
+    let z = model.prior.z();
+    let beta = match model.prior {
+        Prior::ExpDecay { beta, .. } => Some(beta),
+        Prior::Iid => None,
+    };
+    let total = model.normalisation == Normalisation::Total;
+    let (value, form) = match (a.aperture.as_str(), beta, total) {
+        ("flat", None, false) => (limits::flat_per_pixel(p, gp), "lim I/n = log2(1 + p(1-p) gamma_p)"),
+        ("flat", None, true) => (limits::flat_total(p, gp), "lim I = log2(1 + p^2 gamma_p) + p(1-p) gamma_p / ln 2"),
+        ("flat", Some(b), false) => (limits::flat_correlated_per_pixel(p * (1.0 - p) * gp / z, b), "lim I/n = [Li2(-c beta) - Li2(-c)]/(ln(1/beta) ln 2)"),
+        ("onoff", None, false) => (limits::onoff_per_pixel(p, gp), "lim I/n = e^(1/c) E1(1/c)/ln 2, c = p(1-p) gamma_p"),
+        ("onoff", Some(b), false) => match limits::onoff_correlated_per_pixel(p * (1.0 - p) * gp / z, b) {
+            Ok(r) => (r.value, "lim I/n = int_0^1 E log2(1 + c beta^u E) du (quadrature)"),
+            Err(e) => return fail(e),
+        },
+        ("onoff", None, true) => (limits::flat_total(p, gp), "lim I = log2(1 + p^2 gamma_p) + p(1-p) gamma_p / ln 2"),
+        ("uniform", None, false) => (limits::uniform_per_pixel(model.noise.gamma(theta, 0.5)), "lim I/n = E log2(1 + gamma E / 12)"),
+        ("uniform", None, true) => (limits::uniform_total(model.noise.gamma(theta, 0.5)), "lim I = log2(1 + gamma/4) + gamma/(12 ln 2)"),
+        ("pinhole", None, true) => (limits::pinhole_total(a.n, theta, w, j), "I = n log2(1 + theta/(n(nW + J))) (exact)"),
+        ("lens", None, true) => (limits::lens_total_per_pixel(theta, w, j), "I/n = log2(1 + theta/(W + J))"),
+        _ => {
+            return fail(format!(
+                "no closed form for {} with this prior and normalisation (pinhole and lens: --normalisation total, IID; correlated forms: per-pixel)",
+                a.aperture
+            ))
+        }
+    };
+    if a.json {
+        return print_json(
+            &serde_json::json!({"aperture": a.aperture, "p": p, "gamma_p": gp, "bits": value, "form": form}),
+        );
+    }
+    println!(
+        "{} (p = {p:.6}, gamma_p = {gp:.6e}): {value:.12} bits\n  {form}",
+        a.aperture
+    );
+    0
+}
+
+#[derive(clap::Args)]
+pub struct PstarArgs {
+    /// Ambient noise W.
+    #[arg(long = "w", allow_hyphen_values = true)]
+    w: f64,
+    /// Scene intensity J.
+    #[arg(long = "j", allow_hyphen_values = true)]
+    j: f64,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn pstar(a: PstarArgs) -> i32 {
+    match limits::pstar(a.w, a.j) {
+        Ok(p) => {
+            let (lo, hi) = limits::pstar_approximations(a.w, a.j);
+            if a.json {
+                return print_json(
+                    &serde_json::json!({"W": a.w, "J": a.j, "pstar": p, "approx_w_dominant": lo, "approx_j_dominant": hi}),
+                );
+            }
+            println!("p* = {p:.9}   (W >> J: 1/2 - J/(8W) = {lo:.9}; J >> W: sqrt(W/J) = {hi:.9})");
+            0
+        }
+        Err(e) => fail(e),
+    }
+}

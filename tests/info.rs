@@ -1,0 +1,168 @@
+//! Information engine: FFT against dense, closed forms against quadrature, and the
+//! hard ends of every range (SNR 1e-8..1e8, p near 0 and 1, beta near 0 and 1,
+//! n = 10^7, singular circulants).
+
+use umbra::families::Family;
+use umbra::info::dense::{mi_dense, mse_dense};
+use umbra::info::limits::*;
+use umbra::info::mi::{mi_circulant, mse_circulant};
+use umbra::info::model::{DecayExponent, DecayNormaliser, Model, Noise, Normalisation, Prior};
+use umbra::info::quad::{integrate, integrate_to_infinity};
+use umbra::info::special::li2;
+
+fn model(theta: f64, w: f64, j: f64, prior: Prior, norm: Normalisation) -> Model {
+    Model::new(theta, Noise::new(w, j).unwrap(), prior, norm).unwrap()
+}
+
+#[test]
+fn fft_and_dense_agree_to_1e9() {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let decay = Prior::exp_decay(0.1, DecayExponent::TwoKOverN, DecayNormaliser::UnitMean).unwrap();
+    for n in [16usize, 63, 200] {
+        for prior in [Prior::Iid, decay] {
+            for norm in [Normalisation::Total, Normalisation::PerPixel] {
+                let m = model(50.0, 1.0, 2.0, prior, norm);
+                let a: Vec<f64> = (0..n).map(|_| rng.random::<f64>().round()).collect();
+                let f = mi_circulant(&a, &m).unwrap().seed_bits;
+                let d = mi_dense(&a, &m).unwrap();
+                assert!(
+                    (f - d).abs() <= 1e-9 * f.abs().max(1e-12),
+                    "MI n={n}: fft {f} dense {d}"
+                );
+                for t in [1.0, n as f64] {
+                    let (fm, dm) = (mse_circulant(&a, &m, t).unwrap(), mse_dense(&a, &m, t).unwrap());
+                    assert!((fm - dm).abs() <= 1e-9 * fm, "MSE n={n} t={t}: fft {fm} dense {dm}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn onoff_closed_form_matches_quadrature_across_snr() {
+    for c in [1e-8, 1e-3, 0.5, 1.0, 30.0, 1e3, 1e8] {
+        let q = integrate_to_infinity(|x| (c * x).ln_1p() * (-x).exp(), 0.0, 1e-14).unwrap();
+        let closed = expected_ln1p_exp(c);
+        assert!(
+            (closed - q.value).abs() <= 1e-12 * closed.abs().max(1e-300) + q.error,
+            "c = {c}: {closed} vs {q:?}"
+        );
+        assert!(closed.is_finite() && closed > 0.0);
+    }
+    // Small-c series: E ln(1 + cE) = c - c^2 + 2c^3 - ...
+    let c = 1e-8;
+    assert!((expected_ln1p_exp(c) - (c - c * c)).abs() < 1e-22);
+}
+
+#[test]
+fn dilogarithm_form_matches_quadrature_and_beta_limits() {
+    for beta in [1e-6, 0.01, 0.5, 0.99, 1.0 - 1e-7] {
+        for c in [1e-8, 1e-2, 1.0, 1e4, 1e8] {
+            let closed = flat_correlated_per_pixel(c, beta);
+            let q = integrate(|u| (c * beta.powf(u)).ln_1p() / std::f64::consts::LN_2, 0.0, 1.0, 1e-14).unwrap();
+            assert!(
+                (closed - q.value).abs() <= 1e-9 * q.value.abs() + 1e-15,
+                "beta={beta} c={c}: {closed} vs {}",
+                q.value
+            );
+        }
+    }
+    // li2 against its defining integral Li2(x) = -int_0^x ln(1-t)/t dt on the branches used.
+    for x in [-1e3f64, -2.0, -1.0, -0.7, -0.3, 0.2, 0.6, 0.99] {
+        let f = |t: f64| if t == 0.0 { 1.0 } else { -(1.0 - t).ln() / t };
+        let q = if x > 0.0 {
+            integrate(f, 0.0, x, 1e-14).unwrap().value
+        } else {
+            -integrate(f, x, 0.0, 1e-14).unwrap().value
+        };
+        assert!(
+            (li2(x) - q).abs() < 1e-10 * q.abs().max(1.0),
+            "li2({x}) = {} vs {q}",
+            li2(x)
+        );
+    }
+}
+
+#[test]
+fn pstar_reference_values_and_extremes() {
+    // conventions.md section 3 test values.
+    for ((w, j), want) in [
+        ((1.0, 1.0), 0.414214),
+        ((1.0, 10.0), 0.231662),
+        ((0.001, 1.0), 0.030639),
+        ((1.0, 0.1), 0.488088),
+    ] {
+        assert!((pstar(w, j).unwrap() - want).abs() < 5e-7);
+    }
+    assert_eq!(pstar(1.0, 0.0).unwrap(), 0.5);
+    assert!(pstar(1e-300, 1e300).unwrap() > 0.0);
+    assert!((pstar(1.0, 1e-12).unwrap() - 0.5).abs() < 1e-12);
+    assert!(pstar(-1.0, 1.0).is_err() && pstar(f64::NAN, 1.0).is_err() && pstar(0.0, 0.0).is_err());
+}
+
+#[test]
+fn hard_ends_stay_finite() {
+    // p near 0 and 1, SNR from 1e-8 to 1e8.
+    for p in [1e-9, 1e-3, 0.5, 1.0 - 1e-9] {
+        for g in [1e-8, 1.0, 1e8] {
+            for v in [
+                onoff_per_pixel(p, g),
+                flat_per_pixel(p, g),
+                flat_total(p, g),
+                uniform_per_pixel(g),
+            ] {
+                assert!(v.is_finite() && v >= 0.0, "p={p} g={g}: {v}");
+            }
+        }
+    }
+    // Singular circulant: alternating mask of even length has a_hat_(n/2) = 0 exactly.
+    let a: Vec<f64> = (0..64).map(|i| (i % 2) as f64).collect();
+    let mi = mi_circulant(&a, &model(10.0, 1.0, 0.0, Prior::Iid, Normalisation::Total)).unwrap();
+    assert!(mi.seed_bits.is_finite());
+}
+
+#[test]
+fn fft_mi_at_ten_million() {
+    let n = 10_000_000usize;
+    let a: Vec<f64> = (0..n).map(|i| ((i * 2_654_435_761) >> 7 & 1) as f64).collect();
+    let m = model(1.0, 1.0, 1.0, Prior::Iid, Normalisation::PerPixel);
+    let v = mi_circulant(&a, &m).unwrap();
+    assert!(v.seed_bits.is_finite() && v.seed_bits_per_pixel > 0.0 && v.seed_bits_per_pixel < 10.0);
+}
+
+#[test]
+fn flat_masks_converge_to_the_limit() {
+    // Prop 3.7.1 (total normalisation) at n = 10007: error O(1/n).
+    let c = Family::PaleyZero.construct(10007).unwrap();
+    let a: Vec<f64> = c.seq.iter().map(|&x| x as f64).collect();
+    let m = model(1.0, 1.0, 0.0, Prior::Iid, Normalisation::Total);
+    let g = 1.0;
+    let v = mi_circulant(&a, &m).unwrap().seed_bits;
+    assert!((v - flat_total(0.5, g)).abs() / flat_total(0.5, g) < 2e-4);
+}
+
+#[test]
+fn bad_parameters_are_rejected_by_name() {
+    assert!(Noise::new(-1.0, 0.0).unwrap_err().to_string().contains("W = -1"));
+    assert!(Noise::new(1.0, f64::NAN).unwrap_err().to_string().contains("J"));
+    assert!(Model::new(
+        f64::NAN,
+        Noise::new(1.0, 0.0).unwrap(),
+        Prior::Iid,
+        Normalisation::Total
+    )
+    .is_err());
+    assert!(Prior::exp_decay(1.0, DecayExponent::TwoKOverN, DecayNormaliser::One)
+        .unwrap_err()
+        .to_string()
+        .contains("beta"));
+    let m = model(1.0, 1.0, 0.0, Prior::Iid, Normalisation::Total);
+    assert!(mi_circulant(&[1.0], &m).is_err());
+    assert!(mi_circulant(&[0.5, 1.5], &m)
+        .unwrap_err()
+        .to_string()
+        .contains("[0, 1]"));
+    assert!(mi_circulant(&[0.0, 0.0, 0.0], &m).is_err());
+    assert!(mse_circulant(&[1.0, 0.0], &m, 0.0).is_err());
+}
