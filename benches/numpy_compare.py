@@ -3,8 +3,8 @@
 sum_k log2(1 + d |a_hat_k|^2 / (n (W + pJ))), in one run on this machine.
 
 Run: pip install numpy && cargo build --release && python3 benches/numpy_compare.py
-Both sides are timed on the formula only, in the same run: umbra reports the time of
-its `mi_circulant` call (`mi_seconds` in `umbra mi --json`), NumPy the best of 5 calls.
+Both sides are timed on the formula only, in the same run, as the best of 5 calls:
+umbra reports `mi_seconds` from `umbra mi --json --repeat 5`.
 """
 import json
 import os
@@ -24,7 +24,7 @@ def numpy_mi(a, theta, w, j):
 
 def main():
     theta, w, j = 10.0, 1.0, 1.0
-    print("| n | umbra mi_circulant (s) | NumPy formula (s) | NumPy / umbra | agree |")
+    print("| n | umbra mi_circulant, best of 5 (s) | NumPy formula, best of 5 (s) | NumPy / umbra | agree |")
     print("|---|---|---|---|---|")
     for n in [1 << 16, 1 << 20]:
         i = np.arange(n, dtype=np.uint64)
@@ -32,7 +32,7 @@ def main():
         with tempfile.NamedTemporaryFile("w", suffix=".txt", delete=False) as f:
             f.write("".join("1" if x else "0" for x in a.astype(int)))
             path = f.name
-        out = subprocess.run(["target/release/umbra", "mi", path, "--theta", str(theta), "--w", str(w), "--j", str(j), "--json"],
+        out = subprocess.run(["target/release/umbra", "mi", path, "--theta", str(theta), "--w", str(w), "--j", str(j), "--json", "--repeat", "5"],
                              check=True, capture_output=True, text=True).stdout
         os.unlink(path)
         d = json.loads(out)

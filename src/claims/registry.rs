@@ -29,6 +29,8 @@ pub const CHECKERS: &[(&str, Checker)] = &[
     ("random_uniform_limit", checks::info::random_uniform_limit),
     ("pstar", checks::info::pstar_claim),
     ("uniform_vs_onoff", checks::info::uniform_vs_onoff),
+    ("random_onoff_correlated", checks::info::random_onoff_correlated),
+    ("beta_raises_pstar", checks::info::beta_raises_pstar),
 ];
 
 /// The checker registered under `name`.

@@ -78,6 +78,9 @@ pub struct MiArgs {
     /// Exposure time for the MSE (noise variance (W + pJ)/(n t)).
     #[arg(long, default_value_t = 1.0)]
     t: f64,
+    /// Time the MI computation as the best of this many calls (reported as mi_seconds).
+    #[arg(long, default_value_t = 1)]
+    repeat: usize,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -107,9 +110,13 @@ pub fn mi(a: MiArgs) -> i32 {
         Ok(m) => m,
         Err(e) => return fail(e),
     };
-    let t0 = std::time::Instant::now();
-    let mi_result = mi_circulant(&mask, &model);
-    let mi_seconds = t0.elapsed().as_secs_f64();
+    let mut mi_seconds = f64::INFINITY;
+    let mut mi_result = mi_circulant(&mask, &model);
+    for _ in 0..a.repeat.clamp(1, 1000) {
+        let t0 = std::time::Instant::now();
+        mi_result = mi_circulant(&mask, &model);
+        mi_seconds = mi_seconds.min(t0.elapsed().as_secs_f64());
+    }
     let (v, mse) = match (mi_result, mse_circulant(&mask, &model, a.t)) {
         (Ok(v), Ok(m)) => (v, m),
         (Err(e), _) | (_, Err(e)) => return fail(e),

@@ -5,9 +5,9 @@
 //! - MI (seed convention, bits) `= sum_k log2(1 + s_k)` (Shannon: half);
 //! - LMMSE error with exposure `t` (noise `sigma^2 / t`) `= sum_k [1/d_k + t |a_hat_k|^2 / (n (W + pJ))]^-1`.
 //!
-//! Sums use `ln_1p`, so nothing overflows or cancels at huge `n` or tiny SNR. Accuracy:
-//! each `|a_hat_k|^2` carries the FFT's absolute error, about `1e-16 |a|_1 log2 n`; the MI
-//! is accurate to about `1e-13` relative for `n <= 10^7`. A frequency with `a_hat_k = 0`
+//! Terms use `ln_1p` and are added by compensated summation, so nothing overflows or
+//! cancels at huge `n` or tiny SNR. Accuracy: each `|a_hat_k|^2` carries the FFT's absolute
+//! error, about `1e-16 |a|_1 log2 n`; the sum adds about `2e-16` relative whatever `n`. A frequency with `a_hat_k = 0`
 //! contributes exactly 0 bits (no NaN).
 
 use super::model::{Convention, Model};
@@ -66,11 +66,20 @@ pub fn check_mask(a: &[f64]) -> Result<f64, InfoError> {
     Ok(p)
 }
 
+thread_local! {
+    /// One real-FFT planner per thread: plans are cached across calls.
+    static PLANNER: std::cell::RefCell<realfft::RealFftPlanner<f64>> = std::cell::RefCell::new(realfft::RealFftPlanner::new());
+}
+
+fn plan(n: usize) -> std::sync::Arc<dyn realfft::RealToComplex<f64>> {
+    PLANNER.with(|p| p.borrow_mut().plan_fft_forward(n))
+}
+
 /// `|a_hat_k|^2`, `k = 0..n-1`, from a real-input FFT (realfft; half the work of a
 /// complex FFT), mirrored with `|a_hat_(n-k)| = |a_hat_k|`.
 pub fn power_spectrum(a: &[f64]) -> Vec<f64> {
     let n = a.len();
-    let fft = realfft::RealFftPlanner::<f64>::new().plan_fft_forward(n);
+    let fft = plan(n);
     let mut input = a.to_vec();
     let mut out = fft.make_output_vec();
     if fft.process(&mut input, &mut out).is_err() {
@@ -88,17 +97,47 @@ pub fn frequency_snrs(a: &[f64], model: &Model) -> Result<Vec<f64>, InfoError> {
     Ok(power_spectrum(a).iter().zip(&d).map(|(s, dk)| dk * s / denom).collect())
 }
 
+/// `|a_hat_k|^2` for `k = 0..=n/2` only (the rest mirror them), from a real-input FFT.
+fn half_power_spectrum(a: &[f64]) -> Vec<f64> {
+    let n = a.len();
+    let fft = plan(n);
+    let mut input = a.to_vec();
+    let mut out = fft.make_output_vec();
+    if fft.process(&mut input, &mut out).is_err() {
+        return power_spectrum(a)[..=n / 2].to_vec();
+    }
+    out.iter().map(|c| c.norm_sqr()).collect()
+}
+
 /// Exact MI of the circulant mask `a` (FFT).
+///
+/// Both `|a_hat_k|` and the prior are symmetric under `k -> n - k`, so only `k <= n/2` is
+/// evaluated, each term counted twice except `k = 0` and (even `n`) `k = n/2`.
 pub fn mi_circulant(a: &[f64], model: &Model) -> Result<MiValue, InfoError> {
-    let s = frequency_snrs(a, model)?;
-    let p = a.iter().sum::<f64>() / a.len() as f64;
-    let seed_bits = s.iter().map(|x| x.ln_1p()).sum::<f64>() / std::f64::consts::LN_2;
+    let p = check_mask(a)?;
+    let n = a.len();
+    let half = half_power_spectrum(a);
+    let denom = n as f64 * model.noise.power(p);
+    let d: Option<Vec<f64>> = match model.prior {
+        super::model::Prior::Iid => None,
+        _ => Some(model.scene_spectrum(n)?),
+    };
+    let d_iid = match model.normalisation {
+        super::model::Normalisation::Total => model.theta / n as f64,
+        super::model::Normalisation::PerPixel => model.theta,
+    };
+    let term = |k: usize| {
+        let dk = d.as_ref().map_or(d_iid, |d| d[k]);
+        let mult = if k == 0 || 2 * k == n { 1.0 } else { 2.0 };
+        mult * (dk * half[k] / denom).ln_1p()
+    };
+    let seed_bits = super::accurate_sum((0..half.len()).map(term)) / std::f64::consts::LN_2;
     Ok(MiValue {
-        n: a.len(),
+        n,
         p,
         seed_bits,
         shannon_bits: seed_bits / 2.0,
-        seed_bits_per_pixel: seed_bits / a.len() as f64,
+        seed_bits_per_pixel: seed_bits / n as f64,
     })
 }
 

@@ -8,6 +8,7 @@
 //! [`model::Normalisation::PerPixel`] (`d_i = theta`).
 
 pub mod dense;
+pub mod expectation;
 pub mod limits;
 pub mod mi;
 pub mod model;
@@ -68,4 +69,20 @@ pub fn positive(name: &'static str, x: f64) -> Result<f64, InfoError> {
             accepted: "a finite number > 0",
         })
     }
+}
+
+/// Compensated (Neumaier) summation: the error is about `2 eps |sum of |x_i||`,
+/// independent of the number of terms (a naive sum of `10^7` terms can lose 1e-9).
+pub fn accurate_sum(values: impl Iterator<Item = f64>) -> f64 {
+    let (mut s, mut c) = (0.0f64, 0.0f64);
+    for x in values {
+        let t = s + x;
+        if s.abs() >= x.abs() {
+            c += (s - t) + x;
+        } else {
+            c += (x - t) + s;
+        }
+        s = t;
+    }
+    s + c
 }

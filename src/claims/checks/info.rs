@@ -229,7 +229,23 @@ pub fn sf_limit_correlated(p: &Params) -> Result<Outcome, ClaimError> {
     ));
     ev.push(format!("exact finite-n MI of the Paley mask averaged over its AC frequencies, n = {n}, exponential prior (u_k = 2k/n, Z = 1): max relative difference from the limit {worst_n:.2e} (the DC share vanishes like log(n)/n)"));
     ev.push(format!("Remark 4, beta -> 1: at beta = 1 - 1e-5 the correlated limit is within {worst_beta1:.1e} (relative) of the IID value log2(1 + gamma/4)"));
-    let v = if worst_q < 1e-10 && worst_n < 2e-2 && worst_beta1 < 1e-4 {
+    // The printed (3.20) is the total-normalisation limit:
+    // log2(1 + gamma/4) + gamma (1 - beta) / (4 ln 2 ln(1/beta)).
+    let mut worst_printed = 0.0f64;
+    for beta in [0.1, 0.5, 0.9] {
+        for gamma in [0.1, 10.0] {
+            let prior = Prior::exp_decay(beta, DecayExponent::TwoKOverN, DecayNormaliser::One).map_err(ce)?;
+            let m = Model::new(gamma, Noise::new(1.0, 0.0).map_err(ce)?, prior, Normalisation::Total).map_err(ce)?;
+            let total = mi_circulant(&a, &m).map_err(ce)?.seed_bits;
+            let ln2 = std::f64::consts::LN_2;
+            let printed = (gamma / 4.0).ln_1p() / ln2 + gamma * (1.0 - beta) / (4.0 * ln2 * (1.0 / beta).ln());
+            worst_printed = worst_printed.max(rel(total, printed));
+        }
+    }
+    ev.push(format!(
+        "printed (3.20), total normalisation (d_i = theta beta^(u_i) / n): exact finite-n MI at n = {n} within {worst_printed:.2e} relative of log2(1 + gamma/4) + gamma (1 - beta)/(4 ln 2 ln(1/beta))"
+    ));
+    let v = if worst_q < 1e-10 && worst_n < 2e-2 && worst_beta1 < 1e-4 && worst_printed < 1e-2 {
         Verdict::Holds
     } else {
         Verdict::Refuted
@@ -434,6 +450,113 @@ pub fn uniform_vs_onoff(_p: &Params) -> Result<Outcome, ClaimError> {
             .with_correction("the high-SNR gap between random on-off (p = 1/2) and random uniform masks is log2 3 = 1.585 bits per pixel, not log 6 (the ratio of AC powers is (1/4)/(1/12) = 3; the printed 1/8 and 1/24 give the same ratio)")
     } else {
         Outcome::new(Verdict::Refuted, "the gap is neither log 3 nor log 6")
+    };
+    Ok(o.with_evidence(ev))
+}
+
+fn decay(beta: f64) -> Result<Prior, ClaimError> {
+    Prior::exp_decay(beta, DecayExponent::TwoKOverN, DecayNormaliser::One).map_err(ce)
+}
+
+/// `random-onoff-correlated` (Lemma 3.7.1, eqs 3.22-3.24, Prop 3.7.4, Figs 3-12/3-13).
+pub fn random_onoff_correlated(p: &Params) -> Result<Outcome, ClaimError> {
+    use crate::info::expectation::onoff_expected_per_pixel;
+    let ns = p.u64_list("n")?;
+    let masks = p.u64_list("masks")?;
+    let seed = p.u64_or("seed", 1)?;
+    // Figs 3-12/3-13: J/W = 0 dB, theta/W = 30 dB.
+    let (w, j, theta) = (1.0, 1.0, 1000.0);
+    let ps: Vec<f64> = (1..10).map(|i| i as f64 / 10.0).collect();
+    let (mut agree, mut total, mut worst_lim) = (0usize, 0usize, 0.0f64);
+    let mut ev = vec![
+        "per pixel, exponential-decay prior (u_k = 2k/n, Z = 1), J/W = 0 dB, theta/W = 30 dB; p = 0.1..0.9".to_string(),
+    ];
+    for (&n, &m) in ns.iter().zip(&masks) {
+        for beta in [0.1, 0.5, 0.9] {
+            let model = Model::new(
+                theta,
+                Noise::new(w, j).map_err(ce)?,
+                decay(beta)?,
+                Normalisation::PerPixel,
+            )
+            .map_err(ce)?;
+            let mut line = format!("n = {n}, {m} masks, beta = {beta}:");
+            for &pp in &ps {
+                let mc = mi_per_pixel(RandomMask::OnOff { p: pp }, n as usize, &model, m as usize, seed).map_err(ce)?;
+                let formula = onoff_expected_per_pixel(n as usize, pp, &model).map_err(ce)?;
+                let lim = onoff_correlated_per_pixel(pp * (1.0 - pp) * theta / (w + pp * j), beta)
+                    .map_err(ce)?
+                    .value;
+                total += 1;
+                if (mc.mean - formula).abs() <= 3.0 * mc.half_width + 2e-3 * formula {
+                    agree += 1;
+                }
+                worst_lim = worst_lim.max(rel(mc.mean, lim));
+                if (pp * 10.0).round() as i32 % 2 == 1 {
+                    line.push_str(&format!(
+                        " p={pp:.1}: MC {:.4}+-{:.4}, (3.23) {formula:.4}, limit {lim:.4};",
+                        mc.mean, mc.half_width
+                    ));
+                }
+            }
+            ev.push(line);
+        }
+    }
+    ev.push(format!("(3.23) (exact DC term, chi-squared AC law) within 3 CI half-widths (+0.2%) of the simulation at {agree} of {total} points"));
+    ev.push(format!("largest relative gap between the simulation and the n -> infinity limit (3.24): {worst_lim:.3} (the DC term and the finite spectrum)"));
+    let v = if agree * 10 >= total * 9 {
+        Verdict::Supported
+    } else {
+        Verdict::Refuted
+    };
+    Ok(Outcome::new(
+        v,
+        format!("simulation matches (3.23) at {agree}/{total} (n, beta, p) points"),
+    )
+    .with_evidence(ev))
+}
+
+/// `beta-raises-pstar` (Remark 5).
+pub fn beta_raises_pstar(p: &Params) -> Result<Outcome, ClaimError> {
+    use crate::info::expectation::onoff_pstar_finite;
+    let ns = p.u64_list("n")?;
+    let (w, j, theta) = (1.0, 1.0, 1000.0);
+    let betas = [0.01, 0.1, 0.5, 0.9, 0.99];
+    let mut ev = Vec::new();
+    let mut monotone_everywhere = true;
+    let mut spreads = Vec::new();
+    for &n in &ns {
+        let mut ps = Vec::new();
+        for &b in &betas {
+            let model =
+                Model::new(theta, Noise::new(w, j).map_err(ce)?, decay(b)?, Normalisation::PerPixel).map_err(ce)?;
+            ps.push(onoff_pstar_finite(n as usize, &model).map_err(ce)?);
+        }
+        let monotone = ps.windows(2).all(|x| x[0] > x[1]);
+        monotone_everywhere &= monotone;
+        spreads.push(ps[0] - ps[ps.len() - 1]);
+        ev.push(format!(
+            "n = {n}: p*(beta) for beta = {betas:?}: {:?} ({})",
+            ps.iter().map(|x| format!("{x:.4}")).collect::<Vec<_>>(),
+            if monotone {
+                "lower beta, higher p*"
+            } else {
+                "not monotone"
+            }
+        ));
+    }
+    let limit = pstar(w, j).map_err(ce)?;
+    ev.push("prior convention u_k = 2k/n, Z = 1 (conventions.md 4), per pixel, J/W = 0 dB, theta/W = 30 dB; the size of the finite-n effect depends on how fast the prior decays".into());
+    ev.push(format!("n -> infinity: every AC term of the limit increases with c = p(1-p) gamma_p, so p* = (3.15) = {limit:.4} for every beta"));
+    ev.push(format!("the finite-n effect comes from the DC term, whose weight falls like log(n)/n: spread of p* over beta {:?} for n = {ns:?}", spreads.iter().map(|s| format!("{s:.4}")).collect::<Vec<_>>()));
+    let shrinking = spreads.windows(2).all(|x| x[1] < x[0]);
+    let o = if monotone_everywhere && shrinking {
+        Outcome::new(Verdict::HoldsCorrected, "lower beta raises p* at finite n; the effect vanishes as n grows")
+            .with_correction(format!("true at finite n only: in the n -> infinity limit p* = (W/J)(sqrt(1 + J/W) - 1) = {limit:.4} for every beta"))
+    } else if monotone_everywhere {
+        Outcome::new(Verdict::Holds, "lower beta raises p* at every n checked")
+    } else {
+        Outcome::new(Verdict::Refuted, "p* is not monotone in beta").with_correction(ev.join("; "))
     };
     Ok(o.with_evidence(ev))
 }
