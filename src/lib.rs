@@ -5,6 +5,7 @@
 //! Module map (see `docs/architecture.md`):
 //! - [`numtheory`]: exact `u64` number theory (primality, primitive roots, residue classes).
 
+pub mod accuracy;
 pub mod claims;
 pub mod exact;
 pub mod families;

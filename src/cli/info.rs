@@ -234,3 +234,43 @@ pub fn pstar(a: PstarArgs) -> i32 {
         Err(e) => fail(e),
     }
 }
+
+pub fn accuracy(dir: &std::path::Path) -> i32 {
+    use umbra::plot::{log_line_chart, Series};
+    let tables = match umbra::accuracy::measure() {
+        Ok(t) => t,
+        Err(e) => return fail(e),
+    };
+    // Error against time; a zero error is drawn at 1e-17 (below double precision).
+    let series: Vec<Series> = tables
+        .iter()
+        .map(|t| Series {
+            name: t.method.clone(),
+            points: t
+                .points
+                .iter()
+                .map(|p| (p.seconds.log10(), p.error.max(1e-17)))
+                .collect(),
+        })
+        .collect();
+    let svg = match log_line_chart(
+        "Achieved error against run time",
+        "log10 seconds",
+        "relative error",
+        &series,
+    ) {
+        Ok(s) => s,
+        Err(e) => return fail(e),
+    };
+    for (name, bytes) in [
+        ("accuracy.md", umbra::accuracy::markdown(&tables).into_bytes()),
+        ("accuracy.svg", svg.into_bytes()),
+    ] {
+        let path = dir.join(name);
+        if let Err(e) = umbra::io::atomic_write(&path, &bytes) {
+            return fail(format!("cannot write {}: {e}", path.display()));
+        }
+        eprintln!("wrote {}", path.display());
+    }
+    0
+}

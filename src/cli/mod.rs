@@ -37,6 +37,12 @@ enum Command {
     Mi(info::MiArgs),
     /// Closed-form n -> infinity MI of an aperture.
     Limit(info::LimitArgs),
+    /// Measure error against run time for every approximating method; write docs/accuracy.md.
+    Accuracy {
+        /// Output directory.
+        #[arg(long, default_value = "docs")]
+        dir: std::path::PathBuf,
+    },
     /// Optimal transmissivity p* of random on-off masks.
     Pstar(info::PstarArgs),
     /// Maximal determinants of binary circulants: exhaustive search, merge.
@@ -83,5 +89,6 @@ pub fn run() -> i32 {
         Command::Mi(a) => info::mi(a),
         Command::Limit(a) => info::limit(a),
         Command::Pstar(a) => info::pstar(a),
+        Command::Accuracy { dir } => info::accuracy(&dir),
     }
 }

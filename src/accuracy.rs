@@ -1,0 +1,185 @@
+//! What accuracy costs in time: for each approximating method, the achieved error
+//! against the run time, measured (issue 4, item 7). `umbra accuracy` renders it.
+//!
+//! Errors are measured against an independent reference: the dense path for FFT MI,
+//! the finite-n formula (3.23) for Monte Carlo, the dilogarithm closed form for
+//! quadrature, the closed-form limit for finite-n MI, and exact integer determinants
+//! for floating-point log-determinants.
+
+use crate::exact::det::{CirculantDet, Multimodular};
+use crate::exact::hadamard::ln_big;
+use crate::families::Family;
+use crate::info::dense::mi_dense;
+use crate::info::expectation::onoff_expected_per_pixel;
+use crate::info::limits::{flat_correlated_per_pixel, flat_total};
+use crate::info::mi::{mi_circulant, power_spectrum};
+use crate::info::model::{Model, Noise, Normalisation, Prior};
+use crate::info::montecarlo::{mi_per_pixel, RandomMask};
+use crate::info::quad::integrate;
+use crate::info::InfoError;
+use num_traits::Signed;
+use serde::Serialize;
+use std::time::Instant;
+
+/// One measured point.
+#[derive(Debug, Clone, Serialize)]
+pub struct Point {
+    /// The knob (n, samples, tolerance, ...), as text.
+    pub setting: String,
+    /// Achieved error (relative unless the table says otherwise).
+    pub error: f64,
+    /// Wall seconds of the method at this setting.
+    pub seconds: f64,
+    /// Extra information (reference time, error estimate, evaluations).
+    pub note: String,
+}
+
+/// One method's table.
+#[derive(Debug, Clone, Serialize)]
+pub struct Table {
+    /// Method name.
+    pub method: String,
+    /// What the error is measured against.
+    pub reference: String,
+    /// Points.
+    pub points: Vec<Point>,
+}
+
+fn time<T>(f: impl FnOnce() -> T) -> (T, f64) {
+    let t = Instant::now();
+    let v = f();
+    (v, t.elapsed().as_secs_f64())
+}
+
+fn paley(n: u64) -> Result<Vec<f64>, InfoError> {
+    Family::PaleyZero
+        .construct(n)
+        .map(|c| c.seq.iter().map(|&x| x as f64).collect())
+        .map_err(|e| InfoError::Size(e.to_string()))
+}
+
+/// Measure every table.
+pub fn measure() -> Result<Vec<Table>, InfoError> {
+    let iid = Model::new(10.0, Noise::new(1.0, 1.0)?, Prior::Iid, Normalisation::PerPixel)?;
+    let mut tables = Vec::new();
+
+    let mut pts = Vec::new();
+    for n in [67u64, 131, 251, 503, 1019] {
+        let a = paley(n)?;
+        let (f, tf) = time(|| mi_circulant(&a, &iid));
+        let (d, td) = time(|| mi_dense(&a, &iid));
+        let (f, d) = (f?.seed_bits, d?);
+        pts.push(Point {
+            setting: format!("n = {n}"),
+            error: (f - d).abs() / d,
+            seconds: tf,
+            note: format!("dense {td:.3e} s"),
+        });
+    }
+    tables.push(Table {
+        method: "FFT MI (mi_circulant)".into(),
+        reference: "dense Cholesky log det (mi_dense)".into(),
+        points: pts,
+    });
+
+    let mut pts = Vec::new();
+    let n = 1024;
+    let exact = onoff_expected_per_pixel(n, 0.5, &iid)?;
+    for samples in [8usize, 32, 128, 512, 2048] {
+        let (e, t) = time(|| mi_per_pixel(RandomMask::OnOff { p: 0.5 }, n, &iid, samples, 1));
+        let e = e?;
+        pts.push(Point {
+            setting: format!("{samples} masks"),
+            error: (e.mean - exact).abs() / exact,
+            seconds: t,
+            note: format!("95% half-width {:.2e} (relative)", e.half_width / exact),
+        });
+    }
+    tables.push(Table {
+        method: "Monte Carlo, random on-off p = 1/2, n = 1024".into(),
+        reference: "finite-n expectation (3.23)".into(),
+        points: pts,
+    });
+
+    let mut pts = Vec::new();
+    let (c, beta) = (2.5, 0.1);
+    let closed = flat_correlated_per_pixel(c, beta);
+    for tol in [1e-3, 1e-6, 1e-9, 1e-12, 1e-14] {
+        let (r, t) = time(|| integrate(|u| (c * beta.powf(u)).ln_1p() / std::f64::consts::LN_2, 0.0, 1.0, tol));
+        let r = r?;
+        pts.push(Point {
+            setting: format!("tolerance {tol:.0e}"),
+            error: (r.value - closed).abs() / closed,
+            seconds: t,
+            note: format!(
+                "two-rule error estimate {:.1e}, {} evaluations",
+                r.error / closed,
+                r.evaluations
+            ),
+        });
+    }
+    tables.push(Table {
+        method: "quadrature wrapper, int_0^1 log2(1 + c beta^u) du".into(),
+        reference: "dilogarithm closed form".into(),
+        points: pts,
+    });
+
+    let mut pts = Vec::new();
+    let total = Model::new(10.0, Noise::new(1.0, 0.0)?, Prior::Iid, Normalisation::Total)?;
+    for n in [103u64, 1019, 10007, 100003, 1000003] {
+        let a = paley(n)?;
+        let (v, t) = time(|| mi_circulant(&a, &total));
+        let lim = flat_total(0.5, 10.0);
+        pts.push(Point {
+            setting: format!("n = {n}"),
+            error: (v?.seed_bits - lim).abs() / lim,
+            seconds: t,
+            note: "flat (Paley) mask, total normalisation".into(),
+        });
+    }
+    tables.push(Table {
+        method: "finite-n MI against its limit (Prop 3.7.1)".into(),
+        reference: "log2(1 + gamma/4) + gamma/(4 ln 2)".into(),
+        points: pts,
+    });
+
+    let mut pts = Vec::new();
+    for n in [103u64, 499, 2003, 10007] {
+        let a = paley(n)?;
+        let row: Vec<i64> = a.iter().map(|&x| x as i64).collect();
+        let (f, tf) = time(|| power_spectrum(&a).iter().map(|s| 0.5 * s.ln()).sum::<f64>());
+        let (d, td) = time(|| Multimodular.det(&row));
+        let exact = ln_big(&d.map_err(|e| InfoError::Accuracy(e.to_string()))?.abs());
+        pts.push(Point {
+            setting: format!("n = {n}"),
+            error: (f - exact).abs() / exact,
+            seconds: tf,
+            note: format!("exact multimodular {td:.3e} s"),
+        });
+    }
+    tables.push(Table {
+        method: "f64 ln|det| from the FFT".into(),
+        reference: "exact integer determinant (multimodular)".into(),
+        points: pts,
+    });
+    Ok(tables)
+}
+
+/// Markdown report.
+pub fn markdown(tables: &[Table]) -> String {
+    let mut s = String::from("# What accuracy costs in time\n\nGenerated by `cargo run --release -- accuracy`; every number is measured on the machine that ran it. Errors are relative.\n");
+    for t in tables {
+        s.push_str(&format!(
+            "\n## {}\n\nReference: {}.\n\n| setting | error | seconds | note |\n|---|---|---|---|\n",
+            t.method, t.reference
+        ));
+        for p in &t.points {
+            s.push_str(&format!(
+                "| {} | {:.2e} | {:.3e} | {} |\n",
+                p.setting, p.error, p.seconds, p.note
+            ));
+        }
+    }
+    s.push_str("\nThe plot `docs/accuracy.svg` shows error against time for every method.\n");
+    s
+}
