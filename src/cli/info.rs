@@ -71,6 +71,9 @@ pub struct MiArgs {
     /// Length for --family.
     #[arg(long)]
     n: Option<u64>,
+    /// A standard aperture of length --n: pinhole, edge, open, or box:M (M open cells).
+    #[arg(long, requires = "n", conflicts_with_all = ["family", "seq", "file"])]
+    aperture: Option<String>,
     /// A text/CSV or .npy mask file (1D).
     file: Option<PathBuf>,
     #[command(flatten)]
@@ -87,7 +90,31 @@ pub struct MiArgs {
 }
 
 pub fn mi(a: MiArgs) -> i32 {
-    let mask: Vec<f64> = if let Some(f) = &a.family {
+    let mask: Vec<f64> = if let Some(ap) = &a.aperture {
+        use umbra::info::apertures;
+        let n = a.n.unwrap_or(0) as usize;
+        if n > 1 << 26 {
+            return fail(format!("n = {n} is too large (at most 2^26)"));
+        }
+        let r = match ap.as_str() {
+            "pinhole" => apertures::pinhole(n),
+            "edge" => apertures::edge(n),
+            "open" => apertures::open(n),
+            s if s.starts_with("box:") => match s[4..].parse::<usize>() {
+                Ok(m) => apertures::box_aperture(n, m),
+                Err(_) => {
+                    return fail(format!(
+                        "--aperture {s}: expected box:M with M a whole number of open cells"
+                    ))
+                }
+            },
+            s => return fail(format!("--aperture {s}: expected pinhole, edge, open or box:M")),
+        };
+        match r {
+            Ok(m) => m,
+            Err(e) => return fail(e),
+        }
+    } else if let Some(f) = &a.family {
         let Some(fam) = umbra::families::Family::parse(f) else {
             return fail(format!("unknown family {f:?} (see `umbra families`)"));
         };

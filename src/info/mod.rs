@@ -7,6 +7,7 @@
 //! explicit: [`model::Normalisation::Total`] (`d_i = theta / n`) or
 //! [`model::Normalisation::PerPixel`] (`d_i = theta`).
 
+pub mod apertures;
 pub mod dense;
 pub mod expectation;
 pub mod limits;
