@@ -31,7 +31,7 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10)
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(3));
-    for n in [100usize, 500, 1000] {
+    for n in [100usize, 500, 1000, 2000] {
         let a = mask(n);
         g.bench_with_input(BenchmarkId::new("fft", n), &a, |b, a| {
             b.iter(|| mi_circulant(black_box(a), &m).unwrap())
@@ -40,6 +40,22 @@ fn bench(c: &mut Criterion) {
             b.iter(|| mi_dense(black_box(a), &m).unwrap())
         });
     }
+    g.finish();
+    let mut g = c.benchmark_group("limits");
+    g.sample_size(20)
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(1));
+    use umbra::info::limits::*;
+    g.bench_function("onoff_per_pixel", |b| {
+        b.iter(|| onoff_per_pixel(black_box(0.3), black_box(17.0)))
+    });
+    g.bench_function("flat_correlated_per_pixel", |b| {
+        b.iter(|| flat_correlated_per_pixel(black_box(2.5), black_box(0.1)))
+    });
+    g.bench_function("onoff_correlated_per_pixel", |b| {
+        b.iter(|| onoff_correlated_per_pixel(black_box(2.5), black_box(0.1)))
+    });
+    g.bench_function("pstar", |b| b.iter(|| pstar(black_box(1.0), black_box(10.0))));
     g.finish();
 }
 

@@ -143,6 +143,29 @@ pub fn measure() -> Result<Vec<Table>, InfoError> {
         points: pts,
     });
 
+    // Random on-off masks: the finite-n expectation (3.23) and Monte Carlo approaching the limit.
+    let mut pts = Vec::new();
+    let lim = crate::info::limits::onoff_per_pixel(0.5, iid.noise.gamma(iid.theta, 0.5));
+    for n in [251usize, 1000, 4001, 16001, 64001] {
+        let (f, t) = time(|| onoff_expected_per_pixel(n, 0.5, &iid));
+        let mc = mi_per_pixel(RandomMask::OnOff { p: 0.5 }, n, &iid, 64, 1)?;
+        pts.push(Point {
+            setting: format!("n = {n}"),
+            error: (f? - lim).abs() / lim,
+            seconds: t,
+            note: format!(
+                "Monte Carlo (64 masks) off the limit by {:.2e} +- {:.1e}",
+                (mc.mean - lim).abs() / lim,
+                mc.half_width / lim
+            ),
+        });
+    }
+    tables.push(Table {
+        method: "finite-n expectation (3.23), random on-off p = 1/2, IID".into(),
+        reference: "the limit e^(1/c) E1(1/c) / ln 2 (Prop 3.7.2, corrected)".into(),
+        points: pts,
+    });
+
     let mut pts = Vec::new();
     for n in [103u64, 499, 2003, 10007] {
         let a = paley(n)?;

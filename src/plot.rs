@@ -10,7 +10,8 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
 }
 
-/// Render a line chart with a logarithmic y axis to SVG text; later series are drawn on top.
+/// Render a line chart to SVG text; a y range wider than a factor 100 is drawn on a
+/// logarithmic scale. Later series are drawn on top.
 pub fn log_line_chart(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> Result<String, String> {
     let pts = series
         .iter()
@@ -26,6 +27,16 @@ pub fn log_line_chart(title: &str, x_label: &str, y_label: &str, series: &[Serie
     if !x0.is_finite() || !y0.is_finite() {
         return Err("no positive finite points to plot".into());
     }
+    // Narrow ranges (p in [0, 1], MI in bits) get decimal labels on a linear axis; wide
+    // ranges are drawn as log10(y) with labels 1eK, so every chart has readable labels.
+    let narrow_x = x1 - x0 < 10.0;
+    let log_y = y1 / y0 >= 100.0;
+    let ty = |y: f64| if log_y { y.log10() } else { y };
+    let (ylo, yhi) = if log_y {
+        (y0.log10() - 0.1, y1.log10() + 0.1)
+    } else {
+        (y0 - 0.05 * (y1 - y0), y1 + 0.05 * (y1 - y0))
+    };
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (800, 500)).into_drawing_area();
@@ -35,14 +46,14 @@ pub fn log_line_chart(title: &str, x_label: &str, y_label: &str, series: &[Serie
             .margin(15)
             .x_label_area_size(40)
             .y_label_area_size(70)
-            .build_cartesian_2d(x0..x1, (y0 * 0.8..y1 * 1.25).log_scale())
+            .build_cartesian_2d(x0..x1, ylo..yhi)
             .map_err(|e| e.to_string())?;
         chart
             .configure_mesh()
             .x_desc(x_label)
             .y_desc(y_label)
-            .y_label_formatter(&|y| format!("{y:.0e}"))
-            .x_label_formatter(&|x| format!("{x:.0}"))
+            .y_label_formatter(&|y| if log_y { format!("1e{y:.0}") } else { format!("{y:.2}") })
+            .x_label_formatter(&|x| if narrow_x { format!("{x:.2}") } else { format!("{x:.0}") })
             .draw()
             .map_err(|e| e.to_string())?;
         let colors = [BLUE, RED, GREEN, BLACK, MAGENTA, CYAN];
@@ -53,6 +64,7 @@ pub fn log_line_chart(title: &str, x_label: &str, y_label: &str, series: &[Serie
                 .iter()
                 .copied()
                 .filter(|p| p.1 > 0.0 && p.1.is_finite())
+                .map(|(x, y)| (x, ty(y)))
                 .collect();
             chart
                 .draw_series(LineSeries::new(p.clone(), c.stroke_width(2)))

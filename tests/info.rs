@@ -166,3 +166,44 @@ fn bad_parameters_are_rejected_by_name() {
     assert!(mi_circulant(&[0.0, 0.0, 0.0], &m).is_err());
     assert!(mse_circulant(&[1.0, 0.0], &m, 0.0).is_err());
 }
+
+#[test]
+fn log_det_is_minus_infinity_only_when_truly_singular() {
+    use umbra::info::mi::log_abs_det_circulant;
+    // Alternating mask of even length: a(-1) = 0 exactly.
+    let alt: Vec<f64> = (0..64).map(|i| (i % 2) as f64).collect();
+    assert_eq!(log_abs_det_circulant(&alt).unwrap(), (f64::NEG_INFINITY, true));
+    // Period-3 pattern in length 12: singular; the Paley mask: not.
+    let per: Vec<f64> = (0..12).map(|i| f64::from(u8::from(i % 3 == 0))).collect();
+    assert_eq!(log_abs_det_circulant(&per).unwrap().0, f64::NEG_INFINITY);
+    let c = Family::PaleyZero.construct(499).unwrap();
+    let a: Vec<f64> = c.seq.iter().map(|&x| x as f64).collect();
+    let (v, exact) = log_abs_det_circulant(&a).unwrap();
+    // ln(250 * 125^249)
+    let want = 250f64.ln() + 249.0 * 125f64.ln();
+    assert!(exact && (v - want).abs() < 1e-9 * want, "{v} vs {want}");
+}
+
+#[test]
+fn dense_log_det_of_ill_conditioned_systems() {
+    // A nearly singular mask (one alternating frequency almost cancelled) at huge SNR:
+    // A Q A^T has a condition number around 1e20, yet I + A Q A^T / sigma^2 stays SPD
+    // and the dense and FFT values agree.
+    let mut a: Vec<f64> = (0..64).map(|i| (i % 2) as f64).collect();
+    a[0] = 1e-7;
+    let m = model(1e10, 1.0, 0.0, Prior::Iid, Normalisation::PerPixel);
+    let f = mi_circulant(&a, &m).unwrap().seed_bits;
+    let d = mi_dense(&a, &m).unwrap();
+    assert!(f.is_finite() && d.is_finite());
+    // The dense path's documented absolute error: about n eps max_k s_k / ln 2 bits.
+    let s_max = umbra::info::mi::frequency_snrs(&a, &m)
+        .unwrap()
+        .into_iter()
+        .fold(0.0, f64::max);
+    let bound = 64.0 * f64::EPSILON * s_max / std::f64::consts::LN_2;
+    assert!(
+        (f - d).abs() <= bound,
+        "fft {f} dense {d}: difference {} above the bound {bound}",
+        (f - d).abs()
+    );
+}

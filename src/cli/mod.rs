@@ -43,6 +43,12 @@ enum Command {
         #[arg(long, default_value = "docs")]
         dir: std::path::PathBuf,
     },
+    /// Figs 3-12 and 3-13 (random on-off MI against p, correlated scene): SVGs and a table.
+    Figures {
+        /// Output directory.
+        #[arg(long, default_value = "docs")]
+        dir: std::path::PathBuf,
+    },
     /// Optimal transmissivity p* of random on-off masks.
     Pstar(info::PstarArgs),
     /// Maximal determinants of binary circulants: exhaustive search, merge.
@@ -90,5 +96,6 @@ pub fn run() -> i32 {
         Command::Limit(a) => info::limit(a),
         Command::Pstar(a) => info::pstar(a),
         Command::Accuracy { dir } => info::accuracy(&dir),
+        Command::Figures { dir } => info::figures(&dir),
     }
 }

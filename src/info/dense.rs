@@ -1,7 +1,10 @@
 //! The same MI and MSE from dense matrices (nalgebra), as an independent check of
 //! the FFT path: `log2 det(I + A Q A^T / sigma^2)` by Cholesky, and the LMMSE error
 //! `tr(Q - Q A^T (A Q A^T + sigma_t^2 I)^-1 A Q)` with `sigma_t^2 = (W + pJ)/(n t)`.
-//! Accuracy: backward stable; relative error about `n * 1e-16 * cond`.
+//! Accuracy: Cholesky is backward stable, so each eigenvalue of `I + A Q A^T / sigma^2` carries
+//! an absolute error of about `n eps lambda_max`; the MI's absolute error is then at most about
+//! `n eps max_k s_k / ln 2` bits. For ill-conditioned systems (huge SNR, nearly singular masks)
+//! the FFT path, which is diagonal, is the accurate one.
 
 use super::mi::check_mask;
 use super::model::Model;

@@ -154,3 +154,33 @@ pub fn mse_circulant(a: &[f64], model: &Model, t: f64) -> Result<f64, InfoError>
         .map(|(s, dk)| 1.0 / (1.0 / dk + t * s / denom))
         .sum())
 }
+
+/// `ln |det C(a)|` of the circulant with first row `a` (`A = C(a)/n` has `ln|det A| = this - n ln n`).
+///
+/// For integer masks with `n <= 4096` a zero determinant is decided exactly (multimodular
+/// integer determinant), so `-inf` is returned only for truly singular circulants and a
+/// finite value otherwise, even when an eigenvalue is tiny. Beyond that, or for grey
+/// masks, a frequency with `|a_hat_k| <= 1e-12 sqrt(sum a^2)` (below the FFT's rounding)
+/// counts as an exact zero. Returns the value and whether singularity was decided exactly.
+pub fn log_abs_det_circulant(a: &[f64]) -> Result<(f64, bool), InfoError> {
+    check_mask(a)?;
+    let n = a.len();
+    let integer = a.iter().all(|&x| x == 0.0 || x == 1.0);
+    if integer && n <= 4096 {
+        use crate::exact::det::CirculantDet;
+        let row: Vec<i64> = a.iter().map(|&x| x as i64).collect();
+        let d = crate::exact::det::Multimodular
+            .det(&row)
+            .map_err(|e| InfoError::Accuracy(e.to_string()))?;
+        if num_traits::Zero::is_zero(&d) {
+            return Ok((f64::NEG_INFINITY, true));
+        }
+        return Ok((crate::exact::hadamard::ln_big(&num_traits::Signed::abs(&d)), true));
+    }
+    let scale = a.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let s = power_spectrum(a);
+    if s.iter().any(|&p| p.sqrt() <= 1e-12 * scale) {
+        return Ok((f64::NEG_INFINITY, false));
+    }
+    Ok((super::accurate_sum(s.iter().map(|p| 0.5 * p.ln())), false))
+}

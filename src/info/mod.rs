@@ -10,6 +10,7 @@
 pub mod apertures;
 pub mod dense;
 pub mod expectation;
+pub mod figures;
 pub mod limits;
 pub mod mi;
 pub mod model;
