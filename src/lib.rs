@@ -15,3 +15,4 @@ pub mod mask;
 pub mod maxdet;
 pub mod numtheory;
 pub mod plot;
+pub mod stats;

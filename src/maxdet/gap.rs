@@ -68,19 +68,7 @@ pub fn gap_rows(ns: &[usize], exhaustive_max: usize, restarts: usize, random: us
 
 /// Least-squares slope of `ln y` against `n`, with its 95% interval.
 pub fn log_slope(points: &[(f64, f64)]) -> (f64, (f64, f64)) {
-    use statrs::distribution::{ContinuousCDF, StudentsT};
-    let m = points.len() as f64;
-    let (mx, my) = (
-        points.iter().map(|p| p.0).sum::<f64>() / m,
-        points.iter().map(|p| p.1.ln()).sum::<f64>() / m,
-    );
-    let sxx: f64 = points.iter().map(|p| (p.0 - mx).powi(2)).sum();
-    let b = points.iter().map(|p| (p.0 - mx) * (p.1.ln() - my)).sum::<f64>() / sxx;
-    let a = my - b * mx;
-    let ssr: f64 = points.iter().map(|p| (p.1.ln() - a - b * p.0).powi(2)).sum();
-    let se = (ssr / (m - 2.0) / sxx).sqrt();
-    let t = StudentsT::new(0.0, 1.0, m - 2.0)
-        .map(|d| d.inverse_cdf(0.975))
-        .unwrap_or(2.0);
-    (b, (b - t * se, b + t * se))
+    let logs: Vec<(f64, f64)> = points.iter().map(|&(x, y)| (x, y.ln())).collect();
+    let (b, _, ci) = crate::stats::linear_fit(&logs);
+    (b, ci)
 }

@@ -12,34 +12,16 @@ use rayon::prelude::*;
 use std::cmp::Ordering;
 
 /// Exact determinant of a small 0/1 matrix given as row bit masks (`n <= 8`), by
-/// Bareiss in `i64` (every intermediate is a minor, at most 2^-8 9^4.5 < 50 in size).
+/// in-place Bareiss on a stack array (every intermediate is a minor, far below `i128`'s range).
 fn det_bits(rows: &[u32], n: usize) -> i64 {
-    let mut a = [[0i64; 8]; 8];
+    let mut a = [[0i128; 8]; 8];
     for (i, &r) in rows.iter().enumerate() {
         for (j, slot) in a[i].iter_mut().enumerate().take(n) {
-            *slot = (r >> j & 1) as i64;
+            *slot = (r >> j & 1) as i128;
         }
     }
-    let mut sign = 1i64;
-    let mut prev = 1i64;
-    for k in 0..n - 1 {
-        if a[k][k] == 0 {
-            match (k + 1..n).find(|&i| a[i][k] != 0) {
-                Some(i) => {
-                    a.swap(k, i);
-                    sign = -sign;
-                }
-                None => return 0,
-            }
-        }
-        for i in k + 1..n {
-            for j in k + 1..n {
-                a[i][j] = (a[i][j] * a[k][k] - a[i][k] * a[k][j]) / prev;
-            }
-        }
-        prev = a[k][k];
-    }
-    sign * a[n - 1][n - 1]
+    // Rows longer than n are fine: the elimination only reads columns 0..n.
+    crate::exact::det::bareiss_in_place(&mut a[..n]).map_or(0, |d| d as i64)
 }
 
 /// Maximum `|det|` over all {0,1} matrices of order `n <= 7`. Row order only

@@ -33,7 +33,7 @@ fn ac_average(a: &[f64], model: &Model) -> Result<(f64, f64), ClaimError> {
     Ok((ac, s[0].ln_1p() / std::f64::consts::LN_2 / n))
 }
 
-/// Least-squares slope of `ln err` against `ln n`.
+/// Least-squares slope of `ln err` against `ln n` (errors below 1e-14 are left out).
 fn rate(points: &[(f64, f64)]) -> f64 {
     let pts: Vec<(f64, f64)> = points
         .iter()
@@ -43,12 +43,7 @@ fn rate(points: &[(f64, f64)]) -> f64 {
     if pts.len() < 2 {
         return f64::NEG_INFINITY;
     }
-    let m = pts.len() as f64;
-    let (mx, my) = (
-        pts.iter().map(|p| p.0).sum::<f64>() / m,
-        pts.iter().map(|p| p.1).sum::<f64>() / m,
-    );
-    pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>() / pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>()
+    crate::stats::linear_fit(&pts).0
 }
 
 const CONDITIONS: [(f64, f64, f64); 4] = [(1.0, 1.0, 0.0), (100.0, 1.0, 1.0), (1e4, 1.0, 10.0), (1e-3, 1.0, 0.0)];

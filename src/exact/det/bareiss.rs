@@ -46,16 +46,26 @@ pub fn bareiss_det(m: &[Vec<BigInt>]) -> Result<BigInt, DetError> {
 /// Bareiss on `i128` with checked arithmetic: the exact determinant, or `None`
 /// if an intermediate value would overflow (then use [`bareiss_det`]).
 pub fn bareiss_det_i128(m: &[Vec<i64>]) -> Option<i128> {
-    let n = m.len();
-    if n == 0 {
+    if m.is_empty() {
         return None;
     }
     let mut a: Vec<Vec<i128>> = m.iter().map(|r| r.iter().map(|&x| x as i128).collect()).collect();
+    bareiss_in_place(&mut a)
+}
+
+/// Fraction-free elimination in place on the `n = a.len()` rows of a square `i128` matrix
+/// (any row type, e.g. fixed-size arrays for hot loops; only columns `0..n` are read, so
+/// rows may be longer); `None` on overflow. Destroys `a`.
+pub fn bareiss_in_place<R: AsMut<[i128]>>(a: &mut [R]) -> Option<i128> {
+    let n = a.len();
+    if n == 0 {
+        return None;
+    }
     let mut sign = 1i128;
     let mut prev = 1i128;
     for k in 0..n - 1 {
-        if a[k][k] == 0 {
-            match (k + 1..n).find(|&i| a[i][k] != 0) {
+        if a[k].as_mut()[k] == 0 {
+            match (k + 1..n).find(|&i| a[i].as_mut()[k] != 0) {
                 Some(i) => {
                     a.swap(k, i);
                     sign = -sign;
@@ -63,18 +73,21 @@ pub fn bareiss_det_i128(m: &[Vec<i64>]) -> Option<i128> {
                 None => return Some(0),
             }
         }
-        for i in k + 1..n {
+        let (top, bottom) = a.split_at_mut(k + 1);
+        let pivot = top[k].as_mut();
+        for row in bottom.iter_mut() {
+            let row = row.as_mut();
             for j in k + 1..n {
-                let v = a[i][j]
-                    .checked_mul(a[k][k])?
-                    .checked_sub(a[i][k].checked_mul(a[k][j])?)?;
-                a[i][j] = v / prev;
+                let v = row[j]
+                    .checked_mul(pivot[k])?
+                    .checked_sub(row[k].checked_mul(pivot[j])?)?;
+                row[j] = v / prev;
             }
-            a[i][k] = 0;
+            row[k] = 0;
         }
-        prev = a[k][k];
+        prev = pivot[k];
     }
-    Some(sign * a[n - 1][n - 1])
+    Some(sign * a[n - 1].as_mut()[n - 1])
 }
 
 /// Bareiss applied to the dense circulant.

@@ -19,7 +19,7 @@ pub mod closed_form;
 pub mod multimodular;
 pub mod ntt;
 
-pub use bareiss::{bareiss_det, bareiss_det_i128, Bareiss};
+pub use bareiss::{bareiss_det, bareiss_det_i128, bareiss_in_place, Bareiss};
 pub use closed_form::ClosedForm;
 pub use multimodular::Multimodular;
 
