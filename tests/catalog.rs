@@ -32,6 +32,14 @@ fn catalog_is_well_formed() {
         "maxdet-table",
         "greedy-gap",
         "satellites",
+        "pinhole-mi",
+        "sf-limit-iid",
+        "random-onoff-limit",
+        "random-uniform-limit",
+        "pstar",
+        "uniform-vs-onoff",
+        "random-onoff-correlated",
+        "beta-raises-pstar",
     ] {
         assert!(claims.iter().any(|c| c.id == id), "missing claim {id}");
     }

@@ -207,3 +207,16 @@ fn dense_log_det_of_ill_conditioned_systems() {
         (f - d).abs()
     );
 }
+
+#[test]
+fn fft_and_dense_agree_at_n_1000() {
+    let c = Family::PaleyZero.construct(1019).unwrap();
+    let mut a: Vec<f64> = c.seq.iter().map(|&x| x as f64).collect();
+    a.truncate(1000); // not flat any more: a generic 0/1 mask of length 1000
+    let decay = Prior::exp_decay(0.3, DecayExponent::ZeroToOne, DecayNormaliser::UnitMean).unwrap();
+    let m = model(100.0, 1.0, 3.0, decay, Normalisation::Total);
+    let (f, d) = (mi_circulant(&a, &m).unwrap().seed_bits, mi_dense(&a, &m).unwrap());
+    assert!((f - d).abs() <= 1e-9 * f, "MI: fft {f} dense {d}");
+    let (fm, dm) = (mse_circulant(&a, &m, 1.0).unwrap(), mse_dense(&a, &m, 1.0).unwrap());
+    assert!((fm - dm).abs() <= 1e-9 * fm, "MSE: fft {fm} dense {dm}");
+}

@@ -31,6 +31,9 @@ pub const CHECKERS: &[(&str, Checker)] = &[
     ("uniform_vs_onoff", checks::info::uniform_vs_onoff),
     ("random_onoff_correlated", checks::info::random_onoff_correlated),
     ("beta_raises_pstar", checks::info::beta_raises_pstar),
+    ("mse_mi_agree", checks::design::mse_mi_agree),
+    ("pinhole_optimal_size", checks::design::pinhole_optimal_size),
+    ("edge_vs_pinhole", checks::design::edge_vs_pinhole),
 ];
 
 /// The checker registered under `name`.

@@ -527,7 +527,10 @@ pub fn beta_raises_pstar(p: &Params) -> Result<Outcome, ClaimError> {
                 Model::new(theta, Noise::new(w, j).map_err(ce)?, decay(b)?, Normalisation::PerPixel).map_err(ce)?;
             ps.push(onoff_pstar_finite(n as usize, &model).map_err(ce)?);
         }
-        let monotone = ps.windows(2).all(|x| x[0] > x[1]);
+        // p* is resolved to about sqrt(2 eps_f / |f''|) ~ 3e-8 on the flat maximum: smaller
+        // differences are ties, not reversals.
+        let tol = 1e-7;
+        let monotone = ps.windows(2).all(|x| x[0] >= x[1] - tol);
         monotone_everywhere &= monotone;
         spreads.push(ps[0] - ps[ps.len() - 1]);
         ev.push(format!(
@@ -544,7 +547,7 @@ pub fn beta_raises_pstar(p: &Params) -> Result<Outcome, ClaimError> {
     ev.push("prior convention u_k = 2k/n, Z = 1 (conventions.md 4), per pixel, J/W = 0 dB, theta/W = 30 dB; the size of the finite-n effect depends on how fast the prior decays".into());
     ev.push(format!("n -> infinity: every AC term of the limit increases with c = p(1-p) gamma_p, so p* = (3.15) = {limit:.4} for every beta"));
     ev.push(format!("the finite-n effect comes from the DC term, whose weight falls like log(n)/n: spread of p* over beta {:?} for n = {ns:?}", spreads.iter().map(|s| format!("{s:.4}")).collect::<Vec<_>>()));
-    let shrinking = spreads.windows(2).all(|x| x[1] < x[0]);
+    let shrinking = spreads.windows(2).all(|x| x[1] <= x[0] + 1e-7) && spreads[0] > 1e-7;
     let o = if monotone_everywhere && shrinking {
         Outcome::new(Verdict::HoldsCorrected, "lower beta raises p* at finite n; the effect vanishes as n grows")
             .with_correction(format!("true at finite n only: in the n -> infinity limit p* = (W/J)(sqrt(1 + J/W) - 1) = {limit:.4} for every beta"))

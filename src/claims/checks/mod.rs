@@ -1,6 +1,7 @@
 //! Checkers of the claims catalog, grouped by the mathematics they check.
 
 pub mod attained;
+pub mod design;
 pub mod families;
 pub mod hadamard;
 pub mod info;

@@ -1,0 +1,324 @@
+//! Claims of seed 3.10, 3.13 and 4.1.2 (issue 5, first part): `mse-mi-agree`,
+//! `pinhole-optimal-size`, `edge-vs-pinhole`.
+
+use crate::claims::params::Params;
+use crate::claims::{ClaimError, Outcome, Verdict};
+use crate::info::apertures::box_aperture;
+use crate::info::dense::{mi_dense_matrix, scene_covariance};
+use crate::info::mi::{mi_circulant, mse_circulant};
+use crate::info::model::{DecayExponent, DecayNormaliser, Model, Noise, Normalisation, Prior};
+use crate::info::InfoError;
+use nalgebra::DMatrix;
+
+fn ce(e: InfoError) -> ClaimError {
+    ClaimError::Check(e.to_string())
+}
+
+/// Ranks (average ranks for ties), 1-based.
+fn ranks(v: &[f64]) -> Vec<f64> {
+    let mut idx: Vec<usize> = (0..v.len()).collect();
+    idx.sort_by(|&a, &b| v[a].total_cmp(&v[b]));
+    let mut r = vec![0.0; v.len()];
+    let mut i = 0;
+    while i < idx.len() {
+        let mut j = i;
+        while j + 1 < idx.len() && v[idx[j + 1]] == v[idx[i]] {
+            j += 1;
+        }
+        for &k in &idx[i..=j] {
+            r[k] = (i + j) as f64 / 2.0 + 1.0;
+        }
+        i = j + 1;
+    }
+    r
+}
+
+/// Spearman's rank correlation with a 95% interval (Fisher z, se = 1.06 / sqrt(n - 3)).
+pub fn spearman(x: &[f64], y: &[f64]) -> (f64, (f64, f64)) {
+    let (rx, ry) = (ranks(x), ranks(y));
+    let m = rx.len() as f64;
+    let (mx, my) = (rx.iter().sum::<f64>() / m, ry.iter().sum::<f64>() / m);
+    let cov: f64 = rx.iter().zip(&ry).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let vx: f64 = rx.iter().map(|a| (a - mx).powi(2)).sum();
+    let vy: f64 = ry.iter().map(|b| (b - my).powi(2)).sum();
+    let rho = cov / (vx * vy).sqrt();
+    let z = rho.clamp(-0.999_999, 0.999_999).atanh();
+    let se = 1.06 / (m - 3.0).sqrt();
+    (rho, ((z - 1.96 * se).tanh(), (z + 1.96 * se).tanh()))
+}
+
+/// Pearson's correlation with a 95% interval (Fisher z, se = 1 / sqrt(n - 3)).
+pub fn pearson(x: &[f64], y: &[f64]) -> (f64, (f64, f64)) {
+    let m = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / m, y.iter().sum::<f64>() / m);
+    let cov: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let vx: f64 = x.iter().map(|a| (a - mx).powi(2)).sum();
+    let vy: f64 = y.iter().map(|b| (b - my).powi(2)).sum();
+    let r = cov / (vx * vy).sqrt();
+    let z = r.clamp(-0.999_999, 0.999_999).atanh();
+    let se = 1.0 / (m - 3.0).sqrt();
+    (r, ((z - 1.96 * se).tanh(), (z + 1.96 * se).tanh()))
+}
+
+/// `mse-mi-agree` (3.10, Fig 3-17). "Very highly correlated" is read as the scatter plot's
+/// linear (Pearson) correlation being at least 0.9, the usual rule of thumb, with the
+/// whole 95% interval above it; Spearman's rank correlation is reported beside it.
+pub fn mse_mi_agree(p: &Params) -> Result<Outcome, ClaimError> {
+    let random = p.u64("random_masks")? as usize;
+    let seed = p.u64_or("seed", 1)?;
+    let model = Model::new(
+        100.0,
+        Noise::new(1.0, 0.0).map_err(ce)?,
+        Prior::Iid,
+        Normalisation::PerPixel,
+    )
+    .map_err(ce)?;
+    let eval = |masks: &[Vec<f64>]| -> Result<(Vec<f64>, Vec<f64>), ClaimError> {
+        let mut mi = Vec::new();
+        let mut neg_mse = Vec::new();
+        for a in masks {
+            mi.push(mi_circulant(a, &model).map_err(ce)?.seed_bits);
+            neg_mse.push(-mse_circulant(a, &model, 1.0).map_err(ce)?);
+        }
+        Ok((mi, neg_mse))
+    };
+    let all11: Vec<Vec<f64>> = (1u32..1 << 11)
+        .map(|x| (0..11).map(|i| (x >> i & 1) as f64).collect())
+        .collect();
+    use rand::SeedableRng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let rand100: Vec<Vec<f64>> = (0..random)
+        .map(|_| crate::info::montecarlo::RandomMask::OnOff { p: 0.5 }.sample(100, &mut rng))
+        .collect();
+    let mut ev = vec![
+        "t = 1, W = 1, J = 0, theta = 100, IID scene (d_i = theta); MSE = sum_k [1/d + t |a_hat_k|^2/(n(W + pJ))]^-1"
+            .to_string(),
+    ];
+    let mut rhos = Vec::new();
+    for (name, masks) in [
+        ("all 2047 nonzero binary circulants, n = 11", &all11),
+        ("random Bernoulli(1/2) masks, n = 100", &rand100),
+    ] {
+        let (mi, nm) = eval(masks)?;
+        let (rho, (slo, shi)) = spearman(&mi, &nm);
+        let (r, (lo, hi)) = pearson(&mi, &nm);
+        // A disagreeing pair: the MI-best mask and the MSE-best mask, when they differ in ranking.
+        let best_mi = (0..mi.len()).max_by(|&a, &b| mi[a].total_cmp(&mi[b])).unwrap_or(0);
+        let best_mse = (0..nm.len()).max_by(|&a, &b| nm[a].total_cmp(&nm[b])).unwrap_or(0);
+        let pair = if mi[best_mi] > mi[best_mse] && nm[best_mse] > nm[best_mi] {
+            format!(
+                "disagreeing pair: mask #{best_mi} has MI {:.3} bits, MSE {:.4}; mask #{best_mse} has MI {:.3} bits, MSE {:.4}",
+                mi[best_mi], -nm[best_mi], mi[best_mse], -nm[best_mse]
+            )
+        } else {
+            "the MI-best and MSE-best masks coincide".to_string()
+        };
+        ev.push(format!(
+            "{name} ({} masks): Pearson r(MI, -MSE) = {r:.4}, 95% CI [{lo:.4}, {hi:.4}]; Spearman rho = {rho:.4} [{slo:.4}, {shi:.4}]; {pair}",
+            masks.len()
+        ));
+        rhos.push(lo);
+    }
+    let bounds = rhos.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>();
+    let o = if rhos.iter().all(|&lo| lo > 0.9) {
+        Outcome::new(
+            Verdict::Supported,
+            format!("very high correlation: Pearson lower 95% bounds {bounds:?}"),
+        )
+    } else if rhos.iter().all(|&lo| lo > 0.7) {
+        Outcome::new(Verdict::HoldsCorrected, format!("high but not very high correlation: Pearson lower 95% bounds {bounds:?}"))
+            .with_correction("the two scores are highly correlated (Pearson r about 0.8-0.9), not very highly (>= 0.9); some pairs of masks are ranked differently")
+    } else {
+        Outcome::new(
+            Verdict::Refuted,
+            format!("weak correlation: Pearson lower 95% bounds {bounds:?}"),
+        )
+    };
+    Ok(o.with_evidence(ev))
+}
+
+const SNRS: [f64; 6] = [0.1, 1.0, 10.0, 100.0, 1e3, 1e4];
+const BETAS: [f64; 4] = [0.01, 0.1, 0.5, 0.9];
+
+/// W = J = 1 (J/W = 0 dB, as in Figs 3-12/3-13): with J = 0 a box of width m and one of
+/// width n - m have the same AC spectrum and the wider one more DC, so r* >= 1/2 trivially.
+fn model_at(theta: f64, beta: f64) -> Result<Model, ClaimError> {
+    let prior = Prior::exp_decay(beta, DecayExponent::TwoKOverN, DecayNormaliser::One).map_err(ce)?;
+    Model::new(theta, Noise::new(1.0, 1.0).map_err(ce)?, prior, Normalisation::PerPixel).map_err(ce)
+}
+
+/// The width `m` of the best circulant box (pinhole) of length `n`, and its MI.
+pub fn optimal_box(n: usize, model: &Model) -> Result<(usize, f64), InfoError> {
+    let mut best = (1, f64::NEG_INFINITY);
+    for m in 1..=n {
+        let v = mi_circulant(&box_aperture(n, m)?, model)?.seed_bits;
+        if v > best.1 {
+            best = (m, v);
+        }
+    }
+    Ok(best)
+}
+
+/// `pinhole-optimal-size` (3.13, Fig 3-28).
+pub fn pinhole_optimal_size(p: &Params) -> Result<Outcome, ClaimError> {
+    let ns = p.u64_list("n")?;
+    let mut ev = vec![format!("exact FFT MI of every box width m = 1..n, per pixel, exponential-decay prior (u_k = 2k/n, Z = 1), W = J = 1; theta in {SNRS:?}, beta in {BETAS:?}")];
+    let mut shares = Vec::new();
+    let mut grids = Vec::new();
+    for &n in &ns {
+        let n = n as usize;
+        let mut grid = vec![vec![0.0; BETAS.len()]; SNRS.len()];
+        for (i, &t) in SNRS.iter().enumerate() {
+            for (j, &b) in BETAS.iter().enumerate() {
+                grid[i][j] = (optimal_box(n, &model_at(t, b)?).map_err(ce)?.0 as f64 / n as f64).ln();
+            }
+        }
+        // Share of the variance of ln(r*) explained by SNR (row means) and by beta (column means).
+        let all: Vec<f64> = grid.iter().flatten().copied().collect();
+        let mean = all.iter().sum::<f64>() / all.len() as f64;
+        let tot: f64 = all.iter().map(|x| (x - mean).powi(2)).sum();
+        let row: f64 = grid
+            .iter()
+            .map(|r| (r.iter().sum::<f64>() / r.len() as f64 - mean).powi(2) * r.len() as f64)
+            .sum();
+        let col: f64 = (0..BETAS.len())
+            .map(|j| (grid.iter().map(|r| r[j]).sum::<f64>() / SNRS.len() as f64 - mean).powi(2) * SNRS.len() as f64)
+            .sum();
+        let (s_snr, s_beta) = (row / tot, col / tot);
+        shares.push((s_snr, s_beta));
+        let table: Vec<String> = grid
+            .iter()
+            .zip(SNRS)
+            .map(|(r, t)| {
+                format!(
+                    "theta {t}: {}",
+                    r.iter()
+                        .map(|x| format!("{:.4}", x.exp()))
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                )
+            })
+            .collect();
+        ev.push(format!(
+            "n = {n}: optimal r* = m/n (rows: theta; columns: beta {BETAS:?}): {}",
+            table.join("; ")
+        ));
+        ev.push(format!(
+            "n = {n}: variance of ln r* explained by SNR {:.1}%, by beta {:.1}%",
+            100.0 * s_snr,
+            100.0 * s_beta
+        ));
+        grids.push(grid);
+    }
+    if grids.len() >= 2 {
+        let (a, b) = (&grids[0], &grids[grids.len() - 1]);
+        let d = a
+            .iter()
+            .flatten()
+            .zip(b.iter().flatten())
+            .map(|(x, y)| (x.exp() - y.exp()).abs())
+            .fold(0.0, f64::max);
+        ev.push(format!(
+            "convergence in n: largest change of r* between n = {} and n = {}: {d:.4}",
+            ns[0],
+            ns[ns.len() - 1]
+        ));
+    }
+    let v = if shares.iter().all(|&(s, b)| s > 0.5 && s > 2.0 * b) {
+        Verdict::Supported
+    } else {
+        Verdict::Refuted
+    };
+    Ok(Outcome::new(
+        v,
+        format!(
+            "SNR explains {:.0}% of the variation of ln r*, beta {:.0}%",
+            100.0 * shares[0].0,
+            100.0 * shares[0].1
+        ),
+    )
+    .with_evidence(ev))
+}
+
+/// Seed-convention MI of the edge camera: the non-repeating half-plane occluder, whose
+/// transfer matrix integrates the scene, `A_ij = 1/n` for `j <= i` (p = 1/2 on average).
+pub fn edge_mi(n: usize, model: &Model) -> Result<f64, InfoError> {
+    let a = DMatrix::from_fn(n, n, |i, j| if j <= i { 1.0 / n as f64 } else { 0.0 });
+    let q = scene_covariance(model, n)?;
+    mi_dense_matrix(&a, &q, model.noise.power(0.5) / n as f64)
+}
+
+/// `edge-vs-pinhole` (4.1.2, Fig 4-2).
+pub fn edge_vs_pinhole(p: &Params) -> Result<Outcome, ClaimError> {
+    let n = p.u64("n")? as usize;
+    let fixed = [1.0 / 16.0, 1.0 / 8.0, 1.0 / 4.0, 1.0 / 2.0];
+    let mut beaten = 0;
+    let mut total = 0;
+    let mut diffs = vec![Vec::new(); fixed.len()];
+    let mut worst_margin = f64::INFINITY;
+    for &t in &SNRS {
+        for &b in &BETAS {
+            let model = model_at(t, b)?;
+            let e = edge_mi(n, &model).map_err(ce)?;
+            let (_, opt) = optimal_box(n, &model).map_err(ce)?;
+            total += 1;
+            if opt > e {
+                beaten += 1;
+            }
+            worst_margin = worst_margin.min((opt - e) / e);
+            for (k, &pf) in fixed.iter().enumerate() {
+                let m = ((pf * n as f64).round() as usize).max(1);
+                let v = mi_circulant(&box_aperture(n, m).map_err(ce)?, &model)
+                    .map_err(ce)?
+                    .seed_bits;
+                diffs[k].push(100.0 * (e - v) / v);
+            }
+        }
+    }
+    let mean_abs: Vec<f64> = diffs
+        .iter()
+        .map(|d| d.iter().map(|x| x.abs()).sum::<f64>() / d.len() as f64)
+        .collect();
+    let closest = (0..fixed.len())
+        .min_by(|&a, &b| mean_abs[a].total_cmp(&mean_abs[b]))
+        .unwrap_or(0);
+    let mut ev = vec![format!("n = {n}; edge camera: A_ij = 1/n for j <= i (dense log det); pinholes: circulant boxes (FFT); theta in {SNRS:?}, beta in {BETAS:?}, W = J = 1")];
+    ev.push(format!(
+        "the optimally sized pinhole beats the edge camera at {beaten} of {total} conditions (smallest margin {:.1}%)",
+        100.0 * worst_margin
+    ));
+    for (k, &pf) in fixed.iter().enumerate() {
+        ev.push(format!(
+            "edge against the p = {pf} pinhole: mean |difference| {:.1}% (range {:.1}% .. {:.1}%)",
+            mean_abs[k],
+            diffs[k].iter().copied().fold(f64::INFINITY, f64::min),
+            diffs[k].iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        ));
+    }
+    ev.push(format!(
+        "the fixed pinhole closest to the edge camera on average: p = {}",
+        fixed[closest]
+    ));
+    // "Similar to a p = 1/4 pinhole": p = 1/4 is the closest fixed pinhole by a clear margin
+    // (more than 5 points of mean |difference| ahead of every other fixed size).
+    let quarter = 2;
+    let clear = (0..fixed.len()).all(|k| k == quarter || mean_abs[k] > mean_abs[quarter] + 5.0);
+    let o = if beaten < total {
+        Outcome::new(
+            Verdict::Refuted,
+            format!(
+                "the edge camera beats the optimal pinhole at {} of {total} conditions",
+                total - beaten
+            ),
+        )
+    } else if clear {
+        Outcome::new(Verdict::Supported, format!("optimal pinhole beats the edge at {beaten}/{total} conditions; the edge is closest to the p = 1/4 pinhole"))
+    } else {
+        Outcome::new(Verdict::HoldsCorrected, format!("optimal pinhole beats the edge at {beaten}/{total} conditions; p = 1/4 is not clearly the closest fixed pinhole"))
+            .with_correction(format!(
+                "the edge camera is about as close to a p = 1/2 pinhole as to p = 1/4 (mean |difference| {:.1}% and {:.1}% at n = {n}; closest: p = {})",
+                mean_abs[3], mean_abs[quarter], fixed[closest]
+            ))
+    };
+    Ok(o.with_evidence(ev))
+}
