@@ -34,6 +34,7 @@ pub const CHECKERS: &[(&str, Checker)] = &[
     ("mse_mi_agree", checks::design::mse_mi_agree),
     ("pinhole_optimal_size", checks::design::pinhole_optimal_size),
     ("edge_vs_pinhole", checks::design::edge_vs_pinhole),
+    ("ura_menu", checks::design::ura_menu),
 ];
 
 /// The checker registered under `name`.

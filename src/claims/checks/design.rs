@@ -322,3 +322,134 @@ pub fn edge_vs_pinhole(p: &Params) -> Result<Outcome, ClaimError> {
     };
     Ok(o.with_evidence(ev))
 }
+
+/// A flat sequence of length `m` stretched to length `n`: `a_j = s[floor(j m / n)]`.
+pub fn stretch(s: &[u8], n: usize) -> Vec<f64> {
+    let m = s.len();
+    (0..n).map(|j| s[j * m / n] as f64).collect()
+}
+
+/// Per-pixel MI (bits) from a precomputed half spectrum `|a_hat_k|^2`, `k = 0..=n/2`.
+fn mi_from_half(half: &[f64], n: usize, d: &[f64], noise: f64) -> f64 {
+    let denom = n as f64 * noise;
+    let mut s = 0.0;
+    for (k, &pk) in half.iter().enumerate() {
+        let mult = if k == 0 || 2 * k == n { 1.0 } else { 2.0 };
+        s += mult * (d[k] * pk / denom).ln_1p();
+    }
+    s / std::f64::consts::LN_2 / n as f64
+}
+
+/// `ura-menu-near-optimal` (3.5, Fig 3-7): at n = 2^K - 1, the best of the menu (the empty
+/// occluder and Singer masks at every scale 2^k - 1, stretched to n) against the exhaustive optimum.
+pub fn ura_menu(p: &Params) -> Result<Outcome, ClaimError> {
+    let n = p.u64("n")? as usize;
+    let snrs = p.u64("snr_points")? as usize;
+    let betas_n = p.u64("beta_points")? as usize;
+    if !(n + 1).is_power_of_two() || n > 20 {
+        return Err(ClaimError::Param {
+            key: "n".into(),
+            message: "must be 2^K - 1 and at most 20 for the exhaustive search".into(),
+        });
+    }
+    // Menu: empty occluder (all open) and Singer masks at every scale.
+    let mut menu: Vec<(String, Vec<f64>)> = vec![("empty".into(), vec![1.0; n])];
+    let mut m = 3;
+    while m <= n {
+        let c = crate::families::Family::Singer
+            .construct(m as u64)
+            .map_err(|e| ClaimError::Check(e.to_string()))?;
+        menu.push((format!("singer-{m}"), stretch(&c.seq, n)));
+        m = 2 * m + 1;
+    }
+    let half = |a: &[f64]| -> Vec<f64> { crate::info::mi::power_spectrum(a)[..=n / 2].to_vec() };
+    let all: Vec<(f64, Vec<f64>)> = (1u32..1 << n)
+        .map(|x| {
+            let a: Vec<f64> = (0..n).map(|i| (x >> i & 1) as f64).collect();
+            (a.iter().sum::<f64>() / n as f64, half(&a))
+        })
+        .collect();
+    let menu_h: Vec<(f64, Vec<f64>)> = menu
+        .iter()
+        .map(|(_, a)| (a.iter().sum::<f64>() / n as f64, half(a)))
+        .collect();
+    let thetas: Vec<f64> = (0..snrs)
+        .map(|i| 10f64.powf(-2.0 + 7.0 * i as f64 / (snrs - 1).max(1) as f64))
+        .collect();
+    let betas: Vec<f64> = (0..betas_n)
+        .map(|i| 10f64.powf(-3.0 + 3.0 * (i as f64 + 0.5) / betas_n as f64))
+        .collect();
+    use rayon::prelude::*;
+    let rows: Vec<(f64, f64, f64, usize, bool)> = thetas
+        .par_iter()
+        .flat_map(|&t| betas.par_iter().map(move |&b| (t, b)))
+        .map(|(t, b)| {
+            let model = model_at_j(t, b, 0.0);
+            let d = model.scene_spectrum(n).unwrap_or_default();
+            let best_all = all
+                .iter()
+                .map(|(pp, h)| mi_from_half(h, n, &d, model.noise.power(*pp)))
+                .fold(f64::NEG_INFINITY, f64::max);
+            let (bi, best_menu) = menu_h
+                .iter()
+                .enumerate()
+                .map(|(i, (pp, h))| (i, mi_from_half(h, n, &d, model.noise.power(*pp))))
+                .fold((0, f64::NEG_INFINITY), |acc, x| if x.1 > acc.1 { x } else { acc });
+            let gap = (best_all - best_menu) / best_all;
+            (t, b, gap, bi, best_menu <= best_all * (1.0 + 1e-12))
+        })
+        .collect();
+    let worst = rows.iter().copied().fold(
+        (0.0, 0.0, f64::NEG_INFINITY, 0, true),
+        |a, r| if r.2 > a.2 { r } else { a },
+    );
+    let never_beats = rows.iter().all(|r| r.4);
+    let mut counts = vec![0usize; menu.len()];
+    for r in &rows {
+        counts[r.3] += 1;
+    }
+    let ev = vec![
+        format!("n = {n}, W = 1, J = 0, per pixel, exponential-decay prior (u_k = 2k/n, Z = 1); {snrs} SNRs theta in [1e-2, 1e5] x {betas_n} betas in [1e-3, 1]; exhaustive over all {} nonzero masks", all.len()),
+        format!("menu: {:?}; chosen per condition: {:?}", menu.iter().map(|m| m.0.clone()).collect::<Vec<_>>(), counts),
+        format!("worst relative gap of the best menu entry to the exhaustive optimum: {:.4}% at theta = {:.3e}, beta = {:.3e}", 100.0 * worst.2, worst.0, worst.1),
+        format!("the menu never beats the exhaustive optimum: {never_beats}"),
+    ];
+    let v = if !never_beats {
+        Verdict::Refuted
+    } else if worst.2 <= 0.002 {
+        Verdict::Holds
+    } else {
+        Verdict::Refuted
+    };
+    let mut o = Outcome::new(
+        v,
+        format!(
+            "worst gap of the menu to the optimum at n = {n}: {:.3}% over {} conditions",
+            100.0 * worst.2,
+            rows.len()
+        ),
+    );
+    if v == Verdict::Refuted && never_beats {
+        o = o.with_correction(format!(
+            "with the menu stretched by a_j = s[floor(j m / n)], the gap reaches {:.3}% > 0.2% at theta = {:.3e}, beta = {:.3e} (the seed does not say how it resamples its menu)",
+            100.0 * worst.2, worst.0, worst.1
+        ));
+    }
+    Ok(o.with_evidence(ev))
+}
+
+fn model_at_j(theta: f64, beta: f64, j: f64) -> Model {
+    let prior = Prior::exp_decay(
+        beta.clamp(1e-12, 1.0 - 1e-12),
+        DecayExponent::TwoKOverN,
+        DecayNormaliser::One,
+    )
+    .unwrap_or(Prior::Iid);
+    Model::new(
+        theta,
+        Noise::new(1.0, j).expect("W = 1 is valid"),
+        prior,
+        Normalisation::PerPixel,
+    )
+    .expect("theta > 0")
+}
