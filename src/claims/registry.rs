@@ -35,6 +35,7 @@ pub const CHECKERS: &[(&str, Checker)] = &[
     ("pinhole_optimal_size", checks::design::pinhole_optimal_size),
     ("edge_vs_pinhole", checks::design::edge_vs_pinhole),
     ("ura_menu", checks::design::ura_menu),
+    ("effective_pixels", checks::design::effective_pixels),
 ];
 
 /// The checker registered under `name`.

@@ -453,3 +453,105 @@ fn model_at_j(theta: f64, beta: f64, j: f64) -> Model {
     )
     .expect("theta > 0")
 }
+
+/// The menu at length `n = 2^K - 1`: the empty occluder (scale 1) and Singer masks at every
+/// scale `2^k - 1 <= n`, stretched to `n`. Returns `(scale, mask)` pairs.
+pub fn menu(n: usize) -> Result<Vec<(usize, Vec<f64>)>, ClaimError> {
+    let mut out = vec![(1usize, vec![1.0; n])];
+    let mut m = 3;
+    while m <= n {
+        let c = crate::families::Family::Singer
+            .construct(m as u64)
+            .map_err(|e| ClaimError::Check(e.to_string()))?;
+        out.push((m, stretch(&c.seq, n)));
+        m = 2 * m + 1;
+    }
+    Ok(out)
+}
+
+/// `effective-pixels` (3.4, Fig 3-6): the winning menu scale over (SNR, beta).
+pub fn effective_pixels(p: &Params) -> Result<Outcome, ClaimError> {
+    let n = p.u64("n")? as usize;
+    let snrs = p.u64("snr_points")? as usize;
+    let betas_n = p.u64("beta_points")? as usize;
+    if !(n + 1).is_power_of_two() {
+        return Err(ClaimError::Param {
+            key: "n".into(),
+            message: "must be 2^K - 1".into(),
+        });
+    }
+    let menu = menu(n)?;
+    let thetas: Vec<f64> = (0..snrs)
+        .map(|i| 10f64.powf(-2.0 + 8.0 * i as f64 / (snrs - 1).max(1) as f64))
+        .collect();
+    let betas: Vec<f64> = (0..betas_n)
+        .map(|i| 10f64.powf(-3.0 + 3.0 * (i as f64 + 0.5) / betas_n as f64))
+        .collect();
+    let mut grid = vec![vec![0usize; betas.len()]; thetas.len()];
+    for (i, &t) in thetas.iter().enumerate() {
+        for (j, &b) in betas.iter().enumerate() {
+            let model = model_at_j(t, b, 0.0);
+            let mut best = (1usize, f64::NEG_INFINITY);
+            for (scale, a) in &menu {
+                let v = mi_circulant(a, &model).map_err(ce)?.seed_bits;
+                if v > best.1 {
+                    best = (*scale, v);
+                }
+            }
+            grid[i][j] = best.0;
+        }
+    }
+    let up_snr = (0..betas.len()).all(|j| (1..thetas.len()).all(|i| grid[i][j] >= grid[i - 1][j]));
+    let up_beta = (0..thetas.len()).all(|i| (1..betas.len()).all(|j| grid[i][j] >= grid[i][j - 1]));
+    // "Low enough SNR gives few pixels" is an existence statement: search theta downward.
+    let winner = |t: f64, b: f64| -> Result<usize, ClaimError> {
+        let model = model_at_j(t, b, 0.0);
+        let mut best = (1usize, f64::NEG_INFINITY);
+        for (scale, a) in &menu {
+            let v = mi_circulant(a, &model).map_err(ce)?.seed_bits;
+            if v > best.1 {
+                best = (*scale, v);
+            }
+        }
+        Ok(best.0)
+    };
+    let mut theta_low = None;
+    for k in 2..=12 {
+        let t = 10f64.powi(-k);
+        let mut all_low = true;
+        for &b in &betas {
+            all_low &= winner(t, b)? <= 3;
+        }
+        if all_low {
+            theta_low = Some(t);
+            break;
+        }
+    }
+    let low_snr_low = theta_low.is_some();
+    let corr_high_snr = grid[thetas.len() - 1][0] >= 63;
+    let mut ev = vec![format!(
+        "n = {n}, menu scales {:?}, W = 1, J = 0, per pixel, exponential-decay prior (u_k = 2k/n, Z = 1); theta in [1e-2, 1e6] ({snrs} points), beta in [1e-3, 1] ({betas_n} points)",
+        menu.iter().map(|m| m.0).collect::<Vec<_>>()
+    )];
+    for (i, &t) in thetas.iter().enumerate() {
+        ev.push(format!("theta = {t:.2e}: effective pixels over beta = {:?}", grid[i]));
+    }
+    ev.push(format!("non-decreasing in SNR at every beta: {up_snr}; non-decreasing in beta (less correlation) at every SNR: {up_beta}"));
+    ev.push(format!(
+        "an SNR low enough for at most 3 effective pixels at every beta: {}; the most correlated scene reaches >= 63 pixels at the highest SNR: {corr_high_snr}",
+        theta_low.map_or("none down to theta = 1e-12".to_string(), |t| format!("theta = {t:.0e}"))
+    ));
+    let v = if up_snr && up_beta && low_snr_low && corr_high_snr {
+        Verdict::Supported
+    } else {
+        Verdict::Refuted
+    };
+    Ok(Outcome::new(
+        v,
+        format!(
+            "effective pixels rise with SNR ({up_snr}) and with beta ({up_beta}); {} grid points",
+            thetas.len() * betas.len()
+        ),
+    )
+    .with_evidence(ev))
+}
