@@ -33,22 +33,8 @@ fn ranks(v: &[f64]) -> Vec<f64> {
     r
 }
 
-/// Spearman's rank correlation with a 95% interval (Fisher z, se = 1.06 / sqrt(n - 3)).
-pub fn spearman(x: &[f64], y: &[f64]) -> (f64, (f64, f64)) {
-    let (rx, ry) = (ranks(x), ranks(y));
-    let m = rx.len() as f64;
-    let (mx, my) = (rx.iter().sum::<f64>() / m, ry.iter().sum::<f64>() / m);
-    let cov: f64 = rx.iter().zip(&ry).map(|(a, b)| (a - mx) * (b - my)).sum();
-    let vx: f64 = rx.iter().map(|a| (a - mx).powi(2)).sum();
-    let vy: f64 = ry.iter().map(|b| (b - my).powi(2)).sum();
-    let rho = cov / (vx * vy).sqrt();
-    let z = rho.clamp(-0.999_999, 0.999_999).atanh();
-    let se = 1.06 / (m - 3.0).sqrt();
-    (rho, ((z - 1.96 * se).tanh(), (z + 1.96 * se).tanh()))
-}
-
-/// Pearson's correlation with a 95% interval (Fisher z, se = 1 / sqrt(n - 3)).
-pub fn pearson(x: &[f64], y: &[f64]) -> (f64, (f64, f64)) {
+/// Correlation of `x` and `y` with a 95% interval by Fisher's z, `se = factor / sqrt(n - 3)`.
+fn correlation(x: &[f64], y: &[f64], factor: f64) -> (f64, (f64, f64)) {
     let m = x.len() as f64;
     let (mx, my) = (x.iter().sum::<f64>() / m, y.iter().sum::<f64>() / m);
     let cov: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
@@ -56,8 +42,18 @@ pub fn pearson(x: &[f64], y: &[f64]) -> (f64, (f64, f64)) {
     let vy: f64 = y.iter().map(|b| (b - my).powi(2)).sum();
     let r = cov / (vx * vy).sqrt();
     let z = r.clamp(-0.999_999, 0.999_999).atanh();
-    let se = 1.0 / (m - 3.0).sqrt();
+    let se = factor / (m - 3.0).sqrt();
     (r, ((z - 1.96 * se).tanh(), (z + 1.96 * se).tanh()))
+}
+
+/// Spearman's rank correlation with a 95% interval (Fisher z, se = 1.06 / sqrt(n - 3)).
+pub fn spearman(x: &[f64], y: &[f64]) -> (f64, (f64, f64)) {
+    correlation(&ranks(x), &ranks(y), 1.06)
+}
+
+/// Pearson's correlation with a 95% interval (Fisher z, se = 1 / sqrt(n - 3)).
+pub fn pearson(x: &[f64], y: &[f64]) -> (f64, (f64, f64)) {
+    correlation(x, y, 1.0)
 }
 
 /// `mse-mi-agree` (3.10, Fig 3-17). "Very highly correlated" is read as the scatter plot's
@@ -352,16 +348,19 @@ pub fn ura_menu(p: &Params) -> Result<Outcome, ClaimError> {
             message: "must be 2^K - 1 and at most 20 for the exhaustive search".into(),
         });
     }
-    // Menu: empty occluder (all open) and Singer masks at every scale.
-    let mut menu: Vec<(String, Vec<f64>)> = vec![("empty".into(), vec![1.0; n])];
-    let mut m = 3;
-    while m <= n {
-        let c = crate::families::Family::Singer
-            .construct(m as u64)
-            .map_err(|e| ClaimError::Check(e.to_string()))?;
-        menu.push((format!("singer-{m}"), stretch(&c.seq, n)));
-        m = 2 * m + 1;
-    }
+    let menu: Vec<(String, Vec<f64>)> = menu(n)?
+        .into_iter()
+        .map(|(m, a)| {
+            (
+                if m == 1 {
+                    "empty".to_string()
+                } else {
+                    format!("singer-{m}")
+                },
+                a,
+            )
+        })
+        .collect();
     let half = |a: &[f64]| -> Vec<f64> { crate::info::mi::power_spectrum(a)[..=n / 2].to_vec() };
     let all: Vec<(f64, Vec<f64>)> = (1u32..1 << n)
         .map(|x| {
@@ -487,23 +486,7 @@ pub fn effective_pixels(p: &Params) -> Result<Outcome, ClaimError> {
     let betas: Vec<f64> = (0..betas_n)
         .map(|i| 10f64.powf(-3.0 + 3.0 * (i as f64 + 0.5) / betas_n as f64))
         .collect();
-    let mut grid = vec![vec![0usize; betas.len()]; thetas.len()];
-    for (i, &t) in thetas.iter().enumerate() {
-        for (j, &b) in betas.iter().enumerate() {
-            let model = model_at_j(t, b, 0.0);
-            let mut best = (1usize, f64::NEG_INFINITY);
-            for (scale, a) in &menu {
-                let v = mi_circulant(a, &model).map_err(ce)?.seed_bits;
-                if v > best.1 {
-                    best = (*scale, v);
-                }
-            }
-            grid[i][j] = best.0;
-        }
-    }
-    let up_snr = (0..betas.len()).all(|j| (1..thetas.len()).all(|i| grid[i][j] >= grid[i - 1][j]));
-    let up_beta = (0..thetas.len()).all(|i| (1..betas.len()).all(|j| grid[i][j] >= grid[i][j - 1]));
-    // "Low enough SNR gives few pixels" is an existence statement: search theta downward.
+    // The menu scale with the largest MI at (theta, beta).
     let winner = |t: f64, b: f64| -> Result<usize, ClaimError> {
         let model = model_at_j(t, b, 0.0);
         let mut best = (1usize, f64::NEG_INFINITY);
@@ -515,6 +498,15 @@ pub fn effective_pixels(p: &Params) -> Result<Outcome, ClaimError> {
         }
         Ok(best.0)
     };
+    let mut grid = vec![vec![0usize; betas.len()]; thetas.len()];
+    for (i, &t) in thetas.iter().enumerate() {
+        for (j, &b) in betas.iter().enumerate() {
+            grid[i][j] = winner(t, b)?;
+        }
+    }
+    let up_snr = (0..betas.len()).all(|j| (1..thetas.len()).all(|i| grid[i][j] >= grid[i - 1][j]));
+    let up_beta = (0..thetas.len()).all(|i| (1..betas.len()).all(|j| grid[i][j] >= grid[i][j - 1]));
+    // "Low enough SNR gives few pixels" is an existence statement: search theta downward.
     let mut theta_low = None;
     for k in 2..=12 {
         let t = 10f64.powi(-k);
