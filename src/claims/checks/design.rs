@@ -336,6 +336,20 @@ fn mi_from_half(half: &[f64], n: usize, d: &[f64], noise: f64) -> f64 {
     s / std::f64::consts::LN_2 / n as f64
 }
 
+/// `points` values spaced evenly in `log10` from `10^lo` to `10^(lo + span)`: the end points
+/// themselves (`ends = true`) or the midpoints of `points` equal cells (`ends = false`).
+fn log_grid(lo: f64, span: f64, points: usize, ends: bool) -> Vec<f64> {
+    (0..points)
+        .map(|i| {
+            if ends {
+                10f64.powf(lo + span * i as f64 / (points - 1).max(1) as f64)
+            } else {
+                10f64.powf(lo + span * (i as f64 + 0.5) / points as f64)
+            }
+        })
+        .collect()
+}
+
 /// `ura-menu-near-optimal` (3.5, Fig 3-7): at n = 2^K - 1, the best of the menu (the empty
 /// occluder and Singer masks at every scale 2^k - 1, stretched to n) against the exhaustive optimum.
 pub fn ura_menu(p: &Params) -> Result<Outcome, ClaimError> {
@@ -372,12 +386,7 @@ pub fn ura_menu(p: &Params) -> Result<Outcome, ClaimError> {
         .iter()
         .map(|(_, a)| (a.iter().sum::<f64>() / n as f64, half(a)))
         .collect();
-    let thetas: Vec<f64> = (0..snrs)
-        .map(|i| 10f64.powf(-2.0 + 7.0 * i as f64 / (snrs - 1).max(1) as f64))
-        .collect();
-    let betas: Vec<f64> = (0..betas_n)
-        .map(|i| 10f64.powf(-3.0 + 3.0 * (i as f64 + 0.5) / betas_n as f64))
-        .collect();
+    let (thetas, betas) = (log_grid(-2.0, 7.0, snrs, true), log_grid(-3.0, 3.0, betas_n, false));
     use rayon::prelude::*;
     let rows: Vec<(f64, f64, f64, usize, bool)> = thetas
         .par_iter()
@@ -480,12 +489,7 @@ pub fn effective_pixels(p: &Params) -> Result<Outcome, ClaimError> {
         });
     }
     let menu = menu(n)?;
-    let thetas: Vec<f64> = (0..snrs)
-        .map(|i| 10f64.powf(-2.0 + 8.0 * i as f64 / (snrs - 1).max(1) as f64))
-        .collect();
-    let betas: Vec<f64> = (0..betas_n)
-        .map(|i| 10f64.powf(-3.0 + 3.0 * (i as f64 + 0.5) / betas_n as f64))
-        .collect();
+    let (thetas, betas) = (log_grid(-2.0, 8.0, snrs, true), log_grid(-3.0, 3.0, betas_n, false));
     // The menu scale with the largest MI at (theta, beta).
     let winner = |t: f64, b: f64| -> Result<usize, ClaimError> {
         let model = model_at_j(t, b, 0.0);
