@@ -202,7 +202,6 @@ impl Visitor for ChunkVisitor<'_> {
     fn push_one(&mut self, t: usize, ones: usize) {
         self.screen.push_one(t, ones);
     }
-    fn pop_one(&mut self, _ones: usize) {}
     fn leaf(&mut self, a: &[u8]) {
         self.out.words += 1;
         let (n, k) = (self.n, self.k);

@@ -21,10 +21,9 @@ pub struct Chunk {
 
 /// Visitor called for every step of the recursion.
 pub trait Visitor {
-    /// Position `t` (1-based) was set to 1 (`ones` ones now placed, counting it).
+    /// Position `t` (1-based) was set to 1 (`ones` ones now placed, counting it). There is no
+    /// undo: a visitor keeps its state per number of ones, so a later push overwrites it.
     fn push_one(&mut self, t: usize, ones: usize);
-    /// Undo the last `push_one`.
-    fn pop_one(&mut self, ones: usize);
     /// A complete Lyndon word `a[1..=n]` of the target weight.
     fn leaf(&mut self, a: &[u8]);
 }
@@ -74,12 +73,6 @@ pub fn walk_chunk<V: Visitor>(n: usize, chunk: &Chunk, v: &mut V) {
         }
     }
     rec(n, chunk.k, chunk.prefix.len() + 1, chunk.p, ones, &mut a, v);
-    for &b in chunk.prefix.iter().rev() {
-        if b == 1 {
-            v.pop_one(ones);
-            ones -= 1;
-        }
-    }
 }
 
 fn rec<V: Visitor>(n: usize, k: usize, t: usize, p: usize, ones: usize, a: &mut [u8], v: &mut V) {
@@ -98,16 +91,12 @@ fn rec<V: Visitor>(n: usize, k: usize, t: usize, p: usize, ones: usize, a: &mut 
             v.push_one(t, o);
         }
         rec(n, k, t + 1, p, o, a, v);
-        if prev == 1 {
-            v.pop_one(o);
-        }
     }
     // Branch 2: a[t] = 1 > a[t - p] = 0 (new period t).
     if prev == 0 && ones < k && ones + 1 + (n - t) >= k {
         a[t] = 1;
         v.push_one(t, ones + 1);
         rec(n, k, t + 1, t, ones + 1, a, v);
-        v.pop_one(ones + 1);
     }
     a[t] = 0;
 }
@@ -119,7 +108,6 @@ mod tests {
     struct Collect(Vec<Vec<u8>>);
     impl Visitor for Collect {
         fn push_one(&mut self, _: usize, _: usize) {}
-        fn pop_one(&mut self, _: usize) {}
         fn leaf(&mut self, a: &[u8]) {
             self.0.push(a.to_vec());
         }
