@@ -57,6 +57,22 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("pstar", |b| b.iter(|| pstar(black_box(1.0), black_box(10.0))));
     g.finish();
+    // Issue 5 target: `umbra design` at n = 1023 in under 2 s (every candidate, edge included).
+    let mut g = c.benchmark_group("design");
+    g.sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(5));
+    let model = umbra::design::design_model(100.0, 0.1, 1.0).unwrap();
+    let opt = umbra::design::rank::Options::default();
+    g.bench_function("rank_n1023", |b| {
+        b.iter(|| umbra::design::rank::rank(black_box(1023), &model, &opt).unwrap())
+    });
+    // Toeplitz SVD (issue 5): one n = 512 singular value decomposition.
+    let t = umbra::info::toeplitz::toeplitz_from_symbol(&[(0, 1.0), (1, 1.0), (2, 1.0), (4, 1.0)], 512).unwrap();
+    g.bench_function("toeplitz_svd_n512", |b| {
+        b.iter(|| umbra::info::toeplitz::singular_values(black_box(&t)))
+    });
+    g.finish();
 }
 
 criterion_group!(benches, bench);

@@ -185,6 +185,39 @@ pub fn measure() -> Result<Vec<Table>, InfoError> {
         reference: "exact integer determinant (multimodular)".into(),
         points: pts,
     });
+
+    // Szego / Parter (issue 5): the finite-n singular-value mean of T_n(1 - 0.7 e^{if})
+    // against its closed-form limit; the error is the finite-n effect, O(1/n).
+    use crate::info::toeplitz::{parter_limit, singular_values, szego_mean, toeplitz_from_symbol};
+    let co = [(0i64, 1.0), (1, -0.7)];
+    let f = |s: f64| (10.0 * s * s).ln_1p();
+    let (a, b): (f64, f64) = (1.0 + 10.0 * 1.49, 2.0 * 10.0 * 0.7);
+    let closed = ((a + (a * a - b * b).sqrt()) / 2.0).ln();
+    let mut pts = Vec::new();
+    for n in [64usize, 256, 1024] {
+        let t = toeplitz_from_symbol(&co, n)?;
+        let (v, secs) = time(|| szego_mean(&singular_values(&t), f));
+        pts.push(Point {
+            setting: format!("n = {n}"),
+            error: (v - closed).abs() / closed,
+            seconds: secs,
+            note: "nalgebra SVD".into(),
+        });
+    }
+    let (q, secs) = time(|| parter_limit(&co, f, 1e-12));
+    let q = q?;
+    pts.push(Point {
+        setting: "quadrature of the limit".into(),
+        error: (q.value - closed).abs() / closed,
+        seconds: secs,
+        note: format!("two-rule error estimate {:.1e}, {} evaluations", q.error, q.evaluations),
+    });
+    tables.push(Table {
+        method: "Szego / Parter mean over singular values (fixed symbol 1 - 0.7 e^(if), F = ln(1 + 10 s^2))".into(),
+        reference: "closed form ln((A + sqrt(A^2 - B^2)) / 2)".into(),
+        points: pts,
+    });
+
     Ok(tables)
 }
 

@@ -7,6 +7,7 @@
 
 pub mod accuracy;
 pub mod claims;
+pub mod design;
 pub mod exact;
 pub mod families;
 pub mod info;

@@ -85,3 +85,119 @@ pub fn log_line_chart(title: &str, x_label: &str, y_label: &str, series: &[Serie
     }
     Ok(svg)
 }
+
+/// Render a horizontal bar chart to SVG text: one bar per `(label, value)`, top to bottom in
+/// the order given, each labelled with its name and value. Values must be finite and `>= 0`.
+pub fn bar_chart(title: &str, x_label: &str, bars: &[(String, f64)]) -> Result<String, String> {
+    if bars.is_empty() || bars.iter().any(|b| !(b.1.is_finite() && b.1 >= 0.0)) {
+        return Err("a bar chart needs at least one bar, each finite and >= 0".into());
+    }
+    let xmax = bars.iter().map(|b| b.1).fold(0.0, f64::max).max(1e-300) * 1.02;
+    let k = bars.len() as f64;
+    let mut svg = String::new();
+    {
+        let height = (80 + 34 * bars.len()) as u32;
+        let root = SVGBackend::with_string(&mut svg, (900, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 20))
+            .margin(15)
+            .x_label_area_size(40)
+            .y_label_area_size(10)
+            .build_cartesian_2d(0.0..xmax, 0.0..k)
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .disable_y_mesh()
+            .disable_y_axis()
+            .x_desc(x_label)
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for (i, (name, v)) in bars.iter().enumerate() {
+            let y = k - i as f64;
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(0.0, y - 0.85), (*v, y - 0.15)],
+                    BLUE.mix(0.35).filled(),
+                )))
+                .map_err(|e| e.to_string())?;
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    format!("{name}: {v:.4}"),
+                    (xmax * 0.01, y - 0.35),
+                    ("sans-serif", 14),
+                )))
+                .map_err(|e| e.to_string())?;
+        }
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(svg)
+}
+
+/// Render a heat map of discrete values to SVG text: cell `(i, j)` of `grid` (row `i` along
+/// `ys`, column `j` along `xs`) is coloured by its value, one colour per distinct value, with
+/// a legend. `xs` and `ys` are cell centres, evenly spaced (pass `log10` values for a log axis).
+pub fn heat_map(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    xs: &[f64],
+    ys: &[f64],
+    grid: &[Vec<usize>],
+) -> Result<String, String> {
+    if xs.len() < 2 || ys.len() < 2 || grid.len() != ys.len() || grid.iter().any(|r| r.len() != xs.len()) {
+        return Err("a heat map needs at least 2 x 2 cells and a grid of ys.len() rows of xs.len() values".into());
+    }
+    let mut levels: Vec<usize> = grid.iter().flatten().copied().collect();
+    levels.sort_unstable();
+    levels.dedup();
+    let (dx, dy) = (xs[1] - xs[0], ys[1] - ys[0]);
+    let colour = |v: usize| {
+        let i = levels.iter().position(|&l| l == v).unwrap_or(0);
+        HSLColor(0.7 * (1.0 - i as f64 / (levels.len() - 1).max(1) as f64), 0.8, 0.5)
+    };
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (900, 600)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let (left, right) = root.split_horizontally(740);
+        let mut chart = ChartBuilder::on(&left)
+            .caption(title, ("sans-serif", 18))
+            .margin(15)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(
+                xs[0] - dx / 2.0..xs[xs.len() - 1] + dx / 2.0,
+                ys[0] - dy / 2.0..ys[ys.len() - 1] + dy / 2.0,
+            )
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(x_label)
+            .y_desc(y_label)
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for (i, row) in grid.iter().enumerate() {
+            chart
+                .draw_series(row.iter().enumerate().map(|(j, &v)| {
+                    Rectangle::new(
+                        [(xs[j] - dx / 2.0, ys[i] - dy / 2.0), (xs[j] + dx / 2.0, ys[i] + dy / 2.0)],
+                        colour(v).filled(),
+                    )
+                }))
+                .map_err(|e| e.to_string())?;
+        }
+        for (k, &l) in levels.iter().enumerate() {
+            let y = 60 + 24 * k as i32;
+            right
+                .draw(&Rectangle::new([(10, y), (30, y + 18)], colour(l).filled()))
+                .map_err(|e| e.to_string())?;
+            right
+                .draw(&Text::new(format!("{l}"), (36, y + 2), ("sans-serif", 14)))
+                .map_err(|e| e.to_string())?;
+        }
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(svg)
+}

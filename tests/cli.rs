@@ -100,3 +100,36 @@ fn verify_rejects_unknown_claims() {
     assert_eq!(code, 2);
     assert!(err.contains("no claim"), "{err}");
 }
+
+#[test]
+fn design_reports_a_recommendation_and_refuses_impossible_conditions() {
+    let dir = std::env::temp_dir().join(format!("umbra-design-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("best.npy");
+    let svg = dir.join("bars.svg");
+    let (code, stdout, _) = umbra(&[
+        "design", "--n", "63", "--theta", "100", "--beta", "0.1", "--out", out.to_str().unwrap(), "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0);
+    assert!(stdout.contains("<- recommended") && stdout.contains("effective pixels"));
+    assert!(std::fs::read(&out).unwrap().starts_with(b"\x93NUMPY"));
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    let (code, _, err) = umbra(&["design", "--n", "1", "--theta", "1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("at least 2 pixels"), "{err}");
+    let (code, _, err) = umbra(&["design", "--n", "31", "--theta", "1", "--w", "0", "--j", "0"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("W + J"), "{err}");
+    let (code, _, err) = umbra(&["design", "--n", "31", "--theta", "1", "--beta", "1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("beta"), "{err}");
+    let (code, _, err) = umbra(&["design", "--n", "31", "--theta", "1", "--p", "0.01"]);
+    assert_eq!(code, 0);
+    assert!(err.contains("substituted"), "{err}");
+    let (code, stdout, _) = umbra(&["design", "--n", "31", "--theta", "1", "--json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert!(v["candidates"].as_array().unwrap().len() >= 6);
+    let _ = std::fs::remove_dir_all(&dir);
+}

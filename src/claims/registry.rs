@@ -36,6 +36,8 @@ pub const CHECKERS: &[(&str, Checker)] = &[
     ("edge_vs_pinhole", checks::design::edge_vs_pinhole),
     ("ura_menu", checks::design::ura_menu),
     ("effective_pixels", checks::design::effective_pixels),
+    ("szego_parter", checks::toeplitz::szego_parter),
+    ("grey_entries", checks::grey::grey_entries),
 ];
 
 /// The checker registered under `name`.

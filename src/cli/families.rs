@@ -3,7 +3,6 @@
 use super::{fail, print_json};
 use std::path::PathBuf;
 use umbra::families::{Family, ALL_FAMILIES};
-use umbra::mask::Mask;
 
 /// Largest `--below` accepted by `families`.
 const MAX_BELOW: u64 = 100_000_000;
@@ -88,18 +87,8 @@ pub fn construct(a: ConstructArgs) -> i32 {
         Err(e) => return fail(e),
     };
     if let Some(path) = a.out {
-        let bytes = if path.extension().is_some_and(|e| e == "npy") {
-            match Mask::new(1, c.seq.len(), c.seq.clone()) {
-                Ok(m) => umbra::mask::npy::to_npy(&m),
-                Err(e) => return fail(e),
-            }
-        } else {
-            let mut s: String = c.seq.iter().map(|&b| if b == 1 { '1' } else { '0' }).collect();
-            s.push('\n');
-            s.into_bytes()
-        };
-        if let Err(e) = umbra::io::atomic_write(&path, &bytes) {
-            return fail(format!("cannot write {}: {e}", path.display()));
+        if let Err(e) = super::mask::write_mask_file(&path, &c.seq) {
+            return fail(e);
         }
         eprintln!(
             "wrote {} ({} cells, {} ones, claimed {:?})",

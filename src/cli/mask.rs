@@ -40,6 +40,19 @@ pub fn read_mask(seq: Option<String>, file: Option<PathBuf>) -> Result<Mask, Mas
     }
 }
 
+/// Write a 1D 0/1 mask atomically: `.npy` (uint8, shape `(n,)`) by extension, otherwise one
+/// line of `0`/`1` characters.
+pub fn write_mask_file(path: &std::path::Path, seq: &[u8]) -> Result<(), String> {
+    let bytes = if path.extension().is_some_and(|e| e == "npy") {
+        umbra::mask::npy::to_npy(&Mask::new(1, seq.len(), seq.to_vec()).map_err(|e| e.to_string())?)
+    } else {
+        let mut s: String = seq.iter().map(|&b| if b == 1 { '1' } else { '0' }).collect();
+        s.push('\n');
+        s.into_bytes()
+    };
+    umbra::io::atomic_write(path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
 pub fn run(cmd: MaskCommand) -> i32 {
     let MaskCommand::Check {
         seq,

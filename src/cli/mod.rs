@@ -1,9 +1,10 @@
 //! Command-line interface. Each subcommand lives in its own file; all of them
 //! return an exit code (0 success, 1 a failed check or regression, 2 bad input).
 
+mod design;
 mod det;
 mod families;
-mod info;
+pub(crate) mod info;
 mod mask;
 mod maxdet;
 mod verify;
@@ -31,6 +32,8 @@ enum Command {
     Families(families::Args),
     /// Build one family's sequence and print or save it.
     Construct(families::ConstructArgs),
+    /// Rank candidate apertures (flat menus, pinhole, random, edge, open, lens) by MI and MSE.
+    Design(design::Args),
     /// Exact determinant of a circulant.
     Det(det::Args),
     /// Exact finite-n MI and LMMSE error of a mask (FFT).
@@ -91,6 +94,7 @@ pub fn run() -> i32 {
         Command::Families(a) => families::run(a),
         Command::Construct(a) => families::construct(a),
         Command::Det(a) => det::run(a),
+        Command::Design(a) => design::run(a),
         Command::Maxdet { command } => maxdet::run(command),
         Command::Mi(a) => info::mi(a),
         Command::Limit(a) => info::limit(a),

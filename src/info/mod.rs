@@ -18,6 +18,7 @@ pub mod montecarlo;
 pub mod quad;
 pub mod special;
 pub mod spectrum;
+pub mod toeplitz;
 
 /// Errors of the information engine: each names the bad parameter and what is accepted.
 #[derive(Debug, Clone, PartialEq)]

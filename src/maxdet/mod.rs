@@ -11,6 +11,7 @@ pub mod checkpoint;
 pub mod exhaustive;
 pub mod gap;
 pub mod greedy;
+pub mod grey;
 pub mod necklace;
 pub mod satellites;
 pub mod screen;

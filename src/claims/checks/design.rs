@@ -4,11 +4,13 @@
 use crate::claims::params::Params;
 use crate::claims::{ClaimError, Outcome, Verdict};
 use crate::info::apertures::box_aperture;
-use crate::info::dense::{mi_dense_matrix, scene_covariance};
 use crate::info::mi::{mi_circulant, mse_circulant};
 use crate::info::model::{DecayExponent, DecayNormaliser, Model, Noise, Normalisation, Prior};
+use crate::design::edge::edge_mi;
+use crate::design::design_model;
+use crate::design::menu::{balanced_stretches, effective_pixel_map, singer_menu, winning_scale};
+use crate::design::pinhole::optimal_box;
 use crate::info::InfoError;
-use nalgebra::DMatrix;
 
 fn ce(e: InfoError) -> ClaimError {
     ClaimError::Check(e.to_string())
@@ -143,18 +145,6 @@ fn model_at(theta: f64, beta: f64) -> Result<Model, ClaimError> {
     Model::new(theta, Noise::new(1.0, 1.0).map_err(ce)?, prior, Normalisation::PerPixel).map_err(ce)
 }
 
-/// The width `m` of the best circulant box (pinhole) of length `n`, and its MI.
-pub fn optimal_box(n: usize, model: &Model) -> Result<(usize, f64), InfoError> {
-    let mut best = (1, f64::NEG_INFINITY);
-    for m in 1..=n {
-        let v = mi_circulant(&box_aperture(n, m)?, model)?.seed_bits;
-        if v > best.1 {
-            best = (m, v);
-        }
-    }
-    Ok(best)
-}
-
 /// `pinhole-optimal-size` (3.13, Fig 3-28).
 pub fn pinhole_optimal_size(p: &Params) -> Result<Outcome, ClaimError> {
     let ns = p.u64_list("n")?;
@@ -236,14 +226,6 @@ pub fn pinhole_optimal_size(p: &Params) -> Result<Outcome, ClaimError> {
     .with_evidence(ev))
 }
 
-/// Seed-convention MI of the edge camera: the non-repeating half-plane occluder, whose
-/// transfer matrix integrates the scene, `A_ij = 1/n` for `j <= i` (p = 1/2 on average).
-pub fn edge_mi(n: usize, model: &Model) -> Result<f64, InfoError> {
-    let a = DMatrix::from_fn(n, n, |i, j| if j <= i { 1.0 / n as f64 } else { 0.0 });
-    let q = scene_covariance(model, n)?;
-    mi_dense_matrix(&a, &q, model.noise.power(0.5) / n as f64)
-}
-
 /// `edge-vs-pinhole` (4.1.2, Fig 4-2).
 pub fn edge_vs_pinhole(p: &Params) -> Result<Outcome, ClaimError> {
     let n = p.u64("n")? as usize;
@@ -319,12 +301,6 @@ pub fn edge_vs_pinhole(p: &Params) -> Result<Outcome, ClaimError> {
     Ok(o.with_evidence(ev))
 }
 
-/// A flat sequence of length `m` stretched to length `n`: `a_j = s[floor(j m / n)]`.
-pub fn stretch(s: &[u8], n: usize) -> Vec<f64> {
-    let m = s.len();
-    (0..n).map(|j| s[j * m / n] as f64).collect()
-}
-
 /// Per-pixel MI (bits) from a precomputed half spectrum `|a_hat_k|^2`, `k = 0..=n/2`.
 fn mi_from_half(half: &[f64], n: usize, d: &[f64], noise: f64) -> f64 {
     let denom = n as f64 * noise;
@@ -362,8 +338,10 @@ pub fn ura_menu(p: &Params) -> Result<Outcome, ClaimError> {
             message: "must be 2^K - 1 and at most 20 for the exhaustive search".into(),
         });
     }
-    let menu: Vec<(String, Vec<f64>)> = menu(n)?
+    let menu: Vec<(String, Vec<f64>)> = singer_menu(n)
+        .map_err(ClaimError::Check)?
         .into_iter()
+        .map(|e| (e.scale, e.mask))
         .map(|(m, a)| {
             (
                 if m == 1 {
@@ -376,6 +354,21 @@ pub fn ura_menu(p: &Params) -> Result<Outcome, ClaimError> {
         })
         .collect();
     let half = |a: &[f64]| -> Vec<f64> { crate::info::mi::power_spectrum(a)[..=n / 2].to_vec() };
+    // Every balanced stretching of every menu entry (the seed does not say which it uses).
+    let mut variants: Vec<(f64, Vec<f64>)> = vec![];
+    for e in singer_menu(n).map_err(ClaimError::Check)? {
+        let seq: Vec<u8> = if e.scale == 1 {
+            vec![1]
+        } else {
+            crate::families::Family::Singer
+                .construct(e.scale as u64)
+                .map_err(|x| ClaimError::Check(x.to_string()))?
+                .seq
+        };
+        for a in balanced_stretches(&seq, n, 10_000) {
+            variants.push((a.iter().sum::<f64>() / n as f64, half(&a)));
+        }
+    }
     let all: Vec<(f64, Vec<f64>)> = (1u32..1 << n)
         .map(|x| {
             let a: Vec<f64> = (0..n).map(|i| (x >> i & 1) as f64).collect();
@@ -388,11 +381,11 @@ pub fn ura_menu(p: &Params) -> Result<Outcome, ClaimError> {
         .collect();
     let (thetas, betas) = (log_grid(-2.0, 7.0, snrs, true), log_grid(-3.0, 3.0, betas_n, false));
     use rayon::prelude::*;
-    let rows: Vec<(f64, f64, f64, usize, bool)> = thetas
+    let rows: Vec<(f64, f64, f64, usize, bool, f64)> = thetas
         .par_iter()
         .flat_map(|&t| betas.par_iter().map(move |&b| (t, b)))
         .map(|(t, b)| {
-            let model = model_at_j(t, b, 0.0);
+            let model = design_model(t, b, 0.0).expect("grid conditions are valid: theta > 0, beta clamped into (0, 1)");
             let d = model.scene_spectrum(n).unwrap_or_default();
             let best_all = all
                 .iter()
@@ -403,12 +396,17 @@ pub fn ura_menu(p: &Params) -> Result<Outcome, ClaimError> {
                 .enumerate()
                 .map(|(i, (pp, h))| (i, mi_from_half(h, n, &d, model.noise.power(*pp))))
                 .fold((0, f64::NEG_INFINITY), |acc, x| if x.1 > acc.1 { x } else { acc });
+            let best_var = variants
+                .iter()
+                .map(|(pp, h)| mi_from_half(h, n, &d, model.noise.power(*pp)))
+                .fold(f64::NEG_INFINITY, f64::max);
             let gap = (best_all - best_menu) / best_all;
-            (t, b, gap, bi, best_menu <= best_all * (1.0 + 1e-12))
+            let gap_var = (best_all - best_var) / best_all;
+            (t, b, gap, bi, best_menu <= best_all * (1.0 + 1e-12) && best_var <= best_all * (1.0 + 1e-12), gap_var)
         })
         .collect();
     let worst = rows.iter().copied().fold(
-        (0.0, 0.0, f64::NEG_INFINITY, 0, true),
+        (0.0, 0.0, f64::NEG_INFINITY, 0, true, 0.0),
         |a, r| if r.2 > a.2 { r } else { a },
     );
     let never_beats = rows.iter().all(|r| r.4);
@@ -421,7 +419,59 @@ pub fn ura_menu(p: &Params) -> Result<Outcome, ClaimError> {
         format!("menu: {:?}; chosen per condition: {:?}", menu.iter().map(|m| m.0.clone()).collect::<Vec<_>>(), counts),
         format!("worst relative gap of the best menu entry to the exhaustive optimum: {:.4}% at theta = {:.3e}, beta = {:.3e}", 100.0 * worst.2, worst.0, worst.1),
         format!("the menu never beats the exhaustive optimum: {never_beats}"),
+        format!(
+            "with the best of all {} balanced stretchings (each cell of a length-m mask covering floor(n/m) or ceil(n/m) pixels), the worst gap is {:.4}%",
+            variants.len(),
+            100.0 * rows.iter().map(|r| r.5).fold(0.0, f64::max)
+        ),
     ];
+    let worst_var = rows.iter().map(|r| r.5).fold(0.0, f64::max);
+    let mut ev = ev;
+    // Fig 3-8: at a larger n = 2^K - 1, the menu against greedy bit-flip search started from
+    // the best menu entry and from random rows (greedy can only improve on its start).
+    let gn = p.u64_or("greedy_n", 0)? as usize;
+    if gn > 0 {
+        let gm = singer_menu(gn).map_err(ClaimError::Check)?;
+        let starts = p.u64_or("greedy_random_starts", 2)? as usize;
+        let conds: Vec<(f64, f64)> = log_grid(-1.0, 5.0, 4, true)
+            .into_iter()
+            .flat_map(|t| [0.01, 0.3].into_iter().map(move |b| (t, b)))
+            .collect();
+        let res: Result<Vec<(f64, f64, f64, f64)>, ClaimError> = conds
+            .par_iter()
+            .map(|&(t, b)| {
+                let model = design_model(t, b, 0.0).map_err(ce)?;
+                let scale = winning_scale(&gm, &model).map_err(ce)?;
+                let start = &gm.iter().find(|e| e.scale == scale).expect("winner is in the menu").mask;
+                let menu_mi = mi_circulant(start, &model).map_err(ce)?.seed_bits;
+                let mut best = crate::design::greedy::greedy_mi(start, &model, 50).map_err(ce)?.1;
+                for r in 0..starts {
+                    use rand::{RngExt, SeedableRng};
+                    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+                    rng.set_stream(r as u64 + 1);
+                    let a: Vec<f64> = (0..gn).map(|_| (rng.random::<f64>() < 0.5) as u8 as f64).collect();
+                    best = best.max(crate::design::greedy::greedy_mi(&a, &model, 50).map_err(ce)?.1);
+                }
+                Ok((t, b, menu_mi, best))
+            })
+            .collect();
+        let res = res?;
+        let worst_g = res.iter().map(|r| (r.3 - r.2) / r.3).fold(0.0, f64::max);
+        for r in &res {
+            ev.push(format!(
+                "n = {gn}, theta = {:.1e}, beta = {}: best menu {:.4} bits, best greedy {:.4} bits (menu short by {:.3}%)",
+                r.0,
+                r.1,
+                r.2,
+                r.3,
+                100.0 * (r.3 - r.2) / r.3
+            ));
+        }
+        ev.push(format!(
+            "n = {gn}: greedy search ({starts} random starts plus the menu winner) beats the menu by at most {:.3}%",
+            100.0 * worst_g
+        ));
+    }
     let v = if !never_beats {
         Verdict::Refuted
     } else if worst.2 <= 0.002 {
@@ -439,42 +489,11 @@ pub fn ura_menu(p: &Params) -> Result<Outcome, ClaimError> {
     );
     if v == Verdict::Refuted && never_beats {
         o = o.with_correction(format!(
-            "with the menu stretched by a_j = s[floor(j m / n)], the gap reaches {:.3}% > 0.2% at theta = {:.3e}, beta = {:.3e} (the seed does not say how it resamples its menu)",
-            100.0 * worst.2, worst.0, worst.1
+            "with the menu stretched by a_j = s[floor(j m / n)], the gap reaches {:.3}% > 0.2% at theta = {:.3e}, beta = {:.3e}; with the best of every balanced stretching it is still {:.3}% (the seed does not say how it resamples its menu)",
+            100.0 * worst.2, worst.0, worst.1, 100.0 * worst_var
         ));
     }
     Ok(o.with_evidence(ev))
-}
-
-fn model_at_j(theta: f64, beta: f64, j: f64) -> Model {
-    let prior = Prior::exp_decay(
-        beta.clamp(1e-12, 1.0 - 1e-12),
-        DecayExponent::TwoKOverN,
-        DecayNormaliser::One,
-    )
-    .unwrap_or(Prior::Iid);
-    Model::new(
-        theta,
-        Noise::new(1.0, j).expect("W = 1 is valid"),
-        prior,
-        Normalisation::PerPixel,
-    )
-    .expect("theta > 0")
-}
-
-/// The menu at length `n = 2^K - 1`: the empty occluder (scale 1) and Singer masks at every
-/// scale `2^k - 1 <= n`, stretched to `n`. Returns `(scale, mask)` pairs.
-pub fn menu(n: usize) -> Result<Vec<(usize, Vec<f64>)>, ClaimError> {
-    let mut out = vec![(1usize, vec![1.0; n])];
-    let mut m = 3;
-    while m <= n {
-        let c = crate::families::Family::Singer
-            .construct(m as u64)
-            .map_err(|e| ClaimError::Check(e.to_string()))?;
-        out.push((m, stretch(&c.seq, n)));
-        m = 2 * m + 1;
-    }
-    Ok(out)
 }
 
 /// `effective-pixels` (3.4, Fig 3-6): the winning menu scale over (SNR, beta).
@@ -488,26 +507,12 @@ pub fn effective_pixels(p: &Params) -> Result<Outcome, ClaimError> {
             message: "must be 2^K - 1".into(),
         });
     }
-    let menu = menu(n)?;
+    let entries = singer_menu(n).map_err(ClaimError::Check)?;
     let (thetas, betas) = (log_grid(-2.0, 8.0, snrs, true), log_grid(-3.0, 3.0, betas_n, false));
-    // The menu scale with the largest MI at (theta, beta).
     let winner = |t: f64, b: f64| -> Result<usize, ClaimError> {
-        let model = model_at_j(t, b, 0.0);
-        let mut best = (1usize, f64::NEG_INFINITY);
-        for (scale, a) in &menu {
-            let v = mi_circulant(a, &model).map_err(ce)?.seed_bits;
-            if v > best.1 {
-                best = (*scale, v);
-            }
-        }
-        Ok(best.0)
+        winning_scale(&entries, &design_model(t, b, 0.0).map_err(ce)?).map_err(ce)
     };
-    let mut grid = vec![vec![0usize; betas.len()]; thetas.len()];
-    for (i, &t) in thetas.iter().enumerate() {
-        for (j, &b) in betas.iter().enumerate() {
-            grid[i][j] = winner(t, b)?;
-        }
-    }
+    let grid = effective_pixel_map(&entries, &thetas, &betas).map_err(ce)?;
     let up_snr = (0..betas.len()).all(|j| (1..thetas.len()).all(|i| grid[i][j] >= grid[i - 1][j]));
     let up_beta = (0..thetas.len()).all(|i| (1..betas.len()).all(|j| grid[i][j] >= grid[i][j - 1]));
     // "Low enough SNR gives few pixels" is an existence statement: search theta downward.
@@ -527,7 +532,7 @@ pub fn effective_pixels(p: &Params) -> Result<Outcome, ClaimError> {
     let corr_high_snr = grid[thetas.len() - 1][0] >= 63;
     let mut ev = vec![format!(
         "n = {n}, menu scales {:?}, W = 1, J = 0, per pixel, exponential-decay prior (u_k = 2k/n, Z = 1); theta in [1e-2, 1e6] ({snrs} points), beta in [1e-3, 1] ({betas_n} points)",
-        menu.iter().map(|m| m.0).collect::<Vec<_>>()
+        entries.iter().map(|m| m.scale).collect::<Vec<_>>()
     )];
     for (i, &t) in thetas.iter().enumerate() {
         ev.push(format!("theta = {t:.2e}: effective pixels over beta = {:?}", grid[i]));

@@ -3,8 +3,10 @@
 pub mod attained;
 pub mod design;
 pub mod families;
+pub mod grey;
 pub mod hadamard;
 pub mod info;
 pub mod maxdet;
 pub mod phase;
+pub mod toeplitz;
 pub mod xor2d;

@@ -1,0 +1,101 @@
+//! `umbra design`: rank the candidate apertures under given conditions.
+
+use super::info::Conditions;
+use super::{fail, print_json};
+use std::path::PathBuf;
+use umbra::design::rank::{rank, Options};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Resolution (pixels of scene and observation), 2..=65536.
+    #[arg(long)]
+    n: usize,
+    #[command(flatten)]
+    cond: Conditions,
+    /// Exposure time for the MSE (noise variance (W + pJ)/(n t)).
+    #[arg(long, default_value_t = 1.0)]
+    t: f64,
+    /// Also rank the flat mask nearest this transmissivity (repeatable).
+    #[arg(long = "p")]
+    p: Vec<f64>,
+    /// Seed of the random on-off masks.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Write the recommended mask here (.npy, otherwise a line of 0/1).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Write an SVG bar chart of MI per pixel here.
+    #[arg(long)]
+    svg: Option<PathBuf>,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(a: Args) -> i32 {
+    let model = match a.cond.model() {
+        Ok(m) => m,
+        Err(e) => return fail(e),
+    };
+    let opt = Options {
+        t: a.t,
+        p_requests: a.p.clone(),
+        seed: a.seed,
+        ..Options::default()
+    };
+    let r = match rank(a.n, &model, &opt) {
+        Ok(r) => r,
+        Err(e) => return fail(e),
+    };
+    let best = &r.candidates[r.recommended];
+    if let Some(path) = &a.out {
+        let seq: Vec<u8> = best.mask.as_deref().unwrap_or(&[]).iter().map(|&x| (x > 0.5) as u8).collect();
+        if let Err(e) = super::mask::write_mask_file(path, &seq) {
+            return fail(e);
+        }
+        eprintln!("wrote the recommended mask ({}) to {}", best.name, path.display());
+    }
+    if let Some(path) = &a.svg {
+        let bars: Vec<(String, f64)> = r
+            .candidates
+            .iter()
+            .map(|c| (c.name.clone(), c.mi_bits_per_pixel.max(0.0)))
+            .collect();
+        let title = format!("MI per pixel (bits), n = {}, theta = {}", r.n, model.theta);
+        let svg = match umbra::plot::bar_chart(&title, "bits per pixel (seed convention)", &bars) {
+            Ok(s) => s,
+            Err(e) => return fail(e),
+        };
+        if let Err(e) = umbra::io::atomic_write(path, svg.as_bytes()) {
+            return fail(format!("cannot write {}: {e}", path.display()));
+        }
+        eprintln!("wrote {}", path.display());
+    }
+    for note in &r.notes {
+        eprintln!("note: {note}");
+    }
+    if a.json {
+        return print_json(&r);
+    }
+    println!(
+        "{:<48} {:>6} {:>12} {:>12} {:>12} {:>6}",
+        "candidate", "p", "MI bits", "bits/pixel", "MSE", "freqs"
+    );
+    for (i, c) in r.candidates.iter().enumerate() {
+        println!(
+            "{:<48} {:>6.3} {:>12.4} {:>12.6} {:>12.5e} {:>6}{}",
+            c.name,
+            c.p,
+            c.mi_bits,
+            c.mi_bits_per_pixel,
+            c.mse,
+            c.frequencies_above_noise.map_or("-".into(), |f| f.to_string()),
+            if i == r.recommended { "  <- recommended" } else { "" }
+        );
+    }
+    println!(
+        "effective pixels (best menu scale): {}; recommended: {} ({})",
+        r.effective_pixels, best.name, best.note
+    );
+    0
+}

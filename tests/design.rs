@@ -1,0 +1,91 @@
+//! Occluder design (issue 5): exhaustive optimum against an independent enumeration, the
+//! menu and the ranking never beating it, pinhole widths at their ends, Toeplitz checks.
+
+use std::f64::consts::PI;
+use umbra::design::design_model;
+use umbra::design::menu::singer_menu;
+use umbra::design::pinhole::{best_circulant, optimal_box};
+use umbra::design::rank::{rank, Kind, Options};
+use umbra::info::apertures::{box_aperture, open, pinhole};
+use umbra::info::mi::mi_circulant;
+
+/// MI by a naive O(n^2) DFT: an enumeration that shares no code with the FFT path.
+fn naive_mi(a: &[f64], d: &[f64], w: f64, j: f64) -> f64 {
+    let n = a.len();
+    let p = a.iter().sum::<f64>() / n as f64;
+    let noise = n as f64 * (w + p * j);
+    (0..n)
+        .map(|k| {
+            let (mut re, mut im) = (0.0, 0.0);
+            for (i, &x) in a.iter().enumerate() {
+                let t = -2.0 * PI * (i * k % n) as f64 / n as f64;
+                re += x * t.cos();
+                im += x * t.sin();
+            }
+            (1.0 + d[k] * (re * re + im * im) / noise).log2()
+        })
+        .sum()
+}
+
+#[test]
+fn exhaustive_optimum_at_n_15_matches_an_independent_enumeration() {
+    let n = 15;
+    for (theta, beta) in [(0.1, 0.01), (100.0, 0.0178), (1e4, 0.5)] {
+        let model = design_model(theta, beta, 0.0).unwrap();
+        let d = model.scene_spectrum(n).unwrap();
+        let (mask, best) = best_circulant(n, &model).unwrap();
+        let mut naive_best = f64::NEG_INFINITY;
+        for x in 1u32..1 << n {
+            let a: Vec<f64> = (0..n).map(|i| (x >> i & 1) as f64).collect();
+            naive_best = naive_best.max(naive_mi(&a, &d, 1.0, 0.0));
+        }
+        assert!((best - naive_best).abs() < 1e-9 * best, "theta {theta}: {best} vs {naive_best}");
+        assert!((naive_mi(&mask, &d, 1.0, 0.0) - best).abs() < 1e-9 * best);
+        // No menu entry and no circulant candidate of the ranking beats the optimum.
+        for e in singer_menu(n).unwrap() {
+            assert!(mi_circulant(&e.mask, &model).unwrap().seed_bits <= best * (1.0 + 1e-12));
+        }
+        let r = rank(n, &model, &Options::default()).unwrap();
+        for c in r.candidates.iter().filter(|c| matches!(c.kind, Kind::Menu | Kind::Flat | Kind::Pinhole | Kind::Open)) {
+            assert!(c.mi_bits <= best * (1.0 + 1e-12), "{} beats the exhaustive optimum", c.name);
+        }
+    }
+}
+
+#[test]
+fn pinhole_widths_one_and_n_are_the_pinhole_and_the_open_aperture() {
+    let model = design_model(10.0, 0.2, 1.0).unwrap();
+    for n in [2usize, 17, 64] {
+        let mi = |a: Vec<f64>| mi_circulant(&a, &model).unwrap().seed_bits;
+        assert_eq!(mi(box_aperture(n, 1).unwrap()), mi(pinhole(n).unwrap()));
+        assert_eq!(mi(box_aperture(n, n).unwrap()), mi(open(n).unwrap()));
+        let (m, v) = optimal_box(n, &model).unwrap();
+        assert!((1..=n).contains(&m) && v >= mi(pinhole(n).unwrap()) && v >= mi(open(n).unwrap()));
+    }
+}
+
+#[test]
+fn ranking_is_sorted_recommends_an_occluder_and_handles_hard_conditions() {
+    for (theta, beta, j) in [(1e-8, 0.5, 0.0), (1e8, 0.001, 10.0), (30.0, 0.999, 1.0)] {
+        let model = design_model(theta, beta, j).unwrap();
+        let r = rank(63, &model, &Options::default()).unwrap();
+        assert!(r.candidates.windows(2).all(|w| w[0].mi_bits >= w[1].mi_bits));
+        assert_ne!(r.candidates[r.recommended].kind, Kind::Lens);
+        for c in &r.candidates {
+            assert!(c.mi_bits.is_finite() && c.mi_bits >= 0.0 && c.mse.is_finite() && c.mse > 0.0, "{c:?}");
+        }
+    }
+    let model = design_model(1.0, 0.5, 0.0).unwrap();
+    assert!(rank(1, &model, &Options::default()).is_err());
+    let bad_p = Options {
+        p_requests: vec![1.5],
+        ..Options::default()
+    };
+    assert!(rank(31, &model, &bad_p).unwrap_err().to_string().contains("p = 1.5"));
+    let far = Options {
+        p_requests: vec![0.01],
+        ..Options::default()
+    };
+    let r = rank(40, &model, &far).unwrap();
+    assert!(r.notes.iter().any(|n| n.contains("substituted")), "{:?}", r.notes);
+}
