@@ -16,4 +16,5 @@ pub mod mask;
 pub mod maxdet;
 pub mod numtheory;
 pub mod plot;
+pub mod sim;
 pub mod stats;

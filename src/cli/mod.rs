@@ -7,6 +7,7 @@ mod families;
 pub(crate) mod info;
 mod mask;
 mod maxdet;
+mod simulate;
 mod verify;
 
 use clap::{Parser, Subcommand};
@@ -52,6 +53,8 @@ enum Command {
         #[arg(long, default_value = "docs")]
         dir: std::path::PathBuf,
     },
+    /// Simulate a scene file: effect-driven operator, noisy observation, LMMSE reconstruction.
+    Simulate(simulate::Args),
     /// Optimal transmissivity p* of random on-off masks.
     Pstar(info::PstarArgs),
     /// Maximal determinants of binary circulants: exhaustive search, merge.
@@ -99,6 +102,7 @@ pub fn run() -> i32 {
         Command::Mi(a) => info::mi(a),
         Command::Limit(a) => info::limit(a),
         Command::Pstar(a) => info::pstar(a),
+        Command::Simulate(a) => simulate::run(a),
         Command::Accuracy { dir } => info::accuracy(&dir),
         Command::Figures { dir } => info::figures(&dir),
     }

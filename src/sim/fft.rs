@@ -1,0 +1,74 @@
+//! Cached complex FFTs for the simulator (rustfft; plans reused per thread).
+//! Round-trip error about `1e-16 log2 n` relative to the input norm.
+
+use rustfft::num_complex::Complex64;
+use rustfft::{Fft, FftPlanner};
+use std::cell::RefCell;
+use std::sync::Arc;
+
+thread_local! {
+    static PLANNER: RefCell<FftPlanner<f64>> = RefCell::new(FftPlanner::new());
+}
+
+fn plan(n: usize, inverse: bool) -> Arc<dyn Fft<f64>> {
+    PLANNER.with(|p| {
+        let mut p = p.borrow_mut();
+        if inverse {
+            p.plan_fft_inverse(n)
+        } else {
+            p.plan_fft_forward(n)
+        }
+    })
+}
+
+/// In-place unnormalised forward DFT, `X_k = sum_j x_j e^{-2 pi i jk/n}`.
+pub fn forward(buf: &mut [Complex64]) {
+    if !buf.is_empty() {
+        plan(buf.len(), false).process(buf);
+    }
+}
+
+/// In-place inverse DFT including the `1/n` factor.
+pub fn inverse(buf: &mut [Complex64]) {
+    if buf.is_empty() {
+        return;
+    }
+    plan(buf.len(), true).process(buf);
+    let s = 1.0 / buf.len() as f64;
+    buf.iter_mut().for_each(|z| *z *= s);
+}
+
+/// Real vector to complex.
+pub fn complex(x: &[f64]) -> Vec<Complex64> {
+    x.iter().map(|&v| Complex64::new(v, 0.0)).collect()
+}
+
+/// 2D forward DFT of a row-major `rows x cols` buffer (rows, then columns).
+pub fn forward_2d(buf: &mut [Complex64], rows: usize, cols: usize) {
+    transform_2d(buf, rows, cols, false);
+}
+
+/// 2D inverse DFT including the `1/(rows cols)` factor.
+pub fn inverse_2d(buf: &mut [Complex64], rows: usize, cols: usize) {
+    transform_2d(buf, rows, cols, true);
+    let s = 1.0 / (rows * cols) as f64;
+    buf.iter_mut().for_each(|z| *z *= s);
+}
+
+fn transform_2d(buf: &mut [Complex64], rows: usize, cols: usize, inv: bool) {
+    let pr = plan(cols, inv);
+    for r in buf.chunks_mut(cols) {
+        pr.process(r);
+    }
+    let pc = plan(rows, inv);
+    let mut col = vec![Complex64::new(0.0, 0.0); rows];
+    for c in 0..cols {
+        for r in 0..rows {
+            col[r] = buf[r * cols + c];
+        }
+        pc.process(&mut col);
+        for r in 0..rows {
+            buf[r * cols + c] = col[r];
+        }
+    }
+}

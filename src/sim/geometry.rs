@@ -1,0 +1,74 @@
+//! Flatland geometry of a planar occluder between a scene plane and an observation plane
+//! (seed 1.3, 1.4, 3.11, 3.12). Positions are in units of the observation width; scene and
+//! observation have the same width (1) and are centred on each other.
+//!
+//! - Scene pixel `j` of `n_s` sits at `s_j = (j + 1/2)/n_s`; observation pixel `i` of `n_o` at
+//!   `x_i = 1 - (i + 1/2)/n_o` (the seed's reversed labelling, 1.4, which makes the halfway
+//!   occluder Toeplitz rather than Hankel).
+//! - The occluder plane is a fraction `f` of the way from the observation to the scene; the ray
+//!   from `s` to `x` crosses it at `u = (1 - f) x + f s`, in `[0, 1]`.
+//! - The occluder is `2 n - 1` cells of width `1/(2n)` centred at `(c + 1)/(2n)`: at `f = 1/2`
+//!   with `n_s = n_o = n`, pixel pair `(i, j)` looks through cell `c = j - i + n - 1` exactly.
+//! - The simulator's model is point sampling at pixel centres: `A_ij = o(u_ij) g_ij / n_s`,
+//!   with `g = 1` under the paraxial approximation and, in the near field at distance `D`,
+//!   the flatland falloff relative to its on-axis value, `g = D^2 / (D^2 + (s - x)^2)`
+//!   (from `I(x) = y / (2 pi (x^2 + y^2))`, 1.3).
+
+/// The occluder cell (`0..2n-1`) a ray crossing the occluder plane at `u` passes through.
+pub fn cell(u: f64, n: usize) -> usize {
+    let c = (2.0 * n as f64 * u - 0.5).floor();
+    c.clamp(0.0, (2 * n - 2) as f64) as usize
+}
+
+/// Scene pixel centre.
+pub fn scene_pos(j: usize, ns: usize) -> f64 {
+    (j as f64 + 0.5) / ns as f64
+}
+
+/// Observation pixel centre (reversed labelling).
+pub fn obs_pos(i: usize, no: usize) -> f64 {
+    1.0 - (i as f64 + 0.5) / no as f64
+}
+
+/// Where the ray from scene point `s` to observation point `x` crosses the occluder plane at
+/// fraction `f` of the way to the scene.
+pub fn crossing(s: f64, x: f64, f: f64) -> f64 {
+    (1.0 - f) * x + f * s
+}
+
+/// Near-field falloff relative to the on-axis value, `D^2 / (D^2 + (s - x)^2)`.
+pub fn falloff(s: f64, x: f64, distance: f64) -> f64 {
+    let d2 = distance * distance;
+    d2 / (d2 + (s - x) * (s - x))
+}
+
+/// The largest relative departure from the paraxial approximation over the field, attained
+/// at the widest pixel pair (`|s - x|` close to 1): `1 - D^2/(D^2 + 1) = 1/(1 + D^2)`.
+pub fn paraxial_error(distance: f64) -> f64 {
+    1.0 / (1.0 + distance * distance)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn halfway_pixel_pairs_hit_one_cell_each() {
+        let n = 9;
+        for i in 0..n {
+            for j in 0..n {
+                let u = crossing(scene_pos(j, n), obs_pos(i, n), 0.5);
+                assert_eq!(cell(u, n), j + n - 1 - i);
+            }
+        }
+        // Stretched: n_s = k, n_o = 2n - k at f = k/(2n) is Toeplitz in j - i.
+        let (k, n) = (5usize, 8usize);
+        let (ns, no) = (k, 2 * n - k);
+        for i in 0..no {
+            for j in 0..ns {
+                let u = crossing(scene_pos(j, ns), obs_pos(i, no), k as f64 / (2 * n) as f64);
+                assert_eq!(cell(u, n), j + no - 1 - i, "i {i} j {j}");
+            }
+        }
+    }
+}

@@ -1,0 +1,333 @@
+//! LMMSE reconstruction `x_hat = mu + Q A^T (A Q A^T + sigma^2 I)^{-1} (y - A mu)` (seed 3.8,
+//! 3.10), with the operator's MI `log2 det(I + A Q A^T / sigma^2)` and the expected
+//! (posterior) error, each by the cheapest exact route the operator and prior allow:
+//!
+//! - circulant (1D or 2D) with a stationary prior: one Wiener gain per frequency (FFT);
+//! - separable `U X V^T` with a separable prior: eigendecompositions of the two `n x n`
+//!   factors `U Q_1 U^T`, `V Q_1 V^T` (O(n^3) instead of O(n^6));
+//! - anything else with at most [`MAX_DIRECT`] observations: dense Cholesky;
+//! - larger: conjugate gradients on `A Q A^T + sigma^2 I` (relative residual `1e-10`; MI and
+//!   expected error not computed).
+
+use super::fft;
+use super::operator::Operator;
+use super::prior::ScenePrior;
+use nalgebra::{DMatrix, DVector, SymmetricEigen};
+
+/// Largest observation count solved by dense Cholesky.
+pub const MAX_DIRECT: usize = 3000;
+
+/// What a reconstruction route produces.
+#[derive(Debug, Clone)]
+pub struct Solved {
+    /// The estimate.
+    pub x_hat: Vec<f64>,
+    /// Which route was used.
+    pub route: &'static str,
+}
+
+/// The operator's seed-convention MI (bits) and expected squared error (sum over scene
+/// pixels), when the route gives them.
+#[derive(Debug, Clone, Copy)]
+pub struct Figures {
+    /// `log2 det(I + A Q A^T / sigma^2)`.
+    pub mi_bits: Option<f64>,
+    /// `tr(Q) - tr(Q A^T S^{-1} A Q)`.
+    pub expected_sse: Option<f64>,
+}
+
+/// A prepared reconstructor: factorisations computed once, applied to many observations.
+pub enum Reconstructor<'a> {
+    /// Per-frequency gains (1D or 2D): `x_hat_k = g_k y_k` after removing the mean.
+    Wiener {
+        /// The operator.
+        op: &'a Operator,
+        /// Complex gains.
+        gains: Vec<rustfft::num_complex::Complex64>,
+        /// Image side for 2D (`None` in 1D).
+        side: Option<usize>,
+        /// Figures.
+        figures: Figures,
+    },
+    /// Separable Kronecker eigen-solve.
+    Kron {
+        /// The operator.
+        op: &'a Operator,
+        /// `theta Q_1 U^T E_1`.
+        left: DMatrix<f64>,
+        /// `Q_1 V^T E_2`.
+        right: DMatrix<f64>,
+        /// Eigenvectors of `U Q_1 U^T`, `V Q_1 V^T`.
+        e1: DMatrix<f64>,
+        /// Eigenvectors of the second factor.
+        e2: DMatrix<f64>,
+        /// `1 / (theta l1_i l2_j + sigma^2)`.
+        inv: DMatrix<f64>,
+        /// Figures.
+        figures: Figures,
+    },
+    /// Dense Cholesky of `S = A Q A^T + sigma^2 I`.
+    Direct {
+        /// The operator.
+        op: &'a Operator,
+        /// `Q A^T` (scene x observations).
+        qat: DMatrix<f64>,
+        /// Cholesky factor of `S`.
+        chol: nalgebra::Cholesky<f64, nalgebra::Dyn>,
+        /// Figures.
+        figures: Figures,
+    },
+    /// Conjugate gradients.
+    Cg {
+        /// The operator.
+        op: &'a Operator,
+        /// Prior.
+        prior: ScenePrior,
+        /// Noise variance.
+        sigma2: f64,
+    },
+}
+
+fn plane_sizes(op: &Operator) -> Vec<usize> {
+    match op {
+        Operator::Stack(parts) => parts.iter().map(|p| p.cols()).collect(),
+        o => vec![o.cols()],
+    }
+}
+
+/// Apply the (block-diagonal, one block per plane) prior covariance.
+fn q_apply(prior: &ScenePrior, op: &Operator, v: &[f64]) -> Vec<f64> {
+    let mut out = Vec::with_capacity(v.len());
+    let mut off = 0;
+    for len in plane_sizes(op) {
+        out.extend(prior.apply(&v[off..off + len]));
+        off += len;
+    }
+    out
+}
+
+/// The dense prior covariance of one plane of `n` pixels.
+fn q_dense(prior: &ScenePrior, n: usize) -> DMatrix<f64> {
+    let d = prior.spectrum(n);
+    let col: Vec<f64> = (0..n)
+        .map(|m| {
+            d.iter()
+                .enumerate()
+                .map(|(k, dk)| dk * (2.0 * std::f64::consts::PI * (k * m % n) as f64 / n as f64).cos())
+                .sum::<f64>()
+                / n as f64
+        })
+        .collect();
+    DMatrix::from_fn(n, n, |i, j| col[(i + n - j) % n])
+}
+
+impl<'a> Reconstructor<'a> {
+    /// Prepare the cheapest exact route for `op` (2D when `side` is given).
+    pub fn new(op: &'a Operator, prior: &ScenePrior, sigma2: f64, side: Option<usize>) -> Result<Self, String> {
+        let ln2 = std::f64::consts::LN_2;
+        match op {
+            Operator::Circulant { row } => {
+                let n = row.len();
+                let d = prior.spectrum(n);
+                let mut fa = fft::complex(row);
+                fft::forward(&mut fa);
+                Ok(Self::wiener(op, &fa, &d, n as f64, sigma2, None))
+            }
+            Operator::Circulant2D { rows, cols, mask } if rows == cols => {
+                let n = *rows;
+                let d = prior.spectrum_2d(n);
+                let mut fa = fft::complex(mask);
+                fft::forward_2d(&mut fa, n, n);
+                Ok(Self::wiener(op, &fa, &d, (n * n) as f64, sigma2, Some(n)))
+            }
+            Operator::Separable { u, v } if u.cols() == v.cols() && u.rows() == v.rows() && side.is_some() => {
+                let (ud, vd) = (u.to_dense()?, v.to_dense()?);
+                let q1 = q_dense(&ScenePrior { variance: 1.0, ..prior.clone() }, u.cols());
+                let theta = prior.variance;
+                let s1 = SymmetricEigen::new(&ud * &q1 * ud.transpose());
+                let s2 = SymmetricEigen::new(&vd * &q1 * vd.transpose());
+                let (m1, m2) = (s1.eigenvalues.len(), s2.eigenvalues.len());
+                let inv = DMatrix::from_fn(m1, m2, |i, j| 1.0 / (theta * s1.eigenvalues[i].max(0.0) * s2.eigenvalues[j].max(0.0) + sigma2));
+                let mi = (0..m1)
+                    .flat_map(|i| (0..m2).map(move |j| (i, j)))
+                    .map(|(i, j)| (theta * s1.eigenvalues[i].max(0.0) * s2.eigenvalues[j].max(0.0) / sigma2).ln_1p())
+                    .sum::<f64>()
+                    / ln2;
+                Ok(Self::Kron {
+                    op,
+                    left: &q1 * ud.transpose() * &s1.eigenvectors * theta,
+                    right: &q1 * vd.transpose() * &s2.eigenvectors,
+                    e1: s1.eigenvectors,
+                    e2: s2.eigenvectors,
+                    inv,
+                    figures: Figures {
+                        mi_bits: Some(mi),
+                        expected_sse: None,
+                    },
+                })
+            }
+            _ if op.rows() <= MAX_DIRECT && op.cols() <= 4 * MAX_DIRECT => {
+                let a = op.to_dense()?;
+                let sizes = plane_sizes(op);
+                let mut q = DMatrix::zeros(op.cols(), op.cols());
+                let mut off = 0;
+                for len in sizes {
+                    q.view_mut((off, off), (len, len)).copy_from(&q_dense(prior, len));
+                    off += len;
+                }
+                let qat = &q * a.transpose();
+                let s = &a * &qat + DMatrix::identity(op.rows(), op.rows()) * sigma2;
+                let chol = nalgebra::Cholesky::new(s).ok_or("A Q A^T + sigma^2 I is not positive definite to working precision")?;
+                let logdet = 2.0 * chol.l().diagonal().iter().map(|x| x.ln()).sum::<f64>();
+                let mi = (logdet - op.rows() as f64 * sigma2.ln()) / ln2;
+                let sse = q.trace() - (qat.transpose().component_mul(&chol.solve(&qat.transpose()))).sum();
+                Ok(Self::Direct {
+                    op,
+                    qat,
+                    chol,
+                    figures: Figures {
+                        mi_bits: Some(mi),
+                        expected_sse: Some(sse.max(0.0)),
+                    },
+                })
+            }
+            _ => Ok(Self::Cg {
+                op,
+                prior: prior.clone(),
+                sigma2,
+            }),
+        }
+    }
+
+    fn wiener(op: &'a Operator, fa: &[rustfft::num_complex::Complex64], d: &[f64], scale: f64, sigma2: f64, side: Option<usize>) -> Self {
+        // Eigenvalues of A are conj(a_hat)/scale (A x = IFFT(conj(FFT a) FFT x)/scale).
+        let mut mi = 0.0;
+        let mut sse = 0.0;
+        let gains = fa
+            .iter()
+            .zip(d)
+            .map(|(a, &dk)| {
+                let lam = a.conj() / scale;
+                let p = lam.norm_sqr();
+                mi += (dk * p / sigma2).ln_1p();
+                sse += 1.0 / (1.0 / dk + p / sigma2);
+                lam.conj() * dk / (dk * p + sigma2)
+            })
+            .collect();
+        Self::Wiener {
+            op,
+            gains,
+            side,
+            figures: Figures {
+                mi_bits: Some(mi / std::f64::consts::LN_2),
+                expected_sse: Some(sse),
+            },
+        }
+    }
+
+    /// Which route.
+    pub fn route(&self) -> &'static str {
+        match self {
+            Self::Wiener { side: None, .. } => "per-frequency Wiener gains (FFT)",
+            Self::Wiener { .. } => "per-frequency Wiener gains (2D FFT)",
+            Self::Kron { .. } => "separable: Kronecker eigen-solve of two n x n factors",
+            Self::Direct { .. } => "dense Cholesky",
+            Self::Cg { .. } => "conjugate gradients",
+        }
+    }
+
+    /// MI and expected error.
+    pub fn figures(&self) -> Figures {
+        match self {
+            Self::Wiener { figures, .. } | Self::Kron { figures, .. } | Self::Direct { figures, .. } => *figures,
+            Self::Cg { .. } => Figures {
+                mi_bits: None,
+                expected_sse: None,
+            },
+        }
+    }
+
+    /// The LMMSE estimate from observation `y` with scene mean `mu`.
+    pub fn solve(&self, y: &[f64], mu: f64) -> Solved {
+        let op = self.op();
+        let mean = vec![mu; op.cols()];
+        let am = op.apply(&mean);
+        let r: Vec<f64> = y.iter().zip(&am).map(|(a, b)| a - b).collect();
+        let x: Vec<f64> = match self {
+            Self::Wiener { gains, side, .. } => {
+                let mut b = fft::complex(&r);
+                match side {
+                    None => fft::forward(&mut b),
+                    Some(n) => fft::forward_2d(&mut b, *n, *n),
+                }
+                b.iter_mut().zip(gains).for_each(|(z, g)| *z *= g);
+                match side {
+                    None => fft::inverse(&mut b),
+                    Some(n) => fft::inverse_2d(&mut b, *n, *n),
+                }
+                b.iter().map(|z| z.re).collect()
+            }
+            Self::Kron { op, left, right, e1, e2, inv, .. } => {
+                let (ur, vr) = match op {
+                    Operator::Separable { u, v } => (u.rows(), v.rows()),
+                    _ => unreachable!("Kron is built for separable operators only"),
+                };
+                let rm = DMatrix::from_row_slice(ur, vr, &r);
+                let z = (e1.transpose() * rm * e2).component_mul(inv);
+                let xm = left * z * right.transpose();
+                let mut out = Vec::with_capacity(xm.len());
+                for i in 0..xm.nrows() {
+                    out.extend(xm.row(i).iter());
+                }
+                out
+            }
+            Self::Direct { qat, chol, .. } => (qat * chol.solve(&DVector::from_vec(r))).as_slice().to_vec(),
+            Self::Cg { op, prior, sigma2 } => {
+                let s = |v: &[f64]| -> Vec<f64> {
+                    let t = q_apply(prior, op, &op.apply_t(v));
+                    op.apply(&t).iter().zip(v).map(|(a, b)| a + sigma2 * b).collect()
+                };
+                let w = conjugate_gradient(s, &r, 1e-10, 10 * op.rows().max(100));
+                q_apply(prior, op, &op.apply_t(&w))
+            }
+        };
+        Solved {
+            x_hat: x.iter().map(|v| v + mu).collect(),
+            route: self.route(),
+        }
+    }
+
+    fn op(&self) -> &'a Operator {
+        match self {
+            Self::Wiener { op, .. } | Self::Kron { op, .. } | Self::Direct { op, .. } | Self::Cg { op, .. } => op,
+        }
+    }
+}
+
+/// Conjugate gradients for the SPD map `s`: stops at relative residual `tol` or `max_iter`.
+pub fn conjugate_gradient(s: impl Fn(&[f64]) -> Vec<f64>, b: &[f64], tol: f64, max_iter: usize) -> Vec<f64> {
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    let mut x = vec![0.0; b.len()];
+    let mut r = b.to_vec();
+    let mut p = r.clone();
+    let mut rr = dot(&r, &r);
+    let stop = tol * tol * dot(b, b);
+    for _ in 0..max_iter {
+        if rr <= stop {
+            break;
+        }
+        let sp = s(&p);
+        let alpha = rr / dot(&p, &sp);
+        for i in 0..x.len() {
+            x[i] += alpha * p[i];
+            r[i] -= alpha * sp[i];
+        }
+        let rr2 = dot(&r, &r);
+        let beta = rr2 / rr;
+        rr = rr2;
+        for i in 0..p.len() {
+            p[i] = r[i] + beta * p[i];
+        }
+    }
+    x
+}

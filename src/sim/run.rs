@@ -1,0 +1,142 @@
+//! End-to-end runs (seed 3.7.5): sample scenes, observe them through the planned operator
+//! with noise, reconstruct by LMMSE, and report the error, PSNR and MI.
+
+use super::plan::{plan, Plan};
+use super::prior::{noise, ScenePrior};
+use super::reconstruct::Reconstructor;
+use super::scene::{SceneError, SceneFile};
+use serde::Serialize;
+
+/// The result of a run.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunReport {
+    /// Representation of the operator.
+    pub operator: String,
+    /// Why.
+    pub representation: String,
+    /// Reconstruction route.
+    pub route: String,
+    /// Scene pixels (per plane; per side in 2D), observation pixels.
+    pub pixels: (usize, usize),
+    /// Samples averaged.
+    pub samples: usize,
+    /// Mean squared error per scene pixel, averaged over samples, with a 95% half-width.
+    pub mse_per_pixel: (f64, f64),
+    /// Expected (posterior) MSE per pixel, when the route gives it.
+    pub expected_mse_per_pixel: Option<f64>,
+    /// The prior variance per pixel (LMMSE never does worse on average).
+    pub prior_variance_per_pixel: f64,
+    /// PSNR in dB of the first sample: `10 log10(range^2 / MSE)`, range = max - min of the scene.
+    pub psnr_db: f64,
+    /// Seed-convention MI of the operator (bits), when computable.
+    pub mi_bits: Option<f64>,
+    /// Noise variance per observation pixel.
+    pub sigma2: f64,
+}
+
+/// The first sample's vectors, for pictures.
+#[derive(Debug, Clone)]
+pub struct Traces {
+    /// Scene.
+    pub scene: Vec<f64>,
+    /// Observation (noisy).
+    pub observation: Vec<f64>,
+    /// Reconstruction.
+    pub reconstruction: Vec<f64>,
+}
+
+/// Everything a run produces.
+pub struct Outcome {
+    /// The plan (effects, operator).
+    pub plan: Plan,
+    /// Numbers.
+    pub report: RunReport,
+    /// First sample.
+    pub traces: Traces,
+}
+
+/// Load an image as the scene: luminance, the middle row in 1D, resized by nearest pixel to
+/// `n` (per side), rescaled to the prior's mean and variance.
+fn image_scene(path: &std::path::Path, n: usize, two_d: bool, prior: &ScenePrior) -> Result<Vec<f64>, SceneError> {
+    let img = image::open(path)
+        .map_err(|e| SceneError(format!("scene.image: cannot read {} as an image: {e}", path.display())))?
+        .to_luma32f();
+    let (w, h) = (img.width() as usize, img.height() as usize);
+    if w == 0 || h == 0 {
+        return Err(SceneError(format!("scene.image: {} is empty", path.display())));
+    }
+    let at = |r: usize, c: usize| img.get_pixel((c * w / n) as u32, (r * h / n) as u32).0[0] as f64;
+    let raw: Vec<f64> = if two_d {
+        (0..n * n).map(|q| at(q / n, q % n)).collect()
+    } else {
+        (0..n).map(|c| at(n / 2, c)).collect()
+    };
+    let m = raw.iter().sum::<f64>() / raw.len() as f64;
+    let sd = (raw.iter().map(|v| (v - m).powi(2)).sum::<f64>() / raw.len() as f64).sqrt().max(1e-12);
+    Ok(raw.iter().map(|v| prior.mean + (v - m) / sd * prior.variance.sqrt()).collect())
+}
+
+/// Run a scene file end to end.
+pub fn run(s: &SceneFile) -> Result<Outcome, SceneError> {
+    let pl = plan(s)?;
+    let n = s.run.n;
+    let two_d = s.geometry.dimension == 2;
+    let theta = s.theta();
+    let prior = ScenePrior::new(&s.scene.prior, s.scene.beta, theta * pl.n_scene as f64 / n as f64, s.scene.mean).map_err(SceneError)?;
+    let sigma2 = (s.noise.w + pl.p * s.noise.j) * pl.n_obs as f64 / (n * n) as f64;
+    let sigma2 = if two_d { (s.noise.w + pl.p * s.noise.j) / (n * n) as f64 } else { sigma2 };
+    let rec = Reconstructor::new(&pl.operator, &prior, sigma2, two_d.then_some(n)).map_err(SceneError)?;
+    let mut errs = vec![];
+    let mut first: Option<Traces> = None;
+    for k in 0..s.run.samples {
+        let x = match &s.scene.image {
+            Some(p) if k == 0 => image_scene(p, n, two_d, &prior)?,
+            Some(_) => break,
+            None => prior.sample(pl.n_scene, pl.planes, two_d, s.run.seed, 2 * k as u64 + 1),
+        };
+        let ax = pl.operator.apply(&x);
+        let z = noise(ax.len(), sigma2, s.run.seed, 2 * k as u64 + 2);
+        let y: Vec<f64> = ax.iter().zip(&z).map(|(a, b)| a + b).collect();
+        let xh = rec.solve(&y, prior.mean).x_hat;
+        let mse = xh.iter().zip(&x).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / x.len() as f64;
+        if !mse.is_finite() {
+            return Err(SceneError("the reconstruction is not finite: the system is too ill-conditioned for this route".into()));
+        }
+        errs.push(mse);
+        if first.is_none() {
+            first = Some(Traces {
+                scene: x,
+                observation: y,
+                reconstruction: xh,
+            });
+        }
+    }
+    let traces = first.expect("at least one sample");
+    let m = errs.iter().sum::<f64>() / errs.len() as f64;
+    let hw = if errs.len() > 1 {
+        1.96 * (errs.iter().map(|e| (e - m).powi(2)).sum::<f64>() / (errs.len() - 1) as f64 / errs.len() as f64).sqrt()
+    } else {
+        f64::NAN
+    };
+    let range = traces.scene.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - traces.scene.iter().cloned().fold(f64::INFINITY, f64::min);
+    let mse0 = traces.reconstruction.iter().zip(&traces.scene).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / traces.scene.len() as f64;
+    let figs = rec.figures();
+    let report = RunReport {
+        operator: pl.operator.kind().into(),
+        representation: pl.representation.clone(),
+        route: rec.route().into(),
+        pixels: (pl.n_scene, pl.n_obs),
+        samples: errs.len(),
+        mse_per_pixel: (m, hw),
+        expected_mse_per_pixel: figs.expected_sse.map(|e| e / pl.operator.cols() as f64),
+        prior_variance_per_pixel: if two_d {
+            prior.spectrum_2d(n).iter().sum::<f64>() / (n * n) as f64
+        } else {
+            prior.spectrum(pl.n_scene).iter().sum::<f64>() / pl.n_scene as f64
+        },
+        psnr_db: 10.0 * (range * range / mse0).log10(),
+        mi_bits: figs.mi_bits,
+        sigma2,
+    };
+    Ok(Outcome { plan: pl, report, traces })
+}

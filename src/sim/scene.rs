@@ -1,0 +1,324 @@
+//! Scene files (TOML): geometry, occluder, scene prior, noise and run settings. Unknown keys
+//! are refused (with their line, from the TOML parser); every value is validated with a
+//! message naming the key and what would be accepted. Format: `docs/scenes.md`.
+
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+/// A whole scene file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFile {
+    /// Planes and distances.
+    #[serde(default)]
+    pub geometry: Geometry,
+    /// The occluder.
+    pub occluder: Occluder,
+    /// The scene prior (or an image).
+    #[serde(default)]
+    pub scene: Scene,
+    /// Noise and signal.
+    pub noise: NoiseSpec,
+    /// Discretisation and random stream.
+    pub run: Run,
+}
+
+/// `[geometry]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Geometry {
+    /// 1 (flatland) or 2.
+    #[serde(default = "one")]
+    pub dimension: u8,
+    /// Scene-to-observation distance in units of the observation width (default: 1e6, far).
+    #[serde(default = "far")]
+    pub distance: f64,
+    /// Occluder position: fraction of the way from the observation to the scene, in (0, 1).
+    #[serde(default = "half")]
+    pub depth: f64,
+    /// Extra scene planes, as distances (same units); the occluder stays at
+    /// `depth * distance` above the observation (seed 3.16).
+    #[serde(default)]
+    pub extra_scene_distances: Vec<f64>,
+    /// Largest tolerated relative departure from the paraxial approximation (default 0.01).
+    #[serde(default = "tol")]
+    pub paraxial_tolerance: f64,
+    /// Off-halfway representation: "stretched" (exact rectangular Toeplitz, 3.11) or
+    /// "point-sampled" (square, dense).
+    #[serde(default = "stretched")]
+    pub off_halfway: String,
+}
+
+impl Default for Geometry {
+    fn default() -> Self {
+        Geometry {
+            dimension: 1,
+            distance: far(),
+            depth: 0.5,
+            extra_scene_distances: vec![],
+            paraxial_tolerance: tol(),
+            off_halfway: stretched(),
+        }
+    }
+}
+
+fn one() -> u8 {
+    1
+}
+fn far() -> f64 {
+    1e6
+}
+fn half() -> f64 {
+    0.5
+}
+fn tol() -> f64 {
+    0.01
+}
+fn stretched() -> String {
+    "stretched".into()
+}
+fn yes() -> bool {
+    true
+}
+
+/// `[occluder]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Occluder {
+    /// family, seq, file, edge, pinhole, box, open, random or doorway (2D quadrant).
+    pub kind: String,
+    /// For `kind = "family"`: a family name (see `umbra families`).
+    pub family: Option<String>,
+    /// For `kind = "seq"`: the cells, e.g. "1110100".
+    pub seq: Option<String>,
+    /// For `kind = "file"`: a text/CSV or .npy 0/1 mask (relative to the scene file).
+    pub file: Option<PathBuf>,
+    /// For `kind = "box"`: open cells.
+    pub open_cells: Option<usize>,
+    /// For `kind = "random"`: open probability.
+    pub p: Option<f64>,
+    /// Whether the mask repeats once (period n: circulant) or not (2n - 1 cells: Toeplitz).
+    #[serde(default = "yes")]
+    pub repeat: bool,
+}
+
+/// `[scene]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// "iid" or "exp-decay".
+    #[serde(default = "iid")]
+    pub prior: String,
+    /// For exp-decay: beta in (0, 1).
+    pub beta: Option<f64>,
+    /// Scene mean `mu` (default 0).
+    #[serde(default)]
+    pub mean: f64,
+    /// An image file (PNG, PGM, ...) used as the scene instead of prior samples (2D; a 1D
+    /// scene takes the middle row), rescaled to mean `mean` and variance `theta`.
+    pub image: Option<PathBuf>,
+}
+
+impl Default for Scene {
+    fn default() -> Self {
+        Scene {
+            prior: iid(),
+            beta: None,
+            mean: 0.0,
+            image: None,
+        }
+    }
+}
+
+fn iid() -> String {
+    "iid".into()
+}
+
+/// `[noise]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NoiseSpec {
+    /// Ambient power `W >= 0` (default 1).
+    #[serde(default = "one_f")]
+    pub w: f64,
+    /// Scene intensity `J >= 0` (shot noise, default 0).
+    #[serde(default)]
+    pub j: f64,
+    /// Scene variance `theta > 0`; or give `snr_db`.
+    pub theta: Option<f64>,
+    /// `theta = W 10^(snr_db/10)`.
+    pub snr_db: Option<f64>,
+}
+
+fn one_f() -> f64 {
+    1.0
+}
+
+/// `[run]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Run {
+    /// Pixels per side (scene and observation).
+    pub n: usize,
+    /// Seed of the random stream (scene samples, noise, random masks).
+    #[serde(default = "one_u")]
+    pub seed: u64,
+    /// Independent scene/noise samples to average the reconstruction error over.
+    #[serde(default = "one_us")]
+    pub samples: usize,
+}
+
+fn one_u() -> u64 {
+    1
+}
+fn one_us() -> usize {
+    1
+}
+
+/// A scene-file error: where and what.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneError(pub String);
+
+impl std::fmt::Display for SceneError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.0)
+    }
+}
+
+impl std::error::Error for SceneError {}
+
+fn bad(key: &str, value: impl std::fmt::Display, accepted: &str) -> SceneError {
+    SceneError(format!("{key} = {value} is not accepted: {accepted}"))
+}
+
+impl SceneFile {
+    /// Parse and validate TOML text. `base` resolves relative file paths.
+    pub fn parse(text: &str, base: &Path) -> Result<SceneFile, SceneError> {
+        let mut s: SceneFile = toml::from_str(text).map_err(|e| SceneError(format!("scene file: {e}")))?;
+        s.validate()?;
+        for p in [&mut s.occluder.file, &mut s.scene.image].into_iter().flatten() {
+            if p.is_relative() {
+                *p = base.join(&*p);
+            }
+        }
+        Ok(s)
+    }
+
+    /// Read, parse and validate a scene file.
+    pub fn load(path: &Path) -> Result<SceneFile, SceneError> {
+        let text = std::fs::read_to_string(path).map_err(|e| SceneError(format!("cannot read {}: {e}", path.display())))?;
+        Self::parse(&text, path.parent().unwrap_or(Path::new(".")))
+    }
+
+    /// `theta` from `theta` or `snr_db`.
+    pub fn theta(&self) -> f64 {
+        self.noise
+            .theta
+            .unwrap_or_else(|| self.noise.w.max(1e-300) * 10f64.powf(self.noise.snr_db.unwrap_or(0.0) / 10.0))
+    }
+
+    fn validate(&self) -> Result<(), SceneError> {
+        let g = &self.geometry;
+        if g.dimension != 1 && g.dimension != 2 {
+            return Err(bad("geometry.dimension", g.dimension, "1 (flatland) or 2"));
+        }
+        if !(g.distance.is_finite() && g.distance > 0.0) {
+            return Err(bad("geometry.distance", g.distance, "a positive finite distance (units of the observation width)"));
+        }
+        if !(g.depth > 0.0 && g.depth < 1.0) {
+            return Err(bad(
+                "geometry.depth",
+                g.depth,
+                "strictly between 0 (at the observation) and 1 (at the scene): the occluder must lie in the gap",
+            ));
+        }
+        for (i, &d) in g.extra_scene_distances.iter().enumerate() {
+            if !(d.is_finite() && d > g.depth * g.distance) {
+                return Err(bad(
+                    &format!("geometry.extra_scene_distances[{i}]"),
+                    d,
+                    "a finite distance beyond the occluder (greater than depth * distance)",
+                ));
+            }
+        }
+        if !(g.paraxial_tolerance > 0.0 && g.paraxial_tolerance < 1.0) {
+            return Err(bad("geometry.paraxial_tolerance", g.paraxial_tolerance, "strictly between 0 and 1"));
+        }
+        if g.off_halfway != "stretched" && g.off_halfway != "point-sampled" {
+            return Err(bad("geometry.off_halfway", &g.off_halfway, "\"stretched\" or \"point-sampled\""));
+        }
+        let o = &self.occluder;
+        let kinds = ["family", "seq", "file", "edge", "pinhole", "box", "open", "random", "doorway"];
+        if !kinds.contains(&o.kind.as_str()) {
+            return Err(bad("occluder.kind", &o.kind, &format!("one of {kinds:?}")));
+        }
+        let need = |v: bool, key: &str| {
+            if v {
+                Ok(())
+            } else {
+                Err(SceneError(format!("occluder.{key} is required when occluder.kind = \"{}\"", o.kind)))
+            }
+        };
+        match o.kind.as_str() {
+            "family" => need(o.family.is_some(), "family")?,
+            "seq" => need(o.seq.is_some(), "seq")?,
+            "file" => need(o.file.is_some(), "file")?,
+            "box" => need(o.open_cells.is_some(), "open_cells")?,
+            "random" => {
+                need(o.p.is_some(), "p")?;
+                let p = o.p.unwrap_or(0.5);
+                if !(p > 0.0 && p < 1.0) {
+                    return Err(bad("occluder.p", p, "strictly between 0 and 1"));
+                }
+            }
+            "doorway" if g.dimension != 2 => {
+                return Err(SceneError("occluder.kind = \"doorway\" is a 2D occluder: set geometry.dimension = 2 (in flatland use \"edge\")".into()))
+            }
+            _ => {}
+        }
+        let sc = &self.scene;
+        match sc.prior.as_str() {
+            "iid" => {}
+            "exp-decay" => {
+                let b = sc.beta.ok_or_else(|| SceneError("scene.beta is required when scene.prior = \"exp-decay\"".into()))?;
+                if !(b > 0.0 && b < 1.0) {
+                    return Err(bad("scene.beta", b, "strictly between 0 and 1 (beta = 1 is the IID scene: use prior = \"iid\")"));
+                }
+            }
+            p => return Err(bad("scene.prior", p, "\"iid\" or \"exp-decay\"")),
+        }
+        if !sc.mean.is_finite() {
+            return Err(bad("scene.mean", sc.mean, "a finite number"));
+        }
+        let nz = &self.noise;
+        if !(nz.w.is_finite() && nz.w >= 0.0) {
+            return Err(bad("noise.w", nz.w, "finite and >= 0"));
+        }
+        if !(nz.j.is_finite() && nz.j >= 0.0) {
+            return Err(bad("noise.j", nz.j, "finite and >= 0"));
+        }
+        if nz.w == 0.0 && nz.j == 0.0 {
+            return Err(SceneError("noise.w = noise.j = 0 is not accepted: with no noise the MI is infinite and LMMSE is an inverse; give W > 0 or J > 0".into()));
+        }
+        match (nz.theta, nz.snr_db) {
+            (Some(_), Some(_)) => return Err(SceneError("give noise.theta or noise.snr_db, not both".into())),
+            (None, None) => return Err(SceneError("noise.theta or noise.snr_db is required".into())),
+            (Some(t), None) if !(t.is_finite() && t > 0.0) => return Err(bad("noise.theta", t, "finite and > 0")),
+            (None, Some(db)) if !db.is_finite() || nz.w == 0.0 => {
+                return Err(bad("noise.snr_db", db, "finite, with noise.w > 0 (theta = W 10^(snr_db/10))"))
+            }
+            _ => {}
+        }
+        let r = &self.run;
+        if r.n < 2 || r.n > 1 << 22 {
+            return Err(bad("run.n", r.n, "between 2 and 4194304 pixels per side"));
+        }
+        if g.dimension == 2 && r.n > 4096 {
+            return Err(bad("run.n", r.n, "at most 4096 per side in 2D"));
+        }
+        if r.samples == 0 || r.samples > 100_000 {
+            return Err(bad("run.samples", r.samples, "between 1 and 100000"));
+        }
+        Ok(())
+    }
+}
