@@ -182,7 +182,10 @@ pub fn heat_map(
             chart
                 .draw_series(row.iter().enumerate().map(|(j, &v)| {
                     Rectangle::new(
-                        [(xs[j] - dx / 2.0, ys[i] - dy / 2.0), (xs[j] + dx / 2.0, ys[i] + dy / 2.0)],
+                        [
+                            (xs[j] - dx / 2.0, ys[i] - dy / 2.0),
+                            (xs[j] + dx / 2.0, ys[i] + dy / 2.0),
+                        ],
                         colour(v).filled(),
                     )
                 }))

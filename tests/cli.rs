@@ -108,7 +108,16 @@ fn design_reports_a_recommendation_and_refuses_impossible_conditions() {
     let out = dir.join("best.npy");
     let svg = dir.join("bars.svg");
     let (code, stdout, _) = umbra(&[
-        "design", "--n", "63", "--theta", "100", "--beta", "0.1", "--out", out.to_str().unwrap(), "--svg",
+        "design",
+        "--n",
+        "63",
+        "--theta",
+        "100",
+        "--beta",
+        "0.1",
+        "--out",
+        out.to_str().unwrap(),
+        "--svg",
         svg.to_str().unwrap(),
     ]);
     assert_eq!(code, 0);

@@ -39,15 +39,26 @@ fn exhaustive_optimum_at_n_15_matches_an_independent_enumeration() {
             let a: Vec<f64> = (0..n).map(|i| (x >> i & 1) as f64).collect();
             naive_best = naive_best.max(naive_mi(&a, &d, 1.0, 0.0));
         }
-        assert!((best - naive_best).abs() < 1e-9 * best, "theta {theta}: {best} vs {naive_best}");
+        assert!(
+            (best - naive_best).abs() < 1e-9 * best,
+            "theta {theta}: {best} vs {naive_best}"
+        );
         assert!((naive_mi(&mask, &d, 1.0, 0.0) - best).abs() < 1e-9 * best);
         // No menu entry and no circulant candidate of the ranking beats the optimum.
         for e in singer_menu(n).unwrap() {
             assert!(mi_circulant(&e.mask, &model).unwrap().seed_bits <= best * (1.0 + 1e-12));
         }
         let r = rank(n, &model, &Options::default()).unwrap();
-        for c in r.candidates.iter().filter(|c| matches!(c.kind, Kind::Menu | Kind::Flat | Kind::Pinhole | Kind::Open)) {
-            assert!(c.mi_bits <= best * (1.0 + 1e-12), "{} beats the exhaustive optimum", c.name);
+        for c in r
+            .candidates
+            .iter()
+            .filter(|c| matches!(c.kind, Kind::Menu | Kind::Flat | Kind::Pinhole | Kind::Open))
+        {
+            assert!(
+                c.mi_bits <= best * (1.0 + 1e-12),
+                "{} beats the exhaustive optimum",
+                c.name
+            );
         }
     }
 }
@@ -72,7 +83,10 @@ fn ranking_is_sorted_recommends_an_occluder_and_handles_hard_conditions() {
         assert!(r.candidates.windows(2).all(|w| w[0].mi_bits >= w[1].mi_bits));
         assert_ne!(r.candidates[r.recommended].kind, Kind::Lens);
         for c in &r.candidates {
-            assert!(c.mi_bits.is_finite() && c.mi_bits >= 0.0 && c.mse.is_finite() && c.mse > 0.0, "{c:?}");
+            assert!(
+                c.mi_bits.is_finite() && c.mi_bits >= 0.0 && c.mse.is_finite() && c.mse > 0.0,
+                "{c:?}"
+            );
         }
     }
     let model = design_model(1.0, 0.5, 0.0).unwrap();

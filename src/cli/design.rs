@@ -49,7 +49,13 @@ pub fn run(a: Args) -> i32 {
     };
     let best = &r.candidates[r.recommended];
     if let Some(path) = &a.out {
-        let seq: Vec<u8> = best.mask.as_deref().unwrap_or(&[]).iter().map(|&x| (x > 0.5) as u8).collect();
+        let seq: Vec<u8> = best
+            .mask
+            .as_deref()
+            .unwrap_or(&[])
+            .iter()
+            .map(|&x| (x > 0.5) as u8)
+            .collect();
         if let Err(e) = super::mask::write_mask_file(path, &seq) {
             return fail(e);
         }

@@ -398,7 +398,12 @@ fn effective_pixel_figure(dir: &std::path::Path, md: &mut String) -> Result<(), 
         lb[lb.len() - 1]
     );
     for (i, row) in grid.iter().enumerate() {
-        let _ = writeln!(md, "| {:.2} | {} |", lt[i], row.iter().map(|v| v.to_string()).collect::<Vec<_>>().join(" "));
+        let _ = writeln!(
+            md,
+            "| {:.2} | {} |",
+            lt[i],
+            row.iter().map(|v| v.to_string()).collect::<Vec<_>>().join(" ")
+        );
     }
     Ok(())
 }

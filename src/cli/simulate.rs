@@ -54,12 +54,19 @@ pub fn run(a: Args) -> i32 {
         });
     }
     let r = &out.report;
-    println!("operator        {} ({} scene x {} observation pixels)", r.operator, r.pixels.0, r.pixels.1);
+    println!(
+        "operator        {} ({} scene x {} observation pixels)",
+        r.operator, r.pixels.0, r.pixels.1
+    );
     println!("reconstruction  {}", r.route);
     println!(
         "MSE per pixel   {:.6e}{} over {} sample(s); prior variance {:.6e}",
         r.mse_per_pixel.0,
-        if r.mse_per_pixel.1.is_finite() { format!(" +- {:.2e}", r.mse_per_pixel.1) } else { String::new() },
+        if r.mse_per_pixel.1.is_finite() {
+            format!(" +- {:.2e}", r.mse_per_pixel.1)
+        } else {
+            String::new()
+        },
         r.samples,
         r.prior_variance_per_pixel
     );

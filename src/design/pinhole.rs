@@ -23,7 +23,9 @@ pub fn optimal_box(n: usize, model: &Model) -> Result<(usize, f64), InfoError> {
 /// (exhaustive, one FFT each), with its MI in bits.
 pub fn best_circulant(n: usize, model: &Model) -> Result<(Vec<f64>, f64), InfoError> {
     if !(2..=24).contains(&n) {
-        return Err(InfoError::Size(format!("exhaustive search over 2^n masks needs 2 <= n <= 24; got {n}")));
+        return Err(InfoError::Size(format!(
+            "exhaustive search over 2^n masks needs 2 <= n <= 24; got {n}"
+        )));
     }
     let mut best = (vec![], f64::NEG_INFINITY);
     for x in 1u32..1 << n {

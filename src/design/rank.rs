@@ -98,7 +98,14 @@ impl Default for Options {
     }
 }
 
-fn circulant(name: String, kind: Kind, a: Vec<f64>, model: &Model, t: f64, note: String) -> Result<Candidate, InfoError> {
+fn circulant(
+    name: String,
+    kind: Kind,
+    a: Vec<f64>,
+    model: &Model,
+    t: f64,
+    note: String,
+) -> Result<Candidate, InfoError> {
     let mi = mi_circulant(&a, model)?;
     let above = frequency_snrs(&a, model)?.iter().filter(|s| **s >= 1.0).count();
     Ok(Candidate {
@@ -154,7 +161,11 @@ pub fn rank(n: usize, model: &Model, opt: &Options) -> Result<Ranking, InfoError
         winner.mask.clone(),
         model,
         t,
-        format!("best of {} menu entries (scales 1..{})", menu.len(), menu.last().map_or(1, |e| e.scale)),
+        format!(
+            "best of {} menu entries (scales 1..{})",
+            menu.len(),
+            menu.last().map_or(1, |e| e.scale)
+        ),
     )?);
     // Flat masks at fixed transmissivities.
     let mut ps = vec![0.5, 0.25, 0.125];
@@ -182,7 +193,9 @@ pub fn rank(n: usize, model: &Model, opt: &Options) -> Result<Ranking, InfoError
                     out.push(circulant(name, Kind::Flat, e.mask, model, t, note)?);
                 }
             }
-            None => notes.push(format!("no flat family exists at length <= {n}; no flat mask near p = {p}")),
+            None => notes.push(format!(
+                "no flat family exists at length <= {n}; no flat mask near p = {p}"
+            )),
         }
     }
     // The optimal circulant pinhole.
@@ -242,10 +255,20 @@ pub fn rank(n: usize, model: &Model, opt: &Options) -> Result<Ranking, InfoError
     } else {
         notes.push(format!("edge camera skipped: dense path only for n <= {MAX_EDGE_N}"));
     }
-    out.push(circulant("open aperture".into(), Kind::Open, open(n)?, model, t, "no occluder".into())?);
+    out.push(circulant(
+        "open aperture".into(),
+        Kind::Open,
+        open(n)?,
+        model,
+        t,
+        "no occluder".into(),
+    )?);
     out.push(lens(n, model, t)?);
     out.sort_by(|a, b| b.mi_bits.total_cmp(&a.mi_bits));
-    let recommended = out.iter().position(|c| c.kind != Kind::Lens).expect("occluders present");
+    let recommended = out
+        .iter()
+        .position(|c| c.kind != Kind::Lens)
+        .expect("occluders present");
     Ok(Ranking {
         n,
         candidates: out,

@@ -110,7 +110,11 @@ pub fn mi_toeplitz(a: &[f64], model: &Model) -> Result<f64, InfoError> {
     let t = toeplitz_from_mask(a)?;
     let n = t.nrows();
     let p = a.iter().sum::<f64>() / a.len() as f64;
-    mi_dense_matrix(&(t / n as f64), &scene_covariance(model, n)?, model.noise.power(p) / n as f64)
+    mi_dense_matrix(
+        &(t / n as f64),
+        &scene_covariance(model, n)?,
+        model.noise.power(p) / n as f64,
+    )
 }
 
 /// The same for an IID scene from singular values: `sum_j log2(1 + d s_j(T)^2 / (n (W + pJ)))`.
@@ -125,7 +129,11 @@ pub fn mi_toeplitz_svd(t: &DMatrix<f64>, p: f64, model: &Model) -> Result<f64, I
         });
     }
     let denom = n as f64 * model.noise.power(p);
-    Ok(singular_values(t).iter().map(|s| (d[0] * s * s / denom).ln_1p()).sum::<f64>() / std::f64::consts::LN_2)
+    Ok(singular_values(t)
+        .iter()
+        .map(|s| (d[0] * s * s / denom).ln_1p())
+        .sum::<f64>()
+        / std::f64::consts::LN_2)
 }
 
 #[cfg(test)]
@@ -143,7 +151,10 @@ mod tests {
         let ext: Vec<f64> = (0..2 * n - 1).map(|i| row[(2 * n - 1 - i) % n]).collect();
         let t = toeplitz_from_mask(&ext).unwrap();
         let dense_c = crate::info::dense::transfer_matrix(&row) * n as f64;
-        assert!((&t - &dense_c).abs().max() < 1e-12, "the periodic extension is the circulant");
+        assert!(
+            (&t - &dense_c).abs().max() < 1e-12,
+            "the periodic extension is the circulant"
+        );
         let fft = crate::info::mi::mi_circulant(&row, &model).unwrap().seed_bits;
         let svd = mi_toeplitz_svd(&t, row.iter().sum::<f64>() / n as f64, &model).unwrap();
         assert!((fft - svd).abs() < 1e-9 * fft, "{fft} vs {svd}");

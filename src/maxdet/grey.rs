@@ -46,7 +46,11 @@ fn ln_det(s: &[Complex<f64>]) -> f64 {
 fn ascend(mut a: Vec<f64>) -> (Vec<f64>, f64) {
     let n = a.len();
     let w: Vec<Vec<Complex<f64>>> = (0..n)
-        .map(|j| (0..n).map(|k| Complex::from_polar(1.0, -2.0 * PI * (j * k % n) as f64 / n as f64)).collect())
+        .map(|j| {
+            (0..n)
+                .map(|k| Complex::from_polar(1.0, -2.0 * PI * (j * k % n) as f64 / n as f64))
+                .collect()
+        })
         .collect();
     let mut s = spectrum(&a);
     let mut cur = ln_det(&s);
@@ -93,7 +97,9 @@ fn ascend(mut a: Vec<f64>) -> (Vec<f64>, f64) {
 /// binary row, with the binary maximum for comparison.
 pub fn grey_optimum(n: usize, restarts: usize, seed: u64) -> Result<GreyOptimum, String> {
     if !(2..=20).contains(&n) {
-        return Err(format!("n = {n}: the grey search runs for 2 <= n <= 20 (it scans all 2^n binary rows)"));
+        return Err(format!(
+            "n = {n}: the grey search runs for 2 <= n <= 20 (it scans all 2^n binary rows)"
+        ));
     }
     let mut best_bin = (vec![0.0; n], f64::NEG_INFINITY);
     for m in 1u32..(1 << n) {
@@ -148,7 +154,10 @@ mod tests {
             // At n = 3 and 7 the binary optimum attains the {0,1} Hadamard bound, which bounds
             // every [0,1] matrix too: no grey row can do better.
             let bound = (n as f64 + 1.0).ln() * (n as f64 + 1.0) / 2.0 - n as f64 * 2f64.ln();
-            assert!((g.binary_ln_det - bound).abs() < 1e-9 && g.ln_det <= bound + 1e-9, "{g:?}");
+            assert!(
+                (g.binary_ln_det - bound).abs() < 1e-9 && g.ln_det <= bound + 1e-9,
+                "{g:?}"
+            );
         }
         assert!(grey_optimum(1, 1, 1).is_err() && grey_optimum(21, 1, 1).is_err());
     }

@@ -141,7 +141,9 @@ impl Operator {
                 let n = row.len();
                 DMatrix::from_fn(n, n, |i, j| row[(j + n - i) % n] / n as f64)
             }
-            Self::Toeplitz { rows, c, scale, .. } => DMatrix::from_fn(r, self.cols(), |i, j| scale * c[j + rows - 1 - i]),
+            Self::Toeplitz { rows, c, scale, .. } => {
+                DMatrix::from_fn(r, self.cols(), |i, j| scale * c[j + rows - 1 - i])
+            }
             _ => {
                 let mut m = DMatrix::zeros(r, c);
                 let mut e = vec![0.0; c];
@@ -207,8 +209,16 @@ fn toeplitz_apply(rows: usize, cols: usize, c: &[f64], scale: f64, x: &[f64]) ->
 
 /// `U X V^T` (or `U^T Y V` for the transpose) on row-major images.
 fn separable_apply(u: &Operator, v: &Operator, x: &[f64], transpose: bool) -> Vec<f64> {
-    let (xr, xc) = if transpose { (u.rows(), v.rows()) } else { (u.cols(), v.cols()) };
-    let (yr, yc) = if transpose { (u.cols(), v.cols()) } else { (u.rows(), v.rows()) };
+    let (xr, xc) = if transpose {
+        (u.rows(), v.rows())
+    } else {
+        (u.cols(), v.cols())
+    };
+    let (yr, yc) = if transpose {
+        (u.cols(), v.cols())
+    } else {
+        (u.rows(), v.rows())
+    };
     let fwd = |op: &Operator, z: &[f64]| if transpose { op.apply_t(z) } else { op.apply(z) };
     // Rows: each row of X (length xc) through V.
     let mut t = vec![0.0; xr * yc];

@@ -37,13 +37,21 @@ pub fn plot_1d(scene: &[f64], observation: &[f64], reconstruction: &[f64]) -> Re
                 .map_err(|e| e.to_string())?;
             if k == 2 {
                 chart
-                    .draw_series(LineSeries::new(scene.iter().enumerate().map(|(i, &y)| (i as f64, y)), RGBColor(180, 180, 180)))
+                    .draw_series(LineSeries::new(
+                        scene.iter().enumerate().map(|(i, &y)| (i as f64, y)),
+                        RGBColor(180, 180, 180),
+                    ))
                     .map_err(|e| e.to_string())?;
             }
             chart
-                .draw_series(LineSeries::new(v.iter().enumerate().map(|(i, &y)| (i as f64, y)), colour.stroke_width(2)))
+                .draw_series(LineSeries::new(
+                    v.iter().enumerate().map(|(i, &y)| (i as f64, y)),
+                    colour.stroke_width(2),
+                ))
                 .map_err(|e| e.to_string())?;
-            panel.draw(&Rectangle::new([(0, 0), (w as i32 - 1, (h / 3) as i32 - 1)], BLACK)).map_err(|e| e.to_string())?;
+            panel
+                .draw(&Rectangle::new([(0, 0), (w as i32 - 1, (h / 3) as i32 - 1)], BLACK))
+                .map_err(|e| e.to_string())?;
         }
         root.present().map_err(|e| e.to_string())?;
     }
@@ -58,7 +66,11 @@ pub fn images_2d(n: usize, scene: &[f64], observation: &[f64], reconstruction: &
     let (w, h) = ((3 * side + 2 * gap) as u32, side as u32);
     let mut img = image::RgbImage::from_pixel(w, h, image::Rgb([255, 255, 255]));
     let both: Vec<f64> = scene.iter().chain(reconstruction).copied().collect();
-    let panes: [(&[f64], (f64, f64)); 3] = [(scene, range(&both)), (observation, range(observation)), (reconstruction, range(&both))];
+    let panes: [(&[f64], (f64, f64)); 3] = [
+        (scene, range(&both)),
+        (observation, range(observation)),
+        (reconstruction, range(&both)),
+    ];
     for (p, (v, (lo, hi))) in panes.iter().enumerate() {
         for q in 0..n * n {
             let g = (255.0 * ((v[q] - lo) / (hi - lo)).clamp(0.0, 1.0)).round() as u8;
@@ -76,7 +88,8 @@ pub fn images_2d(n: usize, scene: &[f64], observation: &[f64], reconstruction: &
 fn encode(rgb: Vec<u8>, w: u32, h: u32) -> Result<Vec<u8>, String> {
     let img = image::RgbImage::from_raw(w, h, rgb).ok_or("image buffer of the wrong size")?;
     let mut out = std::io::Cursor::new(Vec::new());
-    img.write_to(&mut out, image::ImageOutputFormat::Png).map_err(|e| e.to_string())?;
+    img.write_to(&mut out, image::ImageOutputFormat::Png)
+        .map_err(|e| e.to_string())?;
     Ok(out.into_inner())
 }
 

@@ -63,10 +63,16 @@ pub fn mask_1d(s: &SceneFile) -> Result<Vec<f64>, SceneError> {
     let cells: Vec<f64> = match o.kind.as_str() {
         "family" => {
             let name = o.family.as_deref().unwrap_or("");
-            let f = Family::parse(name).ok_or_else(|| err(format!("occluder.family = {name:?} is not a known family (see `umbra families`)")))?;
-            let c = f
-                .construct(len as u64)
-                .map_err(|e| err(format!("occluder.family: {e} ({what}; `umbra families --below N` lists lengths)")))?;
+            let f = Family::parse(name).ok_or_else(|| {
+                err(format!(
+                    "occluder.family = {name:?} is not a known family (see `umbra families`)"
+                ))
+            })?;
+            let c = f.construct(len as u64).map_err(|e| {
+                err(format!(
+                    "occluder.family: {e} ({what}; `umbra families --below N` lists lengths)"
+                ))
+            })?;
             c.seq.iter().map(|&x| x as f64).collect()
         }
         "seq" | "file" => {
@@ -74,7 +80,8 @@ pub fn mask_1d(s: &SceneFile) -> Result<Vec<f64>, SceneError> {
                 crate::mask::parse_seq(o.seq.as_deref().unwrap_or(""))
             } else {
                 let p = o.file.clone().unwrap_or_default();
-                let bytes = std::fs::read(&p).map_err(|e| err(format!("occluder.file: cannot read {}: {e}", p.display())))?;
+                let bytes =
+                    std::fs::read(&p).map_err(|e| err(format!("occluder.file: cannot read {}: {e}", p.display())))?;
                 if p.extension().is_some_and(|e| e == "npy") {
                     crate::mask::npy::parse_npy(&bytes)
                 } else {
@@ -83,18 +90,43 @@ pub fn mask_1d(s: &SceneFile) -> Result<Vec<f64>, SceneError> {
             }
             .map_err(|e| err(format!("occluder.{}: {e}", o.kind)))?;
             if s.geometry.dimension == 1 && !m.is_1d() {
-                return Err(err(format!("occluder.{}: a {} x {} mask given for a 1D scene", o.kind, m.rows, m.cols)));
+                return Err(err(format!(
+                    "occluder.{}: a {} x {} mask given for a 1D scene",
+                    o.kind, m.rows, m.cols
+                )));
             }
             m.cells.iter().map(|&x| x as f64).collect()
         }
-        "edge" => (0..len).map(|c| if o.repeat { (c < n.div_ceil(2)) as u8 as f64 } else { (c < n) as u8 as f64 }).collect(),
-        "pinhole" => (0..len).map(|c| if o.repeat { (c == 0) as u8 as f64 } else { (c == n - 1) as u8 as f64 }).collect(),
+        "edge" => (0..len)
+            .map(|c| {
+                if o.repeat {
+                    (c < n.div_ceil(2)) as u8 as f64
+                } else {
+                    (c < n) as u8 as f64
+                }
+            })
+            .collect(),
+        "pinhole" => (0..len)
+            .map(|c| {
+                if o.repeat {
+                    (c == 0) as u8 as f64
+                } else {
+                    (c == n - 1) as u8 as f64
+                }
+            })
+            .collect(),
         "box" => {
             let m = o.open_cells.unwrap_or(1);
             if m == 0 || m > len {
-                return Err(err(format!("occluder.open_cells = {m} is not accepted: between 1 and {len} ({what})")));
+                return Err(err(format!(
+                    "occluder.open_cells = {m} is not accepted: between 1 and {len} ({what})"
+                )));
             }
-            let start = if o.repeat { 0 } else { (n - 1).saturating_sub((m - 1) / 2) };
+            let start = if o.repeat {
+                0
+            } else {
+                (n - 1).saturating_sub((m - 1) / 2)
+            };
             (0..len).map(|c| (c >= start && c < start + m) as u8 as f64).collect()
         }
         "open" => vec![1.0; len],
@@ -107,7 +139,11 @@ pub fn mask_1d(s: &SceneFile) -> Result<Vec<f64>, SceneError> {
         k => return Err(err(format!("occluder.kind = {k:?} has no 1D form"))),
     };
     if cells.len() != len {
-        return Err(err(format!("occluder.{}: {} cells given, but {what}", o.kind, cells.len())));
+        return Err(err(format!(
+            "occluder.{}: {} cells given, but {what}",
+            o.kind,
+            cells.len()
+        )));
     }
     if cells.iter().all(|&x| x == 0.0) {
         return Err(err("the occluder blocks every cell: no light reaches the observation"));
@@ -133,11 +169,15 @@ fn mask_2d(s: &SceneFile) -> Result<Vec<f64>, SceneError> {
         "family" => {
             let r = oned()?;
             let b: Vec<u8> = r.iter().map(|&x| x as u8).collect();
-            crate::families::xor2d::xor_outer(&b, &b).iter().map(|&x| x as f64).collect()
+            crate::families::xor2d::xor_outer(&b, &b)
+                .iter()
+                .map(|&x| x as f64)
+                .collect()
         }
         "file" => {
             let p = o.file.clone().unwrap_or_default();
-            let bytes = std::fs::read(&p).map_err(|e| err(format!("occluder.file: cannot read {}: {e}", p.display())))?;
+            let bytes =
+                std::fs::read(&p).map_err(|e| err(format!("occluder.file: cannot read {}: {e}", p.display())))?;
             let m = if p.extension().is_some_and(|e| e == "npy") {
                 crate::mask::npy::parse_npy(&bytes)
             } else {
@@ -145,7 +185,10 @@ fn mask_2d(s: &SceneFile) -> Result<Vec<f64>, SceneError> {
             }
             .map_err(|e| err(format!("occluder.file: {e}")))?;
             if m.rows != side || m.cols != side {
-                return Err(err(format!("occluder.file: a {} x {} mask, but this scene needs {side} x {side}", m.rows, m.cols)));
+                return Err(err(format!(
+                    "occluder.file: a {} x {} mask, but this scene needs {side} x {side}",
+                    m.rows, m.cols
+                )));
             }
             m.cells.iter().map(|&x| x as f64).collect()
         }
@@ -153,7 +196,9 @@ fn mask_2d(s: &SceneFile) -> Result<Vec<f64>, SceneError> {
             let mut rng = ChaCha8Rng::seed_from_u64(s.run.seed);
             rng.set_stream(0);
             let p = o.p.unwrap_or(0.5);
-            (0..side * side).map(|_| (rng.random::<f64>() < p) as u8 as f64).collect()
+            (0..side * side)
+                .map(|_| (rng.random::<f64>() < p) as u8 as f64)
+                .collect()
         }
         "edge" => {
             let r = oned()?;
@@ -207,7 +252,13 @@ pub fn halfway_1d(cells: &[f64], n: usize, repeat: bool) -> Operator {
 
 /// Point-sampled square operator at fraction `f`, with near-field falloff at `distance` when
 /// `near` (3.12: the elementwise product of the occlusion and falloff matrices).
-pub fn point_sampled(cells: &[f64], n: usize, repeat: bool, f: f64, distance: Option<f64>) -> Result<DMatrix<f64>, SceneError> {
+pub fn point_sampled(
+    cells: &[f64],
+    n: usize,
+    repeat: bool,
+    f: f64,
+    distance: Option<f64>,
+) -> Result<DMatrix<f64>, SceneError> {
     check_dense(n, n).map_err(SceneError)?;
     let o = |c: usize| if repeat { cells[c % n] } else { cells[c] };
     Ok(DMatrix::from_fn(n, n, |i, j| {
@@ -285,7 +336,10 @@ pub fn plan(s: &SceneFile) -> Result<Plan, SceneError> {
                     u: Box::new(halfway_1d(&r, n, repeat)),
                     v: Box::new(halfway_1d(&c, n, repeat)),
                 },
-                format!("separable: two {} flatland operators, O(n^2 log n) per product", if repeat { "circulant" } else { "Toeplitz" }),
+                format!(
+                    "separable: two {} flatland operators, O(n^2 log n) per product",
+                    if repeat { "circulant" } else { "Toeplitz" }
+                ),
             )
         } else if repeat {
             let m2: Vec<f64> = (0..n * n)
@@ -295,7 +349,11 @@ pub fn plan(s: &SceneFile) -> Result<Plan, SceneError> {
                 })
                 .collect();
             (
-                Operator::Circulant2D { rows: n, cols: n, mask: m2 },
+                Operator::Circulant2D {
+                    rows: n,
+                    cols: n,
+                    mask: m2,
+                },
                 "2D circulant: diagonalised by the 2D FFT".into(),
             )
         } else {
@@ -353,7 +411,9 @@ pub fn plan(s: &SceneFile) -> Result<Plan, SceneError> {
     } else if off && g.off_halfway == "stretched" {
         let ns = ((2 * n) as f64 * g.depth).round().clamp(1.0, (2 * n - 1) as f64) as usize;
         let no = 2 * n - ns;
-        let c: Vec<f64> = (0..2 * n - 1).map(|k| if repeat { cells[k % n] } else { cells[k] }).collect();
+        let c: Vec<f64> = (0..2 * n - 1)
+            .map(|k| if repeat { cells[k % n] } else { cells[k] })
+            .collect();
         (
             Operator::Toeplitz { rows: no, cols: ns, c, scale: 1.0 / ns as f64 },
             format!(

@@ -16,7 +16,9 @@ use rustfft::num_complex::Complex64;
 /// `len` independent N(0, 1) values (rand_distr's ziggurat sampler on the ChaCha stream).
 fn standard_normal(rng: &mut ChaCha8Rng, len: usize) -> Vec<f64> {
     use rand::RngExt;
-    (0..len).map(|_| rng.sample::<f64, _>(rand_distr::StandardNormal)).collect()
+    (0..len)
+        .map(|_| rng.sample::<f64, _>(rand_distr::StandardNormal))
+        .collect()
 }
 
 /// The scene's prior: a 1D spectrum shape (scaled by `variance`) and a mean.
@@ -35,7 +37,8 @@ impl ScenePrior {
     pub fn new(prior: &str, beta: Option<f64>, variance: f64, mean: f64) -> Result<ScenePrior, String> {
         let prior = match prior {
             "iid" => Prior::Iid,
-            _ => Prior::exp_decay(beta.unwrap_or(0.5), DecayExponent::TwoKOverN, DecayNormaliser::One).map_err(|e| e.to_string())?,
+            _ => Prior::exp_decay(beta.unwrap_or(0.5), DecayExponent::TwoKOverN, DecayNormaliser::One)
+                .map_err(|e| e.to_string())?,
         };
         Ok(ScenePrior { prior, variance, mean })
     }
@@ -96,5 +99,8 @@ impl ScenePrior {
 pub fn noise(len: usize, sigma2: f64, seed: u64, stream: u64) -> Vec<f64> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(stream);
-    standard_normal(&mut rng, len).iter().map(|z| z * sigma2.sqrt()).collect()
+    standard_normal(&mut rng, len)
+        .iter()
+        .map(|z| z * sigma2.sqrt())
+        .collect()
 }

@@ -142,12 +142,20 @@ impl<'a> Reconstructor<'a> {
             }
             Operator::Separable { u, v } if u.cols() == v.cols() && u.rows() == v.rows() && side.is_some() => {
                 let (ud, vd) = (u.to_dense()?, v.to_dense()?);
-                let q1 = q_dense(&ScenePrior { variance: 1.0, ..prior.clone() }, u.cols());
+                let q1 = q_dense(
+                    &ScenePrior {
+                        variance: 1.0,
+                        ..prior.clone()
+                    },
+                    u.cols(),
+                );
                 let theta = prior.variance;
                 let s1 = SymmetricEigen::new(&ud * &q1 * ud.transpose());
                 let s2 = SymmetricEigen::new(&vd * &q1 * vd.transpose());
                 let (m1, m2) = (s1.eigenvalues.len(), s2.eigenvalues.len());
-                let inv = DMatrix::from_fn(m1, m2, |i, j| 1.0 / (theta * s1.eigenvalues[i].max(0.0) * s2.eigenvalues[j].max(0.0) + sigma2));
+                let inv = DMatrix::from_fn(m1, m2, |i, j| {
+                    1.0 / (theta * s1.eigenvalues[i].max(0.0) * s2.eigenvalues[j].max(0.0) + sigma2)
+                });
                 let mi = (0..m1)
                     .flat_map(|i| (0..m2).map(move |j| (i, j)))
                     .map(|(i, j)| (theta * s1.eigenvalues[i].max(0.0) * s2.eigenvalues[j].max(0.0) / sigma2).ln_1p())
@@ -177,7 +185,8 @@ impl<'a> Reconstructor<'a> {
                 }
                 let qat = &q * a.transpose();
                 let s = &a * &qat + DMatrix::identity(op.rows(), op.rows()) * sigma2;
-                let chol = nalgebra::Cholesky::new(s).ok_or("A Q A^T + sigma^2 I is not positive definite to working precision")?;
+                let chol = nalgebra::Cholesky::new(s)
+                    .ok_or("A Q A^T + sigma^2 I is not positive definite to working precision")?;
                 let logdet = 2.0 * chol.l().diagonal().iter().map(|x| x.ln()).sum::<f64>();
                 let mi = (logdet - op.rows() as f64 * sigma2.ln()) / ln2;
                 let sse = q.trace() - (qat.transpose().component_mul(&chol.solve(&qat.transpose()))).sum();
@@ -199,7 +208,14 @@ impl<'a> Reconstructor<'a> {
         }
     }
 
-    fn wiener(op: &'a Operator, fa: &[rustfft::num_complex::Complex64], d: &[f64], scale: f64, sigma2: f64, side: Option<usize>) -> Self {
+    fn wiener(
+        op: &'a Operator,
+        fa: &[rustfft::num_complex::Complex64],
+        d: &[f64],
+        scale: f64,
+        sigma2: f64,
+        side: Option<usize>,
+    ) -> Self {
         // Eigenvalues of A are conj(a_hat)/scale (A x = IFFT(conj(FFT a) FFT x)/scale).
         let mut mi = 0.0;
         let mut sse = 0.0;
@@ -267,7 +283,15 @@ impl<'a> Reconstructor<'a> {
                 }
                 b.iter().map(|z| z.re).collect()
             }
-            Self::Kron { op, left, right, e1, e2, inv, .. } => {
+            Self::Kron {
+                op,
+                left,
+                right,
+                e1,
+                e2,
+                inv,
+                ..
+            } => {
                 let (ur, vr) = match op {
                     Operator::Separable { u, v } => (u.rows(), v.rows()),
                     _ => unreachable!("Kron is built for separable operators only"),

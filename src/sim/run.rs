@@ -72,8 +72,13 @@ fn image_scene(path: &std::path::Path, n: usize, two_d: bool, prior: &ScenePrior
         (0..n).map(|c| at(n / 2, c)).collect()
     };
     let m = raw.iter().sum::<f64>() / raw.len() as f64;
-    let sd = (raw.iter().map(|v| (v - m).powi(2)).sum::<f64>() / raw.len() as f64).sqrt().max(1e-12);
-    Ok(raw.iter().map(|v| prior.mean + (v - m) / sd * prior.variance.sqrt()).collect())
+    let sd = (raw.iter().map(|v| (v - m).powi(2)).sum::<f64>() / raw.len() as f64)
+        .sqrt()
+        .max(1e-12);
+    Ok(raw
+        .iter()
+        .map(|v| prior.mean + (v - m) / sd * prior.variance.sqrt())
+        .collect())
 }
 
 /// Run a scene file end to end.
@@ -82,9 +87,19 @@ pub fn run(s: &SceneFile) -> Result<Outcome, SceneError> {
     let n = s.run.n;
     let two_d = s.geometry.dimension == 2;
     let theta = s.theta();
-    let prior = ScenePrior::new(&s.scene.prior, s.scene.beta, theta * pl.n_scene as f64 / n as f64, s.scene.mean).map_err(SceneError)?;
+    let prior = ScenePrior::new(
+        &s.scene.prior,
+        s.scene.beta,
+        theta * pl.n_scene as f64 / n as f64,
+        s.scene.mean,
+    )
+    .map_err(SceneError)?;
     let sigma2 = (s.noise.w + pl.p * s.noise.j) * pl.n_obs as f64 / (n * n) as f64;
-    let sigma2 = if two_d { (s.noise.w + pl.p * s.noise.j) / (n * n) as f64 } else { sigma2 };
+    let sigma2 = if two_d {
+        (s.noise.w + pl.p * s.noise.j) / (n * n) as f64
+    } else {
+        sigma2
+    };
     let rec = Reconstructor::new(&pl.operator, &prior, sigma2, two_d.then_some(n)).map_err(SceneError)?;
     let mut errs = vec![];
     let mut first: Option<Traces> = None;
@@ -100,7 +115,9 @@ pub fn run(s: &SceneFile) -> Result<Outcome, SceneError> {
         let xh = rec.solve(&y, prior.mean).x_hat;
         let mse = xh.iter().zip(&x).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / x.len() as f64;
         if !mse.is_finite() {
-            return Err(SceneError("the reconstruction is not finite: the system is too ill-conditioned for this route".into()));
+            return Err(SceneError(
+                "the reconstruction is not finite: the system is too ill-conditioned for this route".into(),
+            ));
         }
         errs.push(mse);
         if first.is_none() {
@@ -118,8 +135,15 @@ pub fn run(s: &SceneFile) -> Result<Outcome, SceneError> {
     } else {
         f64::NAN
     };
-    let range = traces.scene.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - traces.scene.iter().cloned().fold(f64::INFINITY, f64::min);
-    let mse0 = traces.reconstruction.iter().zip(&traces.scene).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / traces.scene.len() as f64;
+    let range = traces.scene.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+        - traces.scene.iter().cloned().fold(f64::INFINITY, f64::min);
+    let mse0 = traces
+        .reconstruction
+        .iter()
+        .zip(&traces.scene)
+        .map(|(a, b)| (a - b).powi(2))
+        .sum::<f64>()
+        / traces.scene.len() as f64;
     let figs = rec.figures();
     let report = RunReport {
         operator: pl.operator.kind().into(),
@@ -138,5 +162,9 @@ pub fn run(s: &SceneFile) -> Result<Outcome, SceneError> {
         mi_bits: figs.mi_bits,
         sigma2,
     };
-    Ok(Outcome { plan: pl, report, traces })
+    Ok(Outcome {
+        plan: pl,
+        report,
+        traces,
+    })
 }

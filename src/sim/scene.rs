@@ -206,7 +206,8 @@ impl SceneFile {
 
     /// Read, parse and validate a scene file.
     pub fn load(path: &Path) -> Result<SceneFile, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError(format!("cannot read {}: {e}", path.display())))?;
+        let text =
+            std::fs::read_to_string(path).map_err(|e| SceneError(format!("cannot read {}: {e}", path.display())))?;
         Self::parse(&text, path.parent().unwrap_or(Path::new(".")))
     }
 
@@ -223,7 +224,11 @@ impl SceneFile {
             return Err(bad("geometry.dimension", g.dimension, "1 (flatland) or 2"));
         }
         if !(g.distance.is_finite() && g.distance > 0.0) {
-            return Err(bad("geometry.distance", g.distance, "a positive finite distance (units of the observation width)"));
+            return Err(bad(
+                "geometry.distance",
+                g.distance,
+                "a positive finite distance (units of the observation width)",
+            ));
         }
         if !(g.depth > 0.0 && g.depth < 1.0) {
             return Err(bad(
@@ -242,13 +247,23 @@ impl SceneFile {
             }
         }
         if !(g.paraxial_tolerance > 0.0 && g.paraxial_tolerance < 1.0) {
-            return Err(bad("geometry.paraxial_tolerance", g.paraxial_tolerance, "strictly between 0 and 1"));
+            return Err(bad(
+                "geometry.paraxial_tolerance",
+                g.paraxial_tolerance,
+                "strictly between 0 and 1",
+            ));
         }
         if g.off_halfway != "stretched" && g.off_halfway != "point-sampled" {
-            return Err(bad("geometry.off_halfway", &g.off_halfway, "\"stretched\" or \"point-sampled\""));
+            return Err(bad(
+                "geometry.off_halfway",
+                &g.off_halfway,
+                "\"stretched\" or \"point-sampled\"",
+            ));
         }
         let o = &self.occluder;
-        let kinds = ["family", "seq", "file", "edge", "pinhole", "box", "open", "random", "doorway"];
+        let kinds = [
+            "family", "seq", "file", "edge", "pinhole", "box", "open", "random", "doorway",
+        ];
         if !kinds.contains(&o.kind.as_str()) {
             return Err(bad("occluder.kind", &o.kind, &format!("one of {kinds:?}")));
         }
@@ -256,7 +271,10 @@ impl SceneFile {
             if v {
                 Ok(())
             } else {
-                Err(SceneError(format!("occluder.{key} is required when occluder.kind = \"{}\"", o.kind)))
+                Err(SceneError(format!(
+                    "occluder.{key} is required when occluder.kind = \"{}\"",
+                    o.kind
+                )))
             }
         };
         match o.kind.as_str() {
@@ -271,18 +289,25 @@ impl SceneFile {
                     return Err(bad("occluder.p", p, "strictly between 0 and 1"));
                 }
             }
-            "doorway" if g.dimension != 2 => {
-                return Err(SceneError("occluder.kind = \"doorway\" is a 2D occluder: set geometry.dimension = 2 (in flatland use \"edge\")".into()))
-            }
+            "doorway" if g.dimension != 2 => return Err(SceneError(
+                "occluder.kind = \"doorway\" is a 2D occluder: set geometry.dimension = 2 (in flatland use \"edge\")"
+                    .into(),
+            )),
             _ => {}
         }
         let sc = &self.scene;
         match sc.prior.as_str() {
             "iid" => {}
             "exp-decay" => {
-                let b = sc.beta.ok_or_else(|| SceneError("scene.beta is required when scene.prior = \"exp-decay\"".into()))?;
+                let b = sc
+                    .beta
+                    .ok_or_else(|| SceneError("scene.beta is required when scene.prior = \"exp-decay\"".into()))?;
                 if !(b > 0.0 && b < 1.0) {
-                    return Err(bad("scene.beta", b, "strictly between 0 and 1 (beta = 1 is the IID scene: use prior = \"iid\")"));
+                    return Err(bad(
+                        "scene.beta",
+                        b,
+                        "strictly between 0 and 1 (beta = 1 is the IID scene: use prior = \"iid\")",
+                    ));
                 }
             }
             p => return Err(bad("scene.prior", p, "\"iid\" or \"exp-decay\"")),
@@ -305,7 +330,11 @@ impl SceneFile {
             (None, None) => return Err(SceneError("noise.theta or noise.snr_db is required".into())),
             (Some(t), None) if !(t.is_finite() && t > 0.0) => return Err(bad("noise.theta", t, "finite and > 0")),
             (None, Some(db)) if !db.is_finite() || nz.w == 0.0 => {
-                return Err(bad("noise.snr_db", db, "finite, with noise.w > 0 (theta = W 10^(snr_db/10))"))
+                return Err(bad(
+                    "noise.snr_db",
+                    db,
+                    "finite, with noise.w > 0 (theta = W 10^(snr_db/10))",
+                ))
             }
             _ => {}
         }

@@ -3,13 +3,13 @@
 
 use crate::claims::params::Params;
 use crate::claims::{ClaimError, Outcome, Verdict};
+use crate::design::design_model;
+use crate::design::edge::edge_mi;
+use crate::design::menu::{balanced_stretches, effective_pixel_map, singer_menu, winning_scale};
+use crate::design::pinhole::optimal_box;
 use crate::info::apertures::box_aperture;
 use crate::info::mi::{mi_circulant, mse_circulant};
 use crate::info::model::{DecayExponent, DecayNormaliser, Model, Noise, Normalisation, Prior};
-use crate::design::edge::edge_mi;
-use crate::design::design_model;
-use crate::design::menu::{balanced_stretches, effective_pixel_map, singer_menu, winning_scale};
-use crate::design::pinhole::optimal_box;
 use crate::info::InfoError;
 
 fn ce(e: InfoError) -> ClaimError {
@@ -385,7 +385,8 @@ pub fn ura_menu(p: &Params) -> Result<Outcome, ClaimError> {
         .par_iter()
         .flat_map(|&t| betas.par_iter().map(move |&b| (t, b)))
         .map(|(t, b)| {
-            let model = design_model(t, b, 0.0).expect("grid conditions are valid: theta > 0, beta clamped into (0, 1)");
+            let model =
+                design_model(t, b, 0.0).expect("grid conditions are valid: theta > 0, beta clamped into (0, 1)");
             let d = model.scene_spectrum(n).unwrap_or_default();
             let best_all = all
                 .iter()
@@ -402,13 +403,26 @@ pub fn ura_menu(p: &Params) -> Result<Outcome, ClaimError> {
                 .fold(f64::NEG_INFINITY, f64::max);
             let gap = (best_all - best_menu) / best_all;
             let gap_var = (best_all - best_var) / best_all;
-            (t, b, gap, bi, best_menu <= best_all * (1.0 + 1e-12) && best_var <= best_all * (1.0 + 1e-12), gap_var)
+            (
+                t,
+                b,
+                gap,
+                bi,
+                best_menu <= best_all * (1.0 + 1e-12) && best_var <= best_all * (1.0 + 1e-12),
+                gap_var,
+            )
         })
         .collect();
-    let worst = rows.iter().copied().fold(
-        (0.0, 0.0, f64::NEG_INFINITY, 0, true, 0.0),
-        |a, r| if r.2 > a.2 { r } else { a },
-    );
+    let worst = rows
+        .iter()
+        .copied()
+        .fold((0.0, 0.0, f64::NEG_INFINITY, 0, true, 0.0), |a, r| {
+            if r.2 > a.2 {
+                r
+            } else {
+                a
+            }
+        });
     let never_beats = rows.iter().all(|r| r.4);
     let mut counts = vec![0usize; menu.len()];
     for r in &rows {
@@ -442,7 +456,11 @@ pub fn ura_menu(p: &Params) -> Result<Outcome, ClaimError> {
             .map(|&(t, b)| {
                 let model = design_model(t, b, 0.0).map_err(ce)?;
                 let scale = winning_scale(&gm, &model).map_err(ce)?;
-                let start = &gm.iter().find(|e| e.scale == scale).expect("winner is in the menu").mask;
+                let start = &gm
+                    .iter()
+                    .find(|e| e.scale == scale)
+                    .expect("winner is in the menu")
+                    .mask;
                 let menu_mi = mi_circulant(start, &model).map_err(ce)?.seed_bits;
                 let mut best = crate::design::greedy::greedy_mi(start, &model, 50).map_err(ce)?.1;
                 for r in 0..starts {

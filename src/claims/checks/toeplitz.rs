@@ -126,7 +126,12 @@ pub fn szego_parter(p: &Params) -> Result<Outcome, ClaimError> {
     for (name, rows) in &gaps {
         let last = rows.last().map_or(f64::NAN, |r| r.1);
         worst_last = worst_last.max(last);
-        summary_parts.push(format!("{name} {:.2}% at n = {} (rate n^{:.2})", 100.0 * last, ns[ns.len() - 1], rate(rows)));
+        summary_parts.push(format!(
+            "{name} {:.2}% at n = {} (rate n^{:.2})",
+            100.0 * last,
+            ns[ns.len() - 1],
+            rate(rows)
+        ));
     }
     let families_converge = gaps.iter().all(|(_, rows)| rate(rows) < -0.3) && worst_last < 0.05;
     ev.push(

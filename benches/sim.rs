@@ -1,0 +1,71 @@
+//! Simulator targets (issue 6): 1D circulant simulate + reconstruct at n ~ 10^6 under 1 s;
+//! a 512 x 512 2D circulant scene under 2 s; the separable 2D reconstruction at 64 x 64 at
+//! least 50 times faster than the dense tensor path.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use nalgebra::{DMatrix, DVector};
+use std::hint::black_box;
+use std::path::Path;
+use std::time::Duration;
+use umbra::sim::prior::ScenePrior;
+use umbra::sim::reconstruct::Reconstructor;
+use umbra::sim::scene::SceneFile;
+
+fn scene(text: &str) -> SceneFile {
+    SceneFile::parse(text, Path::new(".")).unwrap()
+}
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("sim");
+    g.sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(5));
+    let big = scene("[occluder]\nkind = \"family\"\nfamily = \"singer\"\n[scene]\nprior = \"exp-decay\"\nbeta = 0.1\n[noise]\nsnr_db = 10.0\n[run]\nn = 1048575\n");
+    g.bench_function("circulant_1d_n1048575_run", |b| {
+        b.iter(|| umbra::sim::run::run(black_box(&big)).unwrap())
+    });
+    let two = scene(
+        "[geometry]\ndimension = 2\n[occluder]\nkind = \"random\"\np = 0.5\n[noise]\nsnr_db = 10.0\n[run]\nn = 512\n",
+    );
+    g.bench_function("circulant_2d_512_run", |b| {
+        b.iter(|| umbra::sim::run::run(black_box(&two)).unwrap())
+    });
+    // Separable (doorway) reconstruction at 64 x 64: Kronecker route against the dense tensor.
+    let door = scene("[geometry]\ndimension = 2\n[occluder]\nkind = \"doorway\"\nrepeat = false\n[scene]\nprior = \"exp-decay\"\nbeta = 0.05\n[noise]\nsnr_db = 20.0\n[run]\nn = 64\n");
+    let pl = umbra::sim::plan::plan(&door).unwrap();
+    let prior = ScenePrior::new("exp-decay", Some(0.05), door.theta(), 0.0).unwrap();
+    let sigma2 = 1.0 / (64.0 * 64.0);
+    let x = prior.sample(64, 1, true, 1, 1);
+    let y = pl.operator.apply(&x);
+    g.bench_function("separable_64_prepare_and_solve", |b| {
+        b.iter(|| {
+            let r = Reconstructor::new(&pl.operator, &prior, sigma2, Some(64)).unwrap();
+            r.solve(black_box(&y), 0.0)
+        })
+    });
+    let a = pl.operator.to_dense().unwrap();
+    let d = prior.spectrum_2d(64);
+    // The dense 2D prior covariance, column by column through the 2D FFT.
+    let mut q = DMatrix::zeros(4096, 4096);
+    for j in 0..4096 {
+        let mut e = vec![rustfft::num_complex::Complex64::new(0.0, 0.0); 4096];
+        e[j].re = 1.0;
+        umbra::sim::fft::forward_2d(&mut e, 64, 64);
+        e.iter_mut().zip(&d).for_each(|(z, dk)| *z *= dk);
+        umbra::sim::fft::inverse_2d(&mut e, 64, 64);
+        q.set_column(j, &DVector::from_iterator(4096, e.iter().map(|z| z.re)));
+    }
+    g.sample_size(10).measurement_time(Duration::from_secs(20));
+    g.bench_function("dense_tensor_64_prepare_and_solve", |b| {
+        b.iter(|| {
+            let qat = &q * a.transpose();
+            let s = &a * &qat + DMatrix::identity(4096, 4096) * sigma2;
+            let chol = nalgebra::Cholesky::new(s).unwrap();
+            qat * chol.solve(&DVector::from_column_slice(black_box(&y)))
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

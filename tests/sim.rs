@@ -1,0 +1,351 @@
+//! Property tests guarding the simulator (issue 6): linearity, fast products equal to their
+//! dense matrices, each effect reducing to the simpler model as its strength vanishes, MI
+//! against the information engine, LMMSE never worse than the prior, bit-for-bit
+//! reproducibility, and dense operators only where an effect requires them.
+
+use proptest::prelude::*;
+use std::path::Path;
+use umbra::info::mi::mi_circulant;
+use umbra::info::model::{Model, Noise, Normalisation};
+use umbra::sim::operator::Operator;
+use umbra::sim::plan::{halfway_1d, plan, point_sampled};
+use umbra::sim::prior::ScenePrior;
+use umbra::sim::reconstruct::Reconstructor;
+use umbra::sim::scene::SceneFile;
+
+fn config() -> ProptestConfig {
+    ProptestConfig {
+        cases: 24,
+        ..ProptestConfig::default()
+    }
+}
+
+fn cells(bits: &[bool]) -> Vec<f64> {
+    let mut v: Vec<f64> = bits.iter().map(|&b| b as u8 as f64).collect();
+    if v.iter().all(|&x| x == 0.0) {
+        v[0] = 1.0;
+    }
+    v
+}
+
+/// One operator of every representation, built from random cells of side n.
+fn operators(n: usize, bits: &[bool]) -> Vec<Operator> {
+    let c2 = cells(&bits[..2 * n - 1]);
+    let c1 = cells(&bits[..n]);
+    let k = 1 + bits.iter().filter(|&&b| b).count() % (2 * n - 1);
+    vec![
+        halfway_1d(&c1, n, true),
+        halfway_1d(&c2, n, false),
+        Operator::Toeplitz {
+            rows: 2 * n - k,
+            cols: k,
+            c: c2.clone(),
+            scale: 1.0 / k as f64,
+        },
+        Operator::Dense(point_sampled(&c2, n, false, 0.37, Some(0.8)).unwrap()),
+        Operator::Stack(vec![
+            halfway_1d(&c1, n, true),
+            Operator::Dense(point_sampled(&c2, n, false, 0.3, None).unwrap()),
+        ]),
+        Operator::Separable {
+            u: Box::new(halfway_1d(&c1, n, true)),
+            v: Box::new(halfway_1d(&c2, n, false)),
+        },
+        Operator::Circulant2D {
+            rows: n,
+            cols: n,
+            mask: (0..n * n).map(|q| bits[q % bits.len()] as u8 as f64).collect(),
+        },
+    ]
+}
+
+fn close(a: &[f64], b: &[f64], tol: f64) -> bool {
+    let scale = b.iter().map(|x| x.abs()).fold(1e-300, f64::max);
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= tol * scale)
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn fast_products_equal_dense_and_are_linear(
+        n in 2usize..14,
+        bits in proptest::collection::vec(any::<bool>(), 400),
+        xs in proptest::collection::vec(-3.0f64..3.0, 400),
+        alpha in -2.0f64..2.0,
+    ) {
+        for op in operators(n, &bits) {
+            let d = op.to_dense().unwrap();
+            let x = &xs[..op.cols()];
+            let z = &xs[op.cols()..2 * op.cols()];
+            let y = &xs[..op.rows()];
+            let dense_x: Vec<f64> = (&d * nalgebra::DVector::from_column_slice(x)).iter().copied().collect();
+            prop_assert!(close(&op.apply(x), &dense_x, 1e-12), "{}: A x differs from its dense matrix", op.kind());
+            let dense_t: Vec<f64> = (d.transpose() * nalgebra::DVector::from_column_slice(y)).iter().copied().collect();
+            prop_assert!(close(&op.apply_t(y), &dense_t, 1e-12), "{}: A^T y differs", op.kind());
+            let comb: Vec<f64> = x.iter().zip(z).map(|(a, b)| alpha * a + b).collect();
+            let lhs = op.apply(&comb);
+            let rhs: Vec<f64> = op.apply(x).iter().zip(op.apply(z)).map(|(a, b)| alpha * a + b).collect();
+            prop_assert!(close(&lhs, &rhs, 1e-12), "{}: not linear", op.kind());
+        }
+    }
+
+    #[test]
+    fn effects_reduce_to_the_simpler_model(n in 2usize..20, bits in proptest::collection::vec(any::<bool>(), 40)) {
+        let c1 = cells(&bits[..n]);
+        let c2 = cells(&bits[..2 * n - 1]);
+        // Depth 1/2 point-sampled is exactly the circulant / Toeplitz operator.
+        for (c, repeat) in [(&c1, true), (&c2, false)] {
+            let half = halfway_1d(c, n, repeat).to_dense().unwrap();
+            let ps = point_sampled(c, n, repeat, 0.5, None).unwrap();
+            prop_assert!((&half - &ps).abs().max() == 0.0, "depth 1/2 is not the halfway operator");
+            // Near field with the distance going to infinity tends to the paraxial operator,
+            // with the stated bound 1/(1 + D^2) on the relative departure.
+            for d in [10.0, 1e3, 1e6] {
+                let nf = point_sampled(c, n, repeat, 0.5, Some(d)).unwrap();
+                let bound = umbra::sim::geometry::paraxial_error(d) / n as f64;
+                prop_assert!((&nf - &half).abs().max() <= bound * (1.0 + 1e-12));
+            }
+        }
+        // One plane of a multi-plane stack is the planar operator.
+        let one = Operator::Stack(vec![halfway_1d(&c1, n, true)]);
+        prop_assert!((one.to_dense().unwrap() - halfway_1d(&c1, n, true).to_dense().unwrap()).abs().max() < 1e-14);
+        // The stretched operator at depth 1/2 (k = n) is the square halfway Toeplitz operator.
+        let st = Operator::Toeplitz { rows: n, cols: n, c: c2.clone(), scale: 1.0 / n as f64 };
+        prop_assert_eq!(st.to_dense().unwrap(), halfway_1d(&c2, n, false).to_dense().unwrap());
+    }
+
+    #[test]
+    fn mi_matches_the_information_engine_and_lmmse_beats_the_prior(
+        n in 3usize..60,
+        bits in proptest::collection::vec(any::<bool>(), 60),
+        theta in 0.01f64..1e4,
+        beta in 0.01f64..0.99,
+    ) {
+        let c1 = cells(&bits[..n]);
+        let op = halfway_1d(&c1, n, true);
+        let prior = ScenePrior::new("exp-decay", Some(beta), theta, 0.0).unwrap();
+        let sigma2 = 1.0 / n as f64;
+        let rec = Reconstructor::new(&op, &prior, sigma2, None).unwrap();
+        let model = Model::new(theta, Noise::new(1.0, 0.0).unwrap(), prior.prior, Normalisation::PerPixel).unwrap();
+        let Operator::Circulant { row } = &op else { unreachable!() };
+        let engine = mi_circulant(row, &model).unwrap().seed_bits;
+        let sim = rec.figures().mi_bits.unwrap();
+        prop_assert!((engine - sim).abs() <= 1e-9 * engine.max(1.0), "{engine} vs {sim}");
+        // The dense route on the same operator (as a dense matrix) agrees too.
+        let dense = Operator::Dense(op.to_dense().unwrap());
+        let rd = Reconstructor::new(&dense, &prior, sigma2, None).unwrap();
+        prop_assert!((rd.figures().mi_bits.unwrap() - sim).abs() <= 1e-6 * sim.max(1.0));
+        let trace_q: f64 = prior.spectrum(n).iter().sum();
+        for f in [rec.figures(), rd.figures()] {
+            let e = f.expected_sse.unwrap();
+            prop_assert!(e >= 0.0 && e <= trace_q * (1.0 + 1e-12), "expected error {e} above the prior variance {trace_q}");
+        }
+    }
+}
+
+fn scene(text: &str) -> SceneFile {
+    SceneFile::parse(text, Path::new(".")).unwrap()
+}
+
+const BASE: &str = "[occluder]\nkind = \"family\"\nfamily = \"singer\"\n[noise]\nsnr_db = 10.0\n[scene]\nprior = \"exp-decay\"\nbeta = 0.1\n[run]\nn = 63\nsamples = 3\n";
+
+#[test]
+fn same_seed_same_output_bit_for_bit() {
+    let s = scene(BASE);
+    let a = umbra::sim::run::run(&s).unwrap();
+    let b = umbra::sim::run::run(&s).unwrap();
+    assert_eq!(a.traces.reconstruction, b.traces.reconstruction);
+    assert_eq!(a.traces.observation, b.traces.observation);
+    assert_eq!(a.report.mse_per_pixel.0.to_bits(), b.report.mse_per_pixel.0.to_bits());
+    let c = umbra::sim::run::run(&scene(&BASE.replace("samples = 3", "samples = 3\nseed = 2"))).unwrap();
+    assert_ne!(a.traces.scene, c.traces.scene);
+}
+
+#[test]
+fn a_dense_operator_is_built_only_when_an_effect_requires_it() {
+    let cases = [
+        ("", false),
+        ("[geometry]\ndepth = 0.3\n", false),
+        ("[geometry]\ndistance = 0.7\n", true),
+        ("[geometry]\ndepth = 0.3\noff_halfway = \"point-sampled\"\n", true),
+        ("[geometry]\ndistance = 100.0\nextra_scene_distances = [150.0]\n", true),
+    ];
+    for (geom, dense) in cases {
+        let p = plan(&scene(&format!("{geom}{BASE}"))).unwrap();
+        let has_dense = match &p.operator {
+            Operator::Dense(_) => true,
+            Operator::Stack(parts) => parts.iter().any(|q| matches!(q, Operator::Dense(_))),
+            _ => false,
+        };
+        assert_eq!(has_dense, dense, "{geom:?}: {}", p.operator.kind());
+    }
+    let nr = plan(&scene(
+        &BASE
+            .replace("n = 63", "n = 64")
+            .replace("family = \"singer\"", "family = \"singer\"\nrepeat = false"),
+    ))
+    .unwrap();
+    assert!(matches!(nr.operator, Operator::Toeplitz { .. }));
+    let sep = plan(&scene("[geometry]\ndimension = 2\n[occluder]\nkind = \"doorway\"\nrepeat = false\n[noise]\ntheta = 1.0\n[run]\nn = 8\n")).unwrap();
+    assert!(matches!(sep.operator, Operator::Separable { .. }));
+}
+
+#[test]
+fn reconstruction_error_matches_the_posterior_trace_on_average() {
+    // 400 samples: the empirical MSE is within 4 standard errors of the expected one.
+    let s = scene(&BASE.replace("samples = 3", "samples = 400"));
+    let out = umbra::sim::run::run(&s).unwrap();
+    let (m, hw) = out.report.mse_per_pixel;
+    let e = out.report.expected_mse_per_pixel.unwrap();
+    assert!(
+        (m - e).abs() < 2.0 * hw + 1e-12,
+        "empirical {m} +- {hw} vs expected {e}"
+    );
+    assert!(e < out.report.prior_variance_per_pixel);
+}
+
+#[test]
+fn bad_scene_files_name_the_key() {
+    let cases: [(&str, &str); 9] = [
+        ("[occluder]\nkind = \"family\"\n", "missing field"),
+        (
+            &BASE.replace("snr_db = 10.0", "snr_db = 10.0\nloud = 3"),
+            "unknown field `loud`",
+        ),
+        (&format!("[geometry]\ndepth = 1.5\n{BASE}"), "geometry.depth"),
+        (&format!("[geometry]\ndistance = -1.0\n{BASE}"), "geometry.distance"),
+        (&BASE.replace("n = 63", "n = 0"), "run.n"),
+        (&BASE.replace("beta = 0.1", "beta = 1.0"), "scene.beta"),
+        (
+            &BASE.replace("snr_db = 10.0", "w = 0.0\nj = 0.0\ntheta = 1.0"),
+            "noise.w = noise.j = 0",
+        ),
+        (
+            &BASE.replace("family = \"singer\"", "family = \"nope\""),
+            "occluder.family",
+        ),
+        ("[run]\nn = [", "line 2"),
+    ];
+    for (text, want) in cases {
+        let e = match SceneFile::parse(text, Path::new(".")).and_then(|s| plan(&s).map(|_| ())) {
+            Err(e) => e.to_string(),
+            Ok(()) => panic!("accepted: {text}"),
+        };
+        assert!(e.contains(want), "{want:?} not in {e:?}");
+    }
+    // The family exists but not at this length: the error says which lengths would do.
+    let e = plan(&scene(&BASE.replace("n = 63", "n = 64"))).unwrap_err().to_string();
+    assert!(e.contains("singer") && e.contains("umbra families"), "{e}");
+    // A dense operator too large for memory is refused with its size.
+    let e = umbra::sim::operator::check_dense(1 << 16, 1 << 16).unwrap_err();
+    assert!(e.contains("GiB"), "{e}");
+    // An unreadable image file.
+    let e = umbra::sim::run::run(&scene(
+        &BASE.replace("beta = 0.1", "beta = 0.1\nimage = \"/nonexistent/x.png\""),
+    ))
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(e.contains("scene.image"), "{e}");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    #[test]
+    fn the_scene_parser_never_panics(text in "\\PC{0,200}") {
+        let _ = SceneFile::parse(&text, Path::new("."));
+    }
+
+    #[test]
+    fn mutated_scene_files_never_panic(cut in 0usize..200, junk in "[\\[\\]=\"a-z0-9.\\n -]{0,12}") {
+        let base = format!("[geometry]\ndepth = 0.4\n{BASE}");
+        let cut = cut.min(base.len());
+        let text = format!("{}{}{}", &base[..cut], junk, &base[cut..]);
+        if let Ok(s) = SceneFile::parse(&text, Path::new(".")) {
+            if s.run.n <= 256 && s.run.samples <= 4 {
+                let _ = umbra::sim::run::run(&s);
+            }
+        }
+    }
+}
+
+#[test]
+fn every_reconstruction_route_agrees_with_the_dense_solve() {
+    let prior2 = ScenePrior::new("exp-decay", Some(0.2), 30.0, 0.5).unwrap();
+    let n = 7;
+    let door = plan(&scene("[geometry]\ndimension = 2\n[occluder]\nkind = \"doorway\"\nrepeat = false\n[noise]\ntheta = 1.0\n[run]\nn = 7\n")).unwrap();
+    let xor = plan(&scene("[geometry]\ndimension = 2\n[occluder]\nkind = \"family\"\nfamily = \"singer\"\n[noise]\ntheta = 1.0\n[run]\nn = 7\n")).unwrap();
+    for p in [&door, &xor] {
+        let x = prior2.sample(n, 1, true, 3, 1);
+        let y = p.operator.apply(&x);
+        let fast = Reconstructor::new(&p.operator, &prior2, 0.01, Some(n)).unwrap();
+        assert_ne!(fast.route(), "dense Cholesky");
+        // The dense route needs the 2D prior as a dense matrix: build Q column by column.
+        let d = prior2.spectrum_2d(n);
+        let mut q = nalgebra::DMatrix::zeros(n * n, n * n);
+        for j in 0..n * n {
+            let mut e = vec![rustfft::num_complex::Complex64::new(0.0, 0.0); n * n];
+            e[j].re = 1.0;
+            umbra::sim::fft::forward_2d(&mut e, n, n);
+            e.iter_mut().zip(&d).for_each(|(z, dk)| *z *= dk);
+            umbra::sim::fft::inverse_2d(&mut e, n, n);
+            for i in 0..n * n {
+                q[(i, j)] = e[i].re;
+            }
+        }
+        let a = p.operator.to_dense().unwrap();
+        let mean = nalgebra::DVector::from_element(n * n, 0.5);
+        let r = nalgebra::DVector::from_vec(y.clone()) - &a * &mean;
+        let s = &a * &q * a.transpose() + nalgebra::DMatrix::identity(n * n, n * n) * 0.01;
+        let want = mean + &q * a.transpose() * s.clone().cholesky().unwrap().solve(&r);
+        let got = fast.solve(&y, 0.5).x_hat;
+        assert!(close(&got, want.as_slice(), 1e-9), "{}", fast.route());
+        let mi_dense = (s.cholesky().unwrap().l().diagonal().iter().map(|v| v.ln()).sum::<f64>() * 2.0
+            - (n * n) as f64 * 0.01f64.ln())
+            / std::f64::consts::LN_2;
+        let mi = fast.figures().mi_bits.unwrap();
+        assert!((mi - mi_dense).abs() < 1e-8 * mi_dense, "{mi} vs {mi_dense}");
+    }
+    // Conjugate gradients (forced by size) against the dense route on a Toeplitz operator.
+    let prior = ScenePrior::new("exp-decay", Some(0.3), 10.0, 0.0).unwrap();
+    let c: Vec<f64> = (0..2 * 3100 - 1).map(|k| ((k * 7919) % 3 == 0) as u8 as f64).collect();
+    let op = Operator::Toeplitz {
+        rows: 3100,
+        cols: 3100,
+        c,
+        scale: 1.0 / 3100.0,
+    };
+    let cg = Reconstructor::new(&op, &prior, 1.0 / 3100.0, None).unwrap();
+    assert_eq!(cg.route(), "conjugate gradients");
+    let x = prior.sample(3100, 1, false, 5, 1);
+    let y = op.apply(&x);
+    let small_ok = {
+        let sub = Operator::Toeplitz {
+            rows: 300,
+            cols: 300,
+            c: (0..599).map(|k| ((k * 7919) % 3 == 0) as u8 as f64).collect(),
+            scale: 1.0 / 300.0,
+        };
+        let xs = prior.sample(300, 1, false, 5, 1);
+        let ys = sub.apply(&xs);
+        let d = Reconstructor::new(&sub, &prior, 1.0 / 300.0, None).unwrap();
+        let dense = Operator::Dense(sub.to_dense().unwrap());
+        let d2 = Reconstructor::new(&dense, &prior, 1.0 / 300.0, None).unwrap();
+        let forced_cg = Reconstructor::Cg {
+            op: &sub,
+            prior: prior.clone(),
+            sigma2: 1.0 / 300.0,
+        };
+        let want = d2.solve(&ys, 0.0).x_hat;
+        close(&d.solve(&ys, 0.0).x_hat, &want, 1e-9) && close(&forced_cg.solve(&ys, 0.0).x_hat, &want, 1e-7)
+    };
+    assert!(small_ok);
+    let xh = cg.solve(&y, 0.0).x_hat;
+    let mse = xh.iter().zip(&x).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / 3100.0;
+    assert!(
+        mse.is_finite() && mse < 10.0,
+        "CG reconstruction error {mse} not below the prior variance"
+    );
+}
