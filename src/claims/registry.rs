@@ -38,6 +38,13 @@ pub const CHECKERS: &[(&str, Checker)] = &[
     ("effective_pixels", checks::design::effective_pixels),
     ("szego_parter", checks::toeplitz::szego_parter),
     ("grey_entries", checks::grey::grey_entries),
+    ("half_light", checks::paraxial::half_light),
+    ("stretched_vs_averaged", checks::geometry::stretched_vs_averaged),
+    ("depth_robust", checks::geometry::depth_robust),
+    ("near_field_switch", checks::geometry::near_field_switch),
+    ("separable_rank1", checks::separable::separable_rank1),
+    ("equivalent_occluders", checks::separable::equivalent_occluders),
+    ("paraxial_16pct", checks::paraxial::paraxial_16pct),
 ];
 
 /// The checker registered under `name`.

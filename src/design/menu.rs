@@ -196,7 +196,7 @@ mod tests {
         let (e, note) = flat_near(0.25, 101).unwrap();
         assert!((e.p - 0.25).abs() < 0.05 && note.is_none(), "{e:?}");
         let (_, note) = flat_near(0.02, 50).unwrap();
-        let v = balanced_stretches(&s, 15, 100);
+        let v = balanced_stretches(&[1, 1, 1, 0, 1, 0, 0], 15, 100);
         assert_eq!(v.len(), 7);
         assert!(v.iter().all(|a| a.len() == 15 && a.iter().sum::<f64>() >= 8.0));
         assert!(note.unwrap().contains("substituted"));

@@ -11,6 +11,7 @@ pub mod diffset;
 pub mod dsearch;
 pub mod hadamard;
 pub mod phase;
+pub mod rank;
 
 pub use correlation::{cross_correlation, periodic_autocorrelation};
 pub use diffset::{flatness_1d, Flatness1D};

@@ -11,6 +11,7 @@
 //! - [`reconstruct`]: LMMSE by Wiener gains, Kronecker eigen-solves, Cholesky or CG;
 //! - [`run`]: sample, observe, reconstruct, measure; [`picture`]: PNG and SVG output.
 
+pub mod averaged;
 pub mod fft;
 pub mod geometry;
 pub mod operator;

@@ -233,6 +233,19 @@ pub fn rank_one(m: &[f64], k: usize) -> Option<(Vec<f64>, Vec<f64>)> {
     Some((r, base.to_vec()))
 }
 
+/// Entry `(i, j)` of the halfway 2D transfer tensor (unnormalised), observation pixel
+/// `i = (i1, i2)`, scene pixel `j = (j1, j2)` (row-major): the mask cell
+/// `(j1 - i1 + n - 1, j2 - i2 + n - 1)` of a `(2n - 1)`-square mask, or
+/// `((j1 - i1) mod n, (j2 - i2) mod n)` of a repeating `n`-square one (seed 3.17, 3.18).
+pub fn tensor_entry<T: Copy>(cells: &[T], n: usize, repeat: bool, i: usize, j: usize) -> T {
+    let (i1, i2, j1, j2) = (i / n, i % n, j / n, j % n);
+    if repeat {
+        cells[((j1 + n - i1) % n) * n + (j2 + n - i2) % n]
+    } else {
+        cells[(j1 + n - 1 - i1) * (2 * n - 1) + (j2 + n - 1 - i2)]
+    }
+}
+
 /// The halfway, paraxial 1D operator of `cells` (`n` repeating or `2n - 1`).
 pub fn halfway_1d(cells: &[f64], n: usize, repeat: bool) -> Operator {
     if repeat {
@@ -358,10 +371,7 @@ pub fn plan(s: &SceneFile) -> Result<Plan, SceneError> {
             )
         } else {
             check_dense(n * n, n * n).map_err(SceneError)?;
-            let a = DMatrix::from_fn(n * n, n * n, |i, j| {
-                let (i1, i2, j1, j2) = (i / n, i % n, j / n, j % n);
-                cells[(j1 + n - 1 - i1) * side + (j2 + n - 1 - i2)] / (n * n) as f64
-            });
+            let a = DMatrix::from_fn(n * n, n * n, |i, j| tensor_entry(&cells, n, false, i, j) / (n * n) as f64);
             (
                 Operator::Dense(a),
                 "dense: a non-repeating 2D mask of rank > 1 has no cheaper exact form here".into(),

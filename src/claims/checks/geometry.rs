@@ -1,0 +1,313 @@
+//! Claims of seed 3.11 and 3.12 that need the simulator's geometry: `stretched-vs-averaged`,
+//! `depth-robust`, `near-field-switch`.
+
+use crate::claims::params::Params;
+use crate::claims::{ClaimError, Outcome, Verdict};
+use crate::design::menu::{singer_menu, stretch};
+use crate::sim::averaged::{averaged_square, averaged_square_full};
+use crate::sim::operator::Operator;
+use crate::sim::plan::point_sampled;
+use crate::sim::prior::ScenePrior;
+use crate::sim::reconstruct::Reconstructor;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+
+fn ce(e: impl std::fmt::Display) -> ClaimError {
+    ClaimError::Check(e.to_string())
+}
+
+/// Seed-convention MI (bits) of an operator observing a scene of `n_s` pixels at nominal
+/// resolution `n` (the simulator's scaling: pixel variance `theta n_s / n`, noise
+/// `W n_o / n^2`), by the dense route.
+fn mi(op: &Operator, n: usize, theta: f64, beta: Option<f64>) -> Result<f64, ClaimError> {
+    let (ns, no) = (op.cols(), op.rows());
+    let prior = ScenePrior::new(if beta.is_some() { "exp-decay" } else { "iid" }, beta, theta * ns as f64 / n as f64, 0.0).map_err(ce)?;
+    let sigma2 = no as f64 / (n * n) as f64;
+    let dense = Operator::Dense(op.to_dense().map_err(ce)?);
+    Reconstructor::new(&dense, &prior, sigma2, None)
+        .map_err(ce)?
+        .figures()
+        .mi_bits
+        .ok_or_else(|| ce("no MI on this route"))
+}
+
+/// The stretched operator at depth `k / (2n)`: `2n - k` observation by `k` scene pixels.
+fn stretched(cells: &[f64], n: usize, k: usize) -> Operator {
+    Operator::Toeplitz {
+        rows: 2 * n - k,
+        cols: k,
+        c: cells.to_vec(),
+        scale: 1.0 / k as f64,
+    }
+}
+
+/// Checker for `stretched-vs-averaged` (Fig 3-22).
+pub fn stretched_vs_averaged(p: &Params) -> Result<Outcome, ClaimError> {
+    let n = p.u64("n")? as usize;
+    let step = p.u64("depth_step")? as usize;
+    let theta = p.f64("theta")?;
+    let masks = p.u64("masks")? as usize;
+    let ks: Vec<usize> = (1..2 * n).filter(|k| k % step == 0 || *k == n).collect();
+    let mut ev = vec![format!(
+        "n = {n}, {masks} random 0/1 masks of 2n - 1 = {} cells, IID scene, theta = {theta}, W = 1, J = 0; depths k/(2n) for k in steps of {step} plus halfway",
+        2 * n - 1
+    )];
+    let mut all_under = true;
+    let mut full_under = true;
+    let (mut over, mut full_over) = (vec![], vec![]);
+    let mut equal_half = true;
+    let mut worst_ratio = f64::INFINITY;
+    let mut mean_ratio = vec![];
+    for m in 0..masks {
+        let mut rng = ChaCha8Rng::seed_from_u64(21);
+        rng.set_stream(m as u64);
+        let cells: Vec<f64> = (0..2 * n - 1).map(|_| (rng.random::<f64>() < 0.5) as u8 as f64).collect();
+        let rows: Result<Vec<(usize, f64, f64, f64)>, ClaimError> = ks
+            .par_iter()
+            .map(|&k| {
+                let f = k as f64 / (2 * n) as f64;
+                let s = mi(&stretched(&cells, n, k), n, theta, None)?;
+                let a = mi(&Operator::Dense(averaged_square(&cells, n, false, f)), n, theta, None)?;
+                let full = mi(&Operator::Dense(averaged_square_full(&cells, n, false, f, 16)), n, theta, None)?;
+                Ok((k, s, a, full))
+            })
+            .collect();
+        let rows = rows?;
+        let mut line = vec![];
+        for &(k, s, a, full) in &rows {
+            if k == n {
+                equal_half &= (s - a).abs() <= 1e-9 * s;
+            } else {
+                all_under &= a < s;
+                if a >= s {
+                    over.push(k);
+                }
+                worst_ratio = worst_ratio.min(a / s);
+            }
+            // At k = 1 and 2n - 1 the stretched operator has a single scene (observation) pixel
+            // and cannot carry more than one mode: reported, not counted.
+            let single = k == 1 || k == 2 * n - 1;
+            if !single {
+                full_under &= full < s;
+            }
+            if full >= s {
+                full_over.push(k);
+            }
+            mean_ratio.push(a / s);
+            if m == 0 {
+                line.push(format!("k = {k}: stretched {s:.2}, averaged over the observation pixel {a:.2}, over both pixels {full:.2}"));
+            }
+        }
+        if m == 0 {
+            ev.push(format!("mask 1, MI in bits: {}", line.join("; ")));
+        }
+    }
+    let avg = mean_ratio.iter().sum::<f64>() / mean_ratio.len() as f64;
+    over.sort_unstable();
+    over.dedup();
+    full_over.sort_unstable();
+    full_over.dedup();
+    ev.push(format!(
+        "observation-pixel averaging / stretched MI: lowest {worst_ratio:.3}, mean {avg:.3} over all depths and masks; equal at halfway: {equal_half}; not below the stretched MI at k = {over:?}"
+    ));
+    ev.push(format!(
+        "averaging over both pixels (the full cell mean of the continuous transfer function, midpoint rule on 16 scene sub-points): below the stretched MI at every depth 2 <= k <= 2n - 2: {full_under} (not below at k = {full_over:?}; at k = 1 and 2n - 1 the stretched operator has a single scene or observation pixel, so those depths are not counted)"
+    ));
+    let (v, s) = if full_under && all_under && equal_half {
+        (Verdict::Holds, format!("both averaged square matrices give less MI than the stretched one at every depth off halfway, as little as {:.0}% of it", 100.0 * worst_ratio))
+    } else if full_under {
+        (
+            Verdict::HoldsCorrected,
+            format!(
+                "the full cell average gives less MI than the stretched operator at every depth with more than one pixel on each side; averaging over the observation pixel only (binary at halfway) does so only with the occluder nearer the observation: it exceeds the stretched MI at depths k/(2n), k in {over:?}"
+            ),
+        )
+    } else {
+        (Verdict::Refuted, format!("averaged matrices exceed the stretched MI at depths k = {over:?} (observation averaging) and {full_over:?} (full averaging)"))
+    };
+    let mut o = Outcome::new(v, s).with_evidence(ev);
+    if v == Verdict::HoldsCorrected {
+        o = o.with_correction("the underestimate holds for the full cell average of the continuous transfer function; for a square matrix that is binary at halfway (averaging over observation pixels, scene point-sampled) it holds only for occluders nearer the observation");
+    }
+    Ok(o)
+}
+
+/// The largest `2^k - 1 <= n`.
+fn top_scale(n: usize) -> usize {
+    if (n + 1).is_power_of_two() {
+        n
+    } else {
+        ((n + 1).next_power_of_two() / 2 - 1).max(3)
+    }
+}
+
+/// Modes the observation resolves: eigenvalues of `A Q A^T / sigma^2` at least 1 (each such
+/// mode carries at least one bit in the seed convention), with the simulator's scaling.
+fn modes_above_noise(op: &Operator, n: usize, theta: f64, beta: f64) -> Result<usize, ClaimError> {
+    let (ns, no) = (op.cols(), op.rows());
+    let prior = ScenePrior::new("exp-decay", Some(beta), theta * ns as f64 / n as f64, 0.0).map_err(ce)?;
+    let sigma2 = no as f64 / (n * n) as f64;
+    let a = op.to_dense().map_err(ce)?;
+    let d = prior.spectrum(ns);
+    let q = nalgebra::DMatrix::from_fn(ns, ns, |i, j| {
+        let m = (i + ns - j) % ns;
+        d.iter()
+            .enumerate()
+            .map(|(k, dk)| dk * (2.0 * std::f64::consts::PI * (k * m % ns) as f64 / ns as f64).cos())
+            .sum::<f64>()
+            / ns as f64
+    });
+    let g = &a * q * a.transpose() / sigma2;
+    Ok(nalgebra::SymmetricEigen::new(g).eigenvalues.iter().filter(|&&l| l >= 1.0).count())
+}
+
+/// Menu cells at nominal `n`: Singer masks of scale `m` stretched to `n`, repeated once
+/// (`2n - 1` cells), and the open aperture.
+fn menu_cells(n: usize) -> Result<Vec<(usize, Vec<f64>)>, ClaimError> {
+    let mut out = vec![(1usize, vec![1.0; 2 * n - 1])];
+    for e in singer_menu(top_scale(n)).map_err(ClaimError::Check)?.into_iter().skip(1) {
+        let s = crate::families::Family::Singer.construct(e.scale as u64).map_err(ce)?.seq;
+        let period = stretch(&s, n);
+        out.push((e.scale, (0..2 * n - 1).map(|c| period[c % n]).collect()));
+    }
+    Ok(out)
+}
+
+/// Checker for `depth-robust` (Fig 3-23).
+pub fn depth_robust(p: &Params) -> Result<Outcome, ClaimError> {
+    let n = p.u64("n")? as usize;
+    let step = p.u64("depth_step")? as usize;
+    let beta = p.f64("beta")?;
+    let thetas = [10.0, 1e3, 1e5];
+    let menu = menu_cells(n)?;
+    let ks: Vec<usize> = (1..2 * n).filter(|k| k % step == 0 || *k == n).collect();
+    let mut ev = vec![format!(
+        "n = {n}, menu scales {:?} (Singer masks stretched to n, repeated once), stretched operator at depth k/(2n), exponential-decay prior beta = {beta}, W = 1, J = 0; effective pixels = modes of the best menu mask resolved above the noise (eigenvalues of A Q A^T / sigma^2 >= 1)",
+        menu.iter().map(|m| m.0).collect::<Vec<_>>()
+    )];
+    let mut ok = true;
+    let mut per_snr = vec![];
+    for &theta in &thetas {
+        let winners: Result<Vec<(usize, usize, usize)>, ClaimError> = ks
+            .par_iter()
+            .map(|&k| {
+                let mut best = (0usize, f64::NEG_INFINITY);
+                for (i, (_, cells)) in menu.iter().enumerate() {
+                    let v = mi(&stretched(cells, n, k), n, theta, Some(beta))?;
+                    if v > best.1 {
+                        best = (i, v);
+                    }
+                }
+                let modes = modes_above_noise(&stretched(&menu[best.0].1, n, k), n, theta, beta)?;
+                Ok((k, modes, menu[best.0].0))
+            })
+            .collect();
+        let winners = winners?;
+        let at = |lo: f64, hi: f64| -> Vec<usize> {
+            winners
+                .iter()
+                .filter(|(k, _, _)| {
+                    let f = *k as f64 / (2 * n) as f64;
+                    f >= lo && f <= hi
+                })
+                .map(|w| w.1)
+                .collect()
+        };
+        let half = winners.iter().find(|w| w.0 == n).map_or(1, |w| w.1);
+        let middle = at(0.2, 0.8);
+        let ends: Vec<usize> = at(0.0, 0.1).into_iter().chain(at(0.9, 1.0)).collect();
+        let steady = middle.iter().all(|&e| 2 * e >= half);
+        let drops = ends.iter().any(|&e| e < half);
+        ok &= steady && drops;
+        per_snr.push((theta, steady && drops, half));
+        ev.push(format!(
+            "theta = {theta:e}: (depth, resolved modes, best menu scale) {:?}; halfway {half} modes; within a factor 2 of halfway for depths in [0.2, 0.8]: {steady}; lower somewhere within 0.1 of either plane: {drops}",
+            winners.iter().map(|w| (format!("{:.3}", w.0 as f64 / (2 * n) as f64), w.1, w.2)).collect::<Vec<_>>()
+        ));
+    }
+    ev.push(format!(
+        "the stretched operator at depth f has 2n f scene and 2n (1 - f) observation pixels, so at most 2n min(f, 1 - f) = {} modes at f = 0.2: once the SNR resolves every mode at halfway, the count falls linearly away from it",
+        (2.0 * n as f64 * 0.2).round()
+    ));
+    let holds_at: Vec<f64> = per_snr.iter().filter(|r| r.1).map(|r| r.0).collect();
+    let fails_at: Vec<(f64, usize)> = per_snr.iter().filter(|r| !r.1).map(|r| (r.0, r.2)).collect();
+    let (v, summary) = if ok {
+        (Verdict::Supported, "resolved modes stay within a factor 2 of the halfway count for depths 0.2..0.8 and fall near the planes, at every SNR tried".to_string())
+    } else if !holds_at.is_empty() {
+        (
+            Verdict::HoldsCorrected,
+            format!(
+                "robust to depth only while noise limits the resolution (theta = {holds_at:?}); at theta, halfway modes = {fails_at:?} the count falls linearly with the distance from halfway"
+            ),
+        )
+    } else {
+        (Verdict::Refuted, "the resolved mode count changes by more than a factor 2 within depths 0.2..0.8 at every SNR tried".to_string())
+    };
+    let mut o = Outcome::new(v, summary).with_evidence(ev);
+    if v == Verdict::HoldsCorrected {
+        o = o.with_correction("the effective pixel count is insensitive to depth only at SNRs where it is well below n; when every mode is resolved at halfway, the count is 2n min(f, 1 - f)");
+    }
+    Ok(o)
+}
+
+/// Checker for `near-field-switch` (Fig 3-26).
+pub fn near_field_switch(p: &Params) -> Result<Outcome, ClaimError> {
+    let n = p.u64("n")? as usize;
+    let points = p.u64("distance_points")? as usize;
+    let beta = p.f64("beta")?;
+    let thetas = [1.0, 100.0, 1e4];
+    // Halfway occluders: the open aperture, the pinhole and the Singer menu (repeating).
+    let mut cands: Vec<(String, Vec<f64>)> = vec![("open".into(), vec![1.0; n])];
+    cands.push(("pinhole".into(), (0..n).map(|c| (c == 0) as u8 as f64).collect()));
+    for e in singer_menu(top_scale(n)).map_err(ClaimError::Check)?.into_iter().skip(1) {
+        let s = crate::families::Family::Singer.construct(e.scale as u64).map_err(ce)?.seq;
+        cands.push((format!("singer-{}", e.scale), stretch(&s, n)));
+    }
+    let (lo, hi) = (p.f64("log10_distance_min")?, p.f64("log10_distance_max")?);
+    let ds: Vec<f64> = (0..points).map(|i| 10f64.powf(lo + (hi - lo) * i as f64 / (points - 1) as f64)).collect();
+    let mut ev = vec![format!(
+        "n = {n}, occluder halfway, point-sampled with falloff D^2/(D^2 + (s - x)^2), exponential-decay prior beta = {beta}, W = 1; candidates {:?}; D from {:.3} to {:.1}",
+        cands.iter().map(|c| c.0.clone()).collect::<Vec<_>>(),
+        ds[0],
+        ds[ds.len() - 1]
+    )];
+    let mut ok = true;
+    let mut thresholds = vec![];
+    for &theta in &thetas {
+        let wins: Result<Vec<(f64, String)>, ClaimError> = ds
+            .par_iter()
+            .map(|&d| {
+                let mut best = (String::new(), f64::NEG_INFINITY);
+                for (name, cells) in &cands {
+                    let a = point_sampled(cells, n, true, 0.5, Some(d)).map_err(ce)?;
+                    let v = mi(&Operator::Dense(a), n, theta, Some(beta))?;
+                    if v > best.1 {
+                        best = (name.clone(), v);
+                    }
+                }
+                Ok((d, best.0))
+            })
+            .collect();
+        let wins = wins?;
+        let open: Vec<bool> = wins.iter().map(|w| w.1 == "open").collect();
+        let switches = open.windows(2).filter(|w| w[0] != w[1]).count();
+        let single = switches == 1 && open[0] && !open[open.len() - 1];
+        ok &= single;
+        let d_star = wins.iter().zip(open.iter()).filter(|(_, &o)| o).map(|(w, _)| w.0).fold(0.0, f64::max);
+        thresholds.push((theta, d_star));
+        ev.push(format!(
+            "theta = {theta:e}: winners by distance {:?}; one switch from open (near) to an occluder (far): {single}; open wins up to D = {d_star:.3}",
+            wins.iter().map(|w| (format!("{:.3}", w.0), w.1.clone())).collect::<Vec<_>>()
+        ));
+    }
+    let v = if ok { Verdict::Supported } else { Verdict::Refuted };
+    Ok(Outcome::new(
+        v,
+        format!(
+            "a single switch to the open aperture below a distance at every SNR: {ok}; thresholds {:?}",
+            thresholds.iter().map(|t| format!("theta {:e}: D* = {:.3}", t.0, t.1)).collect::<Vec<_>>()
+        ),
+    )
+    .with_evidence(ev))
+}
