@@ -69,4 +69,19 @@ impl Params<'_> {
             }),
         }
     }
+
+    /// A string parameter.
+    pub fn str(&self, key: &str) -> Result<&str, ClaimError> {
+        match self.0.get(key) {
+            Some(toml::Value::String(s)) => Ok(s),
+            Some(v) => Err(ClaimError::Param {
+                key: key.into(),
+                message: format!("expected a string, found {v}"),
+            }),
+            None => Err(ClaimError::Param {
+                key: key.into(),
+                message: "missing from the tier table".into(),
+            }),
+        }
+    }
 }

@@ -39,6 +39,7 @@ pub const CHECKERS: &[(&str, Checker)] = &[
     ("szego_parter", checks::toeplitz::szego_parter),
     ("grey_entries", checks::grey::grey_entries),
     ("half_light", checks::paraxial::half_light),
+    ("sf_vs_random", checks::reconstruction::sf_vs_random),
     ("stretched_vs_averaged", checks::geometry::stretched_vs_averaged),
     ("depth_robust", checks::geometry::depth_robust),
     ("near_field_switch", checks::geometry::near_field_switch),

@@ -358,6 +358,9 @@ pub fn figures(dir: &std::path::Path) -> i32 {
     if let Err(e) = effective_pixel_figure(dir, &mut md) {
         return fail(e);
     }
+    if let Err(e) = reconstruction_figures(dir, &mut md) {
+        return fail(e);
+    }
     let path = dir.join("figures.md");
     if let Err(e) = umbra::io::atomic_write(&path, md.as_bytes()) {
         return fail(format!("cannot write {}: {e}", path.display()));
@@ -404,6 +407,56 @@ fn effective_pixel_figure(dir: &std::path::Path, md: &mut String) -> Result<(), 
             lt[i],
             row.iter().map(|v| v.to_string()).collect::<Vec<_>>().join(" ")
         );
+    }
+    Ok(())
+}
+
+/// Figs 3-14 and 3-15: reconstructions through a flat mask, a random mask and pinholes at
+/// 10 dB, beta = 0.1 (1D at n = 127, 2D at 63 x 63), as PNGs, with MSE over 40 seeds.
+fn reconstruction_figures(dir: &std::path::Path, md: &mut String) -> Result<(), String> {
+    use std::fmt::Write;
+    use umbra::claims::checks::reconstruction::candidates;
+    use umbra::sim::compare::compare_in;
+    let model = umbra::design::design_model(10.0, 0.1, 0.0).map_err(|e| e.to_string())?;
+    for (fig, geom, n, family) in [
+        ("3-14", "", 127usize, "singer"),
+        ("3-15", "dimension = 2", 63, "singer"),
+    ] {
+        let m_opt = if geom.is_empty() {
+            umbra::design::pinhole::optimal_box(n, &model)
+                .map_err(|e| e.to_string())?
+                .0
+        } else {
+            (n / 8).max(1)
+        };
+        let mut cands = candidates(family, m_opt);
+        if !geom.is_empty() {
+            cands[3].0 = format!("square box ({m_opt} x {m_opt} cells)");
+        }
+        let res = compare_in(geom, &cands, n, 10.0, 0.1, 40, 5).map_err(|e| e.to_string())?;
+        let recons: Vec<&[f64]> = res.iter().map(|c| c.first.reconstruction.as_slice()).collect();
+        let png = if geom.is_empty() {
+            umbra::sim::picture::compare_1d(&res[0].first.scene, &recons)?
+        } else {
+            umbra::sim::picture::compare_2d(n, &res[0].first.scene, &recons)?
+        };
+        let path = dir.join(format!("fig{fig}.png"));
+        umbra::io::atomic_write(&path, &png).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        eprintln!("wrote {}", path.display());
+        let _ = write!(
+            md,
+            "\n## Fig {fig}: reconstructions, {}, 10 dB, beta = 0.1\n\n`fig{fig}.png`: {} then the reconstructions through {}. MSE per pixel over 40 seeds x 5 scenes, 95% intervals:\n\n| occluder | MSE | +- 95% | MI (bits) |\n|---|---|---|---|\n",
+            if geom.is_empty() { format!("n = {n}") } else { format!("{n} x {n}") },
+            if geom.is_empty() { "top panel the scene (seed 1)" } else { "left the scene (seed 1)" },
+            res.iter().map(|c| c.name.clone()).collect::<Vec<_>>().join(", ")
+        );
+        for c in &res {
+            let _ = writeln!(
+                md,
+                "| {} | {:.4} | {:.4} | {:.1} |",
+                c.name, c.mse, c.half_width, c.mi_bits
+            );
+        }
     }
     Ok(())
 }

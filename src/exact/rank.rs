@@ -24,7 +24,9 @@ pub fn rank_i128(m: &[i128], rows: usize, cols: usize) -> Option<usize> {
         for r in rank + 1..rows {
             let f = a[r * cols + c];
             for k in c..cols {
-                let v = a[r * cols + k].checked_mul(piv)?.checked_sub(f.checked_mul(a[rank * cols + k])?)?;
+                let v = a[r * cols + k]
+                    .checked_mul(piv)?
+                    .checked_sub(f.checked_mul(a[rank * cols + k])?)?;
                 a[r * cols + k] = v / prev;
             }
         }

@@ -27,8 +27,20 @@ fn averaged_square_sub(cells: &[f64], n: usize, repeat: bool, f: f64, sub: usize
     let w = 1.0 / (2 * n) as f64;
     let o = |c: usize| if repeat { cells[c % n] } else { cells[c] };
     // Cell c covers [(c + 1/2) w, (c + 3/2) w); the end cells extend to 0 and 1 (as `cell`).
-    let lo = |c: usize| if c == 0 { f64::NEG_INFINITY } else { (c as f64 + 0.5) * w };
-    let hi = |c: usize| if c == 2 * n - 2 { f64::INFINITY } else { (c as f64 + 1.5) * w };
+    let lo = |c: usize| {
+        if c == 0 {
+            f64::NEG_INFINITY
+        } else {
+            (c as f64 + 0.5) * w
+        }
+    };
+    let hi = |c: usize| {
+        if c == 2 * n - 2 {
+            f64::INFINITY
+        } else {
+            (c as f64 + 1.5) * w
+        }
+    };
     let half = 0.5 / n as f64;
     DMatrix::from_fn(n, n, |i, j| {
         let x = obs_pos(i, n);
@@ -61,7 +73,13 @@ mod tests {
         let exact = super::super::plan::halfway_1d(&cells, n, false).to_dense().unwrap();
         assert!((avg - exact).abs().max() < 1e-12);
         let off = averaged_square(&cells, n, false, 5.0 / 11.0);
-        let nonbinary = off.iter().filter(|&&v| v * n as f64 > 1e-9 && v * (n as f64) < 1.0 - 1e-9).count();
-        assert!(nonbinary > n, "off halfway the average has non-binary entries ({nonbinary})");
+        let nonbinary = off
+            .iter()
+            .filter(|&&v| v * n as f64 > 1e-9 && v * (n as f64) < 1.0 - 1e-9)
+            .count();
+        assert!(
+            nonbinary > n,
+            "off halfway the average has non-binary entries ({nonbinary})"
+        );
     }
 }

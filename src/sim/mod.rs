@@ -12,6 +12,7 @@
 //! - [`run`]: sample, observe, reconstruct, measure; [`picture`]: PNG and SVG output.
 
 pub mod averaged;
+pub mod compare;
 pub mod fft;
 pub mod geometry;
 pub mod operator;

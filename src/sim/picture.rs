@@ -102,3 +102,64 @@ pub fn write(path: &Path, n: usize, two_d: bool, t: &super::run::Traces) -> Resu
     };
     crate::io::atomic_write(path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
+
+/// PNG bytes of a 1D comparison: the scene on top, then one panel per reconstruction (drawn
+/// over the scene in grey), all on the scene's scale.
+pub fn compare_1d(scene: &[f64], recons: &[&[f64]]) -> Result<Vec<u8>, String> {
+    let (w, ph) = (900u32, 180u32);
+    let h = ph * (1 + recons.len() as u32);
+    let mut rgb = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let panels = root.split_evenly((1 + recons.len(), 1));
+        let (lo, hi) = range(scene);
+        let pad = 0.15 * (hi - lo);
+        for (k, panel) in panels.iter().enumerate() {
+            let mut chart = ChartBuilder::on(panel)
+                .margin(6)
+                .build_cartesian_2d(0f64..scene.len().max(2) as f64 - 1.0, lo - pad..hi + pad)
+                .map_err(|e| e.to_string())?;
+            let pts = |v: &[f64]| v.iter().enumerate().map(|(i, &y)| (i as f64, y)).collect::<Vec<_>>();
+            if k == 0 {
+                chart
+                    .draw_series(LineSeries::new(pts(scene), BLUE.stroke_width(2)))
+                    .map_err(|e| e.to_string())?;
+            } else {
+                chart
+                    .draw_series(LineSeries::new(pts(scene), RGBColor(180, 180, 180)))
+                    .map_err(|e| e.to_string())?;
+                chart
+                    .draw_series(LineSeries::new(pts(recons[k - 1]), RED.stroke_width(2)))
+                    .map_err(|e| e.to_string())?;
+            }
+            panel
+                .draw(&Rectangle::new([(0, 0), (w as i32 - 1, ph as i32 - 1)], BLACK))
+                .map_err(|e| e.to_string())?;
+        }
+        root.present().map_err(|e| e.to_string())?;
+    }
+    encode(rgb, w, h)
+}
+
+/// PNG bytes of a 2D comparison: scene, then each reconstruction, side by side on one scale.
+pub fn compare_2d(n: usize, scene: &[f64], recons: &[&[f64]]) -> Result<Vec<u8>, String> {
+    let cell = (256 / n).max(1);
+    let (side, gap) = (n * cell, 8);
+    let k = 1 + recons.len();
+    let (w, h) = ((k * side + (k - 1) * gap) as u32, side as u32);
+    let mut img = image::RgbImage::from_pixel(w, h, image::Rgb([255, 255, 255]));
+    let (lo, hi) = range(scene);
+    for (p, v) in std::iter::once(scene).chain(recons.iter().copied()).enumerate() {
+        for q in 0..n * n {
+            let g = (255.0 * ((v[q] - lo) / (hi - lo)).clamp(0.0, 1.0)).round() as u8;
+            let (r0, c0) = ((q / n) * cell, p * (side + gap) + (q % n) * cell);
+            for dr in 0..cell {
+                for dc in 0..cell {
+                    img.put_pixel((c0 + dc) as u32, (r0 + dr) as u32, image::Rgb([g, g, g]));
+                }
+            }
+        }
+    }
+    encode(img.into_raw(), w, h)
+}

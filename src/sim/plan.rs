@@ -371,7 +371,9 @@ pub fn plan(s: &SceneFile) -> Result<Plan, SceneError> {
             )
         } else {
             check_dense(n * n, n * n).map_err(SceneError)?;
-            let a = DMatrix::from_fn(n * n, n * n, |i, j| tensor_entry(&cells, n, false, i, j) / (n * n) as f64);
+            let a = DMatrix::from_fn(n * n, n * n, |i, j| {
+                tensor_entry(&cells, n, false, i, j) / (n * n) as f64
+            });
             (
                 Operator::Dense(a),
                 "dense: a non-repeating 2D mask of rank > 1 has no cheaper exact form here".into(),

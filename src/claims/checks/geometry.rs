@@ -22,7 +22,13 @@ fn ce(e: impl std::fmt::Display) -> ClaimError {
 /// `W n_o / n^2`), by the dense route.
 fn mi(op: &Operator, n: usize, theta: f64, beta: Option<f64>) -> Result<f64, ClaimError> {
     let (ns, no) = (op.cols(), op.rows());
-    let prior = ScenePrior::new(if beta.is_some() { "exp-decay" } else { "iid" }, beta, theta * ns as f64 / n as f64, 0.0).map_err(ce)?;
+    let prior = ScenePrior::new(
+        if beta.is_some() { "exp-decay" } else { "iid" },
+        beta,
+        theta * ns as f64 / n as f64,
+        0.0,
+    )
+    .map_err(ce)?;
     let sigma2 = no as f64 / (n * n) as f64;
     let dense = Operator::Dense(op.to_dense().map_err(ce)?);
     Reconstructor::new(&dense, &prior, sigma2, None)
@@ -62,14 +68,21 @@ pub fn stretched_vs_averaged(p: &Params) -> Result<Outcome, ClaimError> {
     for m in 0..masks {
         let mut rng = ChaCha8Rng::seed_from_u64(21);
         rng.set_stream(m as u64);
-        let cells: Vec<f64> = (0..2 * n - 1).map(|_| (rng.random::<f64>() < 0.5) as u8 as f64).collect();
+        let cells: Vec<f64> = (0..2 * n - 1)
+            .map(|_| (rng.random::<f64>() < 0.5) as u8 as f64)
+            .collect();
         let rows: Result<Vec<(usize, f64, f64, f64)>, ClaimError> = ks
             .par_iter()
             .map(|&k| {
                 let f = k as f64 / (2 * n) as f64;
                 let s = mi(&stretched(&cells, n, k), n, theta, None)?;
                 let a = mi(&Operator::Dense(averaged_square(&cells, n, false, f)), n, theta, None)?;
-                let full = mi(&Operator::Dense(averaged_square_full(&cells, n, false, f, 16)), n, theta, None)?;
+                let full = mi(
+                    &Operator::Dense(averaged_square_full(&cells, n, false, f, 16)),
+                    n,
+                    theta,
+                    None,
+                )?;
                 Ok((k, s, a, full))
             })
             .collect();
@@ -96,7 +109,9 @@ pub fn stretched_vs_averaged(p: &Params) -> Result<Outcome, ClaimError> {
             }
             mean_ratio.push(a / s);
             if m == 0 {
-                line.push(format!("k = {k}: stretched {s:.2}, averaged over the observation pixel {a:.2}, over both pixels {full:.2}"));
+                line.push(format!(
+                    "k = {k}: stretched {s:.2}, averaged over the observation pixel {a:.2}, over both pixels {full:.2}"
+                ));
             }
         }
         if m == 0 {
@@ -159,15 +174,26 @@ fn modes_above_noise(op: &Operator, n: usize, theta: f64, beta: f64) -> Result<u
             / ns as f64
     });
     let g = &a * q * a.transpose() / sigma2;
-    Ok(nalgebra::SymmetricEigen::new(g).eigenvalues.iter().filter(|&&l| l >= 1.0).count())
+    Ok(nalgebra::SymmetricEigen::new(g)
+        .eigenvalues
+        .iter()
+        .filter(|&&l| l >= 1.0)
+        .count())
 }
 
 /// Menu cells at nominal `n`: Singer masks of scale `m` stretched to `n`, repeated once
 /// (`2n - 1` cells), and the open aperture.
 fn menu_cells(n: usize) -> Result<Vec<(usize, Vec<f64>)>, ClaimError> {
     let mut out = vec![(1usize, vec![1.0; 2 * n - 1])];
-    for e in singer_menu(top_scale(n)).map_err(ClaimError::Check)?.into_iter().skip(1) {
-        let s = crate::families::Family::Singer.construct(e.scale as u64).map_err(ce)?.seq;
+    for e in singer_menu(top_scale(n))
+        .map_err(ClaimError::Check)?
+        .into_iter()
+        .skip(1)
+    {
+        let s = crate::families::Family::Singer
+            .construct(e.scale as u64)
+            .map_err(ce)?
+            .seq;
         let period = stretch(&s, n);
         out.push((e.scale, (0..2 * n - 1).map(|c| period[c % n]).collect()));
     }
@@ -242,7 +268,11 @@ pub fn depth_robust(p: &Params) -> Result<Outcome, ClaimError> {
             ),
         )
     } else {
-        (Verdict::Refuted, "the resolved mode count changes by more than a factor 2 within depths 0.2..0.8 at every SNR tried".to_string())
+        (
+            Verdict::Refuted,
+            "the resolved mode count changes by more than a factor 2 within depths 0.2..0.8 at every SNR tried"
+                .to_string(),
+        )
     };
     let mut o = Outcome::new(v, summary).with_evidence(ev);
     if v == Verdict::HoldsCorrected {
@@ -260,12 +290,21 @@ pub fn near_field_switch(p: &Params) -> Result<Outcome, ClaimError> {
     // Halfway occluders: the open aperture, the pinhole and the Singer menu (repeating).
     let mut cands: Vec<(String, Vec<f64>)> = vec![("open".into(), vec![1.0; n])];
     cands.push(("pinhole".into(), (0..n).map(|c| (c == 0) as u8 as f64).collect()));
-    for e in singer_menu(top_scale(n)).map_err(ClaimError::Check)?.into_iter().skip(1) {
-        let s = crate::families::Family::Singer.construct(e.scale as u64).map_err(ce)?.seq;
+    for e in singer_menu(top_scale(n))
+        .map_err(ClaimError::Check)?
+        .into_iter()
+        .skip(1)
+    {
+        let s = crate::families::Family::Singer
+            .construct(e.scale as u64)
+            .map_err(ce)?
+            .seq;
         cands.push((format!("singer-{}", e.scale), stretch(&s, n)));
     }
     let (lo, hi) = (p.f64("log10_distance_min")?, p.f64("log10_distance_max")?);
-    let ds: Vec<f64> = (0..points).map(|i| 10f64.powf(lo + (hi - lo) * i as f64 / (points - 1) as f64)).collect();
+    let ds: Vec<f64> = (0..points)
+        .map(|i| 10f64.powf(lo + (hi - lo) * i as f64 / (points - 1) as f64))
+        .collect();
     let mut ev = vec![format!(
         "n = {n}, occluder halfway, point-sampled with falloff D^2/(D^2 + (s - x)^2), exponential-decay prior beta = {beta}, W = 1; candidates {:?}; D from {:.3} to {:.1}",
         cands.iter().map(|c| c.0.clone()).collect::<Vec<_>>(),
@@ -294,7 +333,12 @@ pub fn near_field_switch(p: &Params) -> Result<Outcome, ClaimError> {
         let switches = open.windows(2).filter(|w| w[0] != w[1]).count();
         let single = switches == 1 && open[0] && !open[open.len() - 1];
         ok &= single;
-        let d_star = wins.iter().zip(open.iter()).filter(|(_, &o)| o).map(|(w, _)| w.0).fold(0.0, f64::max);
+        let d_star = wins
+            .iter()
+            .zip(open.iter())
+            .filter(|(_, &o)| o)
+            .map(|(w, _)| w.0)
+            .fold(0.0, f64::max);
         thresholds.push((theta, d_star));
         ev.push(format!(
             "theta = {theta:e}: winners by distance {:?}; one switch from open (near) to an occluder (far): {single}; open wins up to D = {d_star:.3}",
@@ -306,7 +350,10 @@ pub fn near_field_switch(p: &Params) -> Result<Outcome, ClaimError> {
         v,
         format!(
             "a single switch to the open aperture below a distance at every SNR: {ok}; thresholds {:?}",
-            thresholds.iter().map(|t| format!("theta {:e}: D* = {:.3}", t.0, t.1)).collect::<Vec<_>>()
+            thresholds
+                .iter()
+                .map(|t| format!("theta {:e}: D* = {:.3}", t.0, t.1))
+                .collect::<Vec<_>>()
         ),
     )
     .with_evidence(ev))

@@ -10,6 +10,7 @@ pub mod info;
 pub mod maxdet;
 pub mod paraxial;
 pub mod phase;
+pub mod reconstruction;
 pub mod separable;
 pub mod toeplitz;
 pub mod xor2d;

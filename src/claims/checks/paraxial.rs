@@ -21,8 +21,16 @@ pub fn half_light(p: &Params) -> Result<Outcome, ClaimError> {
         let h = integrate_to_infinity(|t| 1.0 / (2.0 * PI * (t * t + 1.0)), 0.0, 1e-13).map_err(ce)?;
         let flat = 2.0 * h.value;
         // Also without rescaling, to exercise the mapping at every scale.
-        let raw = 2.0 * integrate_to_infinity(|x| y / (2.0 * PI * (x * x + y * y)), 0.0, 1e-13).map_err(ce)?.value;
-        let three = integrate_to_infinity(|r| 2.0 * PI * r * y / (4.0 * PI * (r * r + y * y).powf(1.5)), 0.0, 1e-13).map_err(ce)?;
+        let raw = 2.0
+            * integrate_to_infinity(|x| y / (2.0 * PI * (x * x + y * y)), 0.0, 1e-13)
+                .map_err(ce)?
+                .value;
+        let three = integrate_to_infinity(
+            |r| 2.0 * PI * r * y / (4.0 * PI * (r * r + y * y).powf(1.5)),
+            0.0,
+            1e-13,
+        )
+        .map_err(ce)?;
         let e = (flat - 0.5).abs().max((raw - 0.5).abs()).max((three.value - 0.5).abs());
         worst = worst.max(e);
         ev.push(format!(
@@ -32,7 +40,9 @@ pub fn half_light(p: &Params) -> Result<Outcome, ClaimError> {
     }
     // A finite surface of half-width L catches (1/pi) atan(L / y): the light that misses it.
     for (l, y) in [(1.0, 3.0), (10.0, 1.0)] {
-        let part = integrate(|x| y / (2.0 * PI * (x * x + y * y)), -l, l, 1e-13).map_err(ce)?.value;
+        let part = integrate(|x| y / (2.0 * PI * (x * x + y * y)), -l, l, 1e-13)
+            .map_err(ce)?
+            .value;
         ev.push(format!(
             "finite surface |x| <= {l} at y = {y}: {part:.12} = atan(L/y)/pi = {:.12}",
             (l / y).atan() / PI
@@ -52,8 +62,14 @@ pub fn paraxial_16pct(p: &Params) -> Result<Outcome, ClaimError> {
     // The brightest and dimmest points over the surface (scanned; the extremes are the centre
     // and the rim since both laws decrease in r).
     let pts: Vec<f64> = (0..=1000).map(|k| radius * k as f64 / 1000.0).collect();
-    let (max3, min3) = pts.iter().map(|&r| i3(r)).fold((0.0f64, f64::INFINITY), |a, v| (a.0.max(v), a.1.min(v)));
-    let (max2, min2) = pts.iter().map(|&r| i2(r)).fold((0.0f64, f64::INFINITY), |a, v| (a.0.max(v), a.1.min(v)));
+    let (max3, min3) = pts
+        .iter()
+        .map(|&r| i3(r))
+        .fold((0.0f64, f64::INFINITY), |a, v| (a.0.max(v), a.1.min(v)));
+    let (max2, min2) = pts
+        .iter()
+        .map(|&r| i2(r))
+        .fold((0.0f64, f64::INFINITY), |a, v| (a.0.max(v), a.1.min(v)));
     let of_peak = 100.0 * (1.0 - min3 / max3);
     let of_rim = 100.0 * (max3 / min3 - 1.0);
     let flat = 100.0 * (1.0 - min2 / max2);
@@ -62,9 +78,16 @@ pub fn paraxial_16pct(p: &Params) -> Result<Outcome, ClaimError> {
         format!("the seed's comparison 1/9^(3/2) against 1/10^(3/2): {:.2}%", 100.0 * (1.0 - (9.0f64 / 10.0).powf(1.5))),
         format!("flatland (I = y/(2 pi (x^2 + y^2))): {flat:.2}% dimmer at the rim"),
     ];
-    let closest = if (of_peak - printed).abs() < (of_rim - printed).abs() { of_peak } else { of_rim };
+    let closest = if (of_peak - printed).abs() < (of_rim - printed).abs() {
+        of_peak
+    } else {
+        of_rim
+    };
     let (v, s) = if (closest - printed).abs() <= 0.5 {
-        (Verdict::Holds, format!("the variation is {closest:.2}%, about {printed}%"))
+        (
+            Verdict::Holds,
+            format!("the variation is {closest:.2}%, about {printed}%"),
+        )
     } else {
         (
             Verdict::HoldsCorrected,

@@ -10,7 +10,9 @@ use rand_chacha::ChaCha8Rng;
 
 /// The transfer tensor of a 0/1 mask as an `n^2 x n^2` integer matrix.
 fn tensor(mask: &[i128], n: usize, repeat: bool) -> Vec<i128> {
-    (0..n.pow(4)).map(|q| tensor_entry(mask, n, repeat, q / (n * n), q % (n * n))).collect()
+    (0..n.pow(4))
+        .map(|q| tensor_entry(mask, n, repeat, q / (n * n), q % (n * n)))
+        .collect()
 }
 
 /// Van Loan-Pitsianis rearrangement: `A = U (x) V` (so `A X = U X V^T` for every `X`) iff
@@ -39,7 +41,9 @@ fn classify(mask: &[i128], side: usize, n: usize, repeat: bool) -> Result<(bool,
     let mut kron_ok = true;
     if rm == 1 {
         // M = r c^T: U, V are the 1D (Toeplitz or circulant) operators of r and c.
-        let row = (0..side).find(|&i| mask[i * side..(i + 1) * side].iter().any(|&x| x != 0)).unwrap_or(0);
+        let row = (0..side)
+            .find(|&i| mask[i * side..(i + 1) * side].iter().any(|&x| x != 0))
+            .unwrap_or(0);
         let col = (0..side).find(|&j| mask[row * side + j] != 0).unwrap_or(0);
         let c: Vec<i128> = mask[row * side..(row + 1) * side].to_vec();
         let r: Vec<i128> = (0..side).map(|i| mask[i * side + col]).collect();
@@ -55,15 +59,17 @@ fn classify(mask: &[i128], side: usize, n: usize, repeat: bool) -> Result<(bool,
 
 /// Checker for `separable-rank1`.
 pub fn separable_rank1(p: &Params) -> Result<Outcome, ClaimError> {
-    let exhaustive: Vec<(usize, bool)> = vec![
-        (2, false),
-        (p.u64("repeat_n")? as usize, true),
-    ];
+    let exhaustive: Vec<(usize, bool)> = vec![(2, false), (p.u64("repeat_n")? as usize, true)];
     let sampled_n = p.u64("sampled_n")? as usize;
     let samples = p.u64("samples")? as usize;
     let mut ev = vec![];
     let mut bad: Option<String> = None;
-    let mut run = |masks: &mut dyn Iterator<Item = Vec<i128>>, side: usize, n: usize, repeat: bool, label: String| -> Result<(), ClaimError> {
+    let mut run = |masks: &mut dyn Iterator<Item = Vec<i128>>,
+                   side: usize,
+                   n: usize,
+                   repeat: bool,
+                   label: String|
+     -> Result<(), ClaimError> {
         let (mut total, mut rank1, mut sep, mut kron) = (0usize, 0usize, 0usize, 0usize);
         for m in masks {
             if m.iter().all(|&x| x == 0) {
@@ -75,7 +81,9 @@ pub fn separable_rank1(p: &Params) -> Result<Outcome, ClaimError> {
             sep += s as usize;
             kron += (r1 && k) as usize;
             if (r1 != s || (r1 && !k)) && bad.is_none() {
-                bad = Some(format!("{label}: mask {m:?}: rank-1 {r1}, separable {s}, U X V^T exact {k}"));
+                bad = Some(format!(
+                    "{label}: mask {m:?}: rank-1 {r1}, separable {s}, U X V^T exact {k}"
+                ));
             }
         }
         ev.push(format!(
@@ -94,17 +102,50 @@ pub fn separable_rank1(p: &Params) -> Result<Outcome, ClaimError> {
             });
         }
         let mut it = (0u64..1 << cells).map(|x| (0..cells).map(|b| ((x >> b) & 1) as i128).collect::<Vec<_>>());
-        run(&mut it, side, n, repeat, format!("all {side} x {side} masks (scenes {n} x {n}, {})", if repeat { "repeating" } else { "non-repeating" }))?;
+        run(
+            &mut it,
+            side,
+            n,
+            repeat,
+            format!(
+                "all {side} x {side} masks (scenes {n} x {n}, {})",
+                if repeat { "repeating" } else { "non-repeating" }
+            ),
+        )?;
     }
     // Larger non-repeating masks: random ones and every rank-1 one.
     let side = 2 * sampled_n - 1;
     let mut rng = ChaCha8Rng::seed_from_u64(11);
-    let mut rand_masks = (0..samples).map(|_| (0..side * side).map(|_| (rng.random::<f64>() < 0.5) as i128).collect::<Vec<_>>());
-    run(&mut rand_masks, side, sampled_n, false, format!("{samples} random {side} x {side} masks"))?;
-    let vecs: Vec<Vec<i128>> = (1u64..1 << side).map(|x| (0..side).map(|b| ((x >> b) & 1) as i128).collect()).collect();
+    let mut rand_masks = (0..samples).map(|_| {
+        (0..side * side)
+            .map(|_| (rng.random::<f64>() < 0.5) as i128)
+            .collect::<Vec<_>>()
+    });
+    run(
+        &mut rand_masks,
+        side,
+        sampled_n,
+        false,
+        format!("{samples} random {side} x {side} masks"),
+    )?;
+    let vecs: Vec<Vec<i128>> = (1u64..1 << side)
+        .map(|x| (0..side).map(|b| ((x >> b) & 1) as i128).collect())
+        .collect();
     let step = (vecs.len() / 40).max(1);
-    let mut r1 = vecs.iter().step_by(step).flat_map(|r| vecs.iter().step_by(step).map(move |c| r.iter().flat_map(|&a| c.iter().map(move |&b| a * b)).collect::<Vec<_>>()));
-    run(&mut r1, side, sampled_n, false, format!("rank-1 {side} x {side} masks r c^T (every {step}-th r and c)"))?;
+    let mut r1 = vecs.iter().step_by(step).flat_map(|r| {
+        vecs.iter().step_by(step).map(move |c| {
+            r.iter()
+                .flat_map(|&a| c.iter().map(move |&b| a * b))
+                .collect::<Vec<_>>()
+        })
+    });
+    run(
+        &mut r1,
+        side,
+        sampled_n,
+        false,
+        format!("rank-1 {side} x {side} masks r c^T (every {step}-th r and c)"),
+    )?;
     let n = 64f64;
     ev.push(format!(
         "cost of one product at n = 64 per side: tensor n^4 = {:.2e} multiply-adds, separable 2 n^3 = {:.2e} (dense U, V) or O(n^2 log n) by FFT",
@@ -129,9 +170,15 @@ pub fn equivalent_occluders(p: &Params) -> Result<Outcome, ClaimError> {
     for n in lo..=hi {
         let side = 2 * n - 1;
         // Doorway: cells (a, b) with a, b <= n - 1 open. Anti-doorway: all open except a >= n, b <= n - 1.
-        let door: Vec<i128> = (0..side * side).map(|q| ((q / side) < n && (q % side) < n) as i128).collect();
-        let anti: Vec<i128> = (0..side * side).map(|q| !((q / side) >= n && (q % side) < n) as i128).collect();
-        let mixed = |m: &[i128], a: usize, b: usize| m[a * side + b] - m[(a - 1) * side + b] - m[a * side + b - 1] + m[(a - 1) * side + b - 1];
+        let door: Vec<i128> = (0..side * side)
+            .map(|q| ((q / side) < n && (q % side) < n) as i128)
+            .collect();
+        let anti: Vec<i128> = (0..side * side)
+            .map(|q| !((q / side) >= n && (q % side) < n) as i128)
+            .collect();
+        let mixed = |m: &[i128], a: usize, b: usize| {
+            m[a * side + b] - m[(a - 1) * side + b] - m[a * side + b - 1] + m[(a - 1) * side + b - 1]
+        };
         let same_mixed = (1..side).all(|a| (1..side).all(|b| mixed(&door, a, b) == mixed(&anti, a, b)));
         let mut rng = ChaCha8Rng::seed_from_u64(n as u64);
         let x: Vec<i128> = (0..n * n).map(|_| rng.random_range(0..10) as i128).collect();
@@ -181,7 +228,12 @@ pub fn equivalent_occluders(p: &Params) -> Result<Outcome, ClaimError> {
             ),
         )
     } else if interior_exact {
-        (Verdict::HoldsCorrected, format!("interior pixels are exact, but the border error does not scale like the pixel count: ratios {r:?}"))
+        (
+            Verdict::HoldsCorrected,
+            format!(
+                "interior pixels are exact, but the border error does not scale like the pixel count: ratios {r:?}"
+            ),
+        )
     } else {
         (Verdict::Refuted, "an interior pixel differs from the scene".into())
     };
