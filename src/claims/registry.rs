@@ -43,6 +43,8 @@ pub const CHECKERS: &[(&str, Checker)] = &[
     ("stretched_vs_averaged", checks::geometry::stretched_vs_averaged),
     ("depth_robust", checks::geometry::depth_robust),
     ("near_field_switch", checks::geometry::near_field_switch),
+    ("nonplanar_occluder", checks::geometry::nonplanar_occluder),
+    ("flat_glass", checks::geometry::flat_glass),
     ("separable_rank1", checks::separable::separable_rank1),
     ("equivalent_occluders", checks::separable::equivalent_occluders),
     ("paraxial_16pct", checks::paraxial::paraxial_16pct),

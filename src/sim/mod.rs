@@ -15,6 +15,8 @@ pub mod averaged;
 pub mod compare;
 pub mod fft;
 pub mod geometry;
+pub mod glass;
+pub mod layers;
 pub mod operator;
 pub mod picture;
 pub mod plan;

@@ -165,7 +165,7 @@ pub fn check_dense(r: usize, c: usize) -> Result<(), String> {
         return Err(format!(
             "a dense {r} x {c} operator would need {:.1} GiB (limit {} GiB); use a geometry with a fast representation or a smaller n",
             entries as f64 * 8.0 / (1u64 << 30) as f64,
-            MAX_DENSE_ENTRIES * 8 >> 30
+            (MAX_DENSE_ENTRIES * 8) >> 30
         ));
     }
     Ok(())

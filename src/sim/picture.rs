@@ -60,20 +60,27 @@ pub fn plot_1d(scene: &[f64], observation: &[f64], reconstruction: &[f64]) -> Re
 
 /// PNG bytes of the three `n x n` images side by side (each pixel drawn as a square).
 pub fn images_2d(n: usize, scene: &[f64], observation: &[f64], reconstruction: &[f64]) -> Result<Vec<u8>, String> {
-    let cell = (256 / n).max(1);
-    let side = n * cell;
-    let gap = 8;
-    let (w, h) = ((3 * side + 2 * gap) as u32, side as u32);
-    let mut img = image::RgbImage::from_pixel(w, h, image::Rgb([255, 255, 255]));
     let both: Vec<f64> = scene.iter().chain(reconstruction).copied().collect();
-    let panes: [(&[f64], (f64, f64)); 3] = [
-        (scene, range(&both)),
-        (observation, range(observation)),
-        (reconstruction, range(&both)),
-    ];
+    grey_panels(
+        n,
+        &[
+            (scene, range(&both)),
+            (observation, range(observation)),
+            (reconstruction, range(&both)),
+        ],
+    )
+}
+
+/// `n x n` greyscale panels side by side, each with its own `(black, white)` levels.
+fn grey_panels(n: usize, panes: &[(&[f64], (f64, f64))]) -> Result<Vec<u8>, String> {
+    let cell = (256 / n).max(1);
+    let (side, gap) = (n * cell, 8);
+    let k = panes.len();
+    let (w, h) = ((k * side + (k - 1) * gap) as u32, side as u32);
+    let mut img = image::RgbImage::from_pixel(w, h, image::Rgb([255, 255, 255]));
     for (p, (v, (lo, hi))) in panes.iter().enumerate() {
-        for q in 0..n * n {
-            let g = (255.0 * ((v[q] - lo) / (hi - lo)).clamp(0.0, 1.0)).round() as u8;
+        for (q, val) in v.iter().enumerate().take(n * n) {
+            let g = (255.0 * ((val - lo) / (hi - lo)).clamp(0.0, 1.0)).round() as u8;
             let (r0, c0) = ((q / n) * cell, p * (side + gap) + (q % n) * cell);
             for dr in 0..cell {
                 for dc in 0..cell {
@@ -144,22 +151,10 @@ pub fn compare_1d(scene: &[f64], recons: &[&[f64]]) -> Result<Vec<u8>, String> {
 
 /// PNG bytes of a 2D comparison: scene, then each reconstruction, side by side on one scale.
 pub fn compare_2d(n: usize, scene: &[f64], recons: &[&[f64]]) -> Result<Vec<u8>, String> {
-    let cell = (256 / n).max(1);
-    let (side, gap) = (n * cell, 8);
-    let k = 1 + recons.len();
-    let (w, h) = ((k * side + (k - 1) * gap) as u32, side as u32);
-    let mut img = image::RgbImage::from_pixel(w, h, image::Rgb([255, 255, 255]));
-    let (lo, hi) = range(scene);
-    for (p, v) in std::iter::once(scene).chain(recons.iter().copied()).enumerate() {
-        for q in 0..n * n {
-            let g = (255.0 * ((v[q] - lo) / (hi - lo)).clamp(0.0, 1.0)).round() as u8;
-            let (r0, c0) = ((q / n) * cell, p * (side + gap) + (q % n) * cell);
-            for dr in 0..cell {
-                for dc in 0..cell {
-                    img.put_pixel((c0 + dc) as u32, (r0 + dr) as u32, image::Rgb([g, g, g]));
-                }
-            }
-        }
-    }
-    encode(img.into_raw(), w, h)
+    let levels = range(scene);
+    let panes: Vec<(&[f64], (f64, f64))> = std::iter::once(scene)
+        .chain(recons.iter().copied())
+        .map(|v| (v, levels))
+        .collect();
+    grey_panels(n, &panes)
 }

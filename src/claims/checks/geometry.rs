@@ -5,6 +5,7 @@ use crate::claims::params::Params;
 use crate::claims::{ClaimError, Outcome, Verdict};
 use crate::design::menu::{singer_menu, stretch};
 use crate::sim::averaged::{averaged_square, averaged_square_full};
+use crate::sim::glass::glass_operator;
 use crate::sim::operator::Operator;
 use crate::sim::plan::point_sampled;
 use crate::sim::prior::ScenePrior;
@@ -357,4 +358,246 @@ pub fn near_field_switch(p: &Params) -> Result<Outcome, ClaimError> {
         ),
     )
     .with_evidence(ev))
+}
+
+/// Seed-convention MI of a layered occluder for an IID scene of per-pixel variance `theta`
+/// over every plane, noise `W/n` (`I = log2 det(I + theta/sigma^2 sum_l A_l A_l^T)`).
+fn layered_mi(
+    layers: &[crate::sim::layers::Layer],
+    distances: &[f64],
+    n: usize,
+    theta: f64,
+) -> Result<f64, ClaimError> {
+    let op = crate::sim::layers::layered_operator(layers, distances, n).map_err(ce)?;
+    let a = op.to_dense().map_err(ce)?;
+    let g = nalgebra::DMatrix::identity(n, n) + &a * a.transpose() * (theta * n as f64);
+    let chol = nalgebra::Cholesky::new(g).ok_or_else(|| ce("Gram matrix not positive definite"))?;
+    Ok(2.0 * chol.l().diagonal().iter().map(|v| v.ln()).sum::<f64>() / std::f64::consts::LN_2)
+}
+
+/// Checker for `nonplanar-occluder` (Figs 3-32, 3-33).
+pub fn nonplanar_occluder(p: &Params) -> Result<Outcome, ClaimError> {
+    let n = p.u64("n")? as usize;
+    let k = p.u64("planes")? as usize;
+    let theta = p.f64("theta")?;
+    let (rows, cols) = (p.u64("grid_layers")? as usize, p.u64("grid_cells")? as usize);
+    let (g_rows, g_cols, g_n) = (
+        p.u64("greedy_layers")? as usize,
+        p.u64("greedy_cells")? as usize,
+        p.u64("greedy_n")? as usize,
+    );
+    // Scene planes from distance 1 to 2; occluder layers evenly between 0.2 and 0.5.
+    let distances: Vec<f64> = (0..k).map(|l| 1.0 + l as f64 / (k - 1).max(1) as f64).collect();
+    let heights = |r: usize| -> Vec<f64> { (0..r).map(|i| 0.2 + 0.3 * i as f64 / (r - 1).max(1) as f64).collect() };
+    let make = |bits: u64, r: usize, c: usize| -> Vec<crate::sim::layers::Layer> {
+        heights(r)
+            .into_iter()
+            .enumerate()
+            .map(|(li, h)| crate::sim::layers::Layer {
+                height: h,
+                cells: (0..c).map(|ci| ((bits >> (li * c + ci)) & 1) as f64).collect(),
+            })
+            .collect()
+    };
+    // A configuration is planar when at most one layer has an opaque cell.
+    let planar = |bits: u64, r: usize, c: usize| -> bool {
+        (0..r)
+            .filter(|&li| (0..c).any(|ci| (bits >> (li * c + ci)) & 1 == 0))
+            .count()
+            <= 1
+    };
+    let cells = rows * cols;
+    if cells > 16 {
+        return Err(ClaimError::Param {
+            key: "grid_cells".into(),
+            message: "the exhaustive grid has at most 16 cells".into(),
+        });
+    }
+    let all: Result<Vec<(u64, f64)>, ClaimError> = (0u64..1 << cells)
+        .into_par_iter()
+        .map(|b| Ok((b, layered_mi(&make(b, rows, cols), &distances, n, theta)?)))
+        .collect();
+    let all = all?;
+    let best = all
+        .iter()
+        .cloned()
+        .fold((0, f64::NEG_INFINITY), |a, x| if x.1 > a.1 { x } else { a });
+    let best_planar = all
+        .iter()
+        .filter(|x| planar(x.0, rows, cols))
+        .cloned()
+        .fold((0, f64::NEG_INFINITY), |a, x| if x.1 > a.1 { x } else { a });
+    let show = |b: u64, r: usize, c: usize| -> String {
+        (0..r)
+            .map(|li| {
+                (0..c)
+                    .map(|ci| if (b >> (li * c + ci)) & 1 == 1 { '.' } else { '#' })
+                    .collect::<String>()
+            })
+            .collect::<Vec<_>>()
+            .join("/")
+    };
+    let mut ev = vec![
+        format!(
+            "IID scene of {k} planes at distances 1..2 (theta = {theta}, W = 1, J = 0), n = {n} pixels per plane; occluder cells on layers at heights {:?} (fraction of the nearest plane's distance); a ray is blocked by any opaque cell it crosses",
+            heights(rows)
+        ),
+        format!(
+            "exhaustive over all 2^{cells} {rows} x {cols} occluders: best {:.3} bits, layers (near observation first, # opaque) {}; best planar {:.3} bits, {}",
+            best.1,
+            show(best.0, rows, cols),
+            best_planar.1,
+            show(best_planar.0, rows, cols)
+        ),
+    ];
+    let exhaustive_nonplanar = !planar(best.0, rows, cols) && best.1 > best_planar.1 * (1.0 + 1e-9);
+    // Greedy bit flips on a larger grid, from the open occluder and from random starts.
+    let g_dist = distances.clone();
+    let gcells = g_rows * g_cols;
+    let mut gbest = (u64::MAX >> (64 - gcells), f64::NEG_INFINITY);
+    for start in 0..3u64 {
+        let mut rng = ChaCha8Rng::seed_from_u64(31);
+        rng.set_stream(start);
+        let mut b: u64 = if start == 0 {
+            (1u64 << gcells) - 1
+        } else {
+            rng.random::<u64>() & ((1u64 << gcells) - 1)
+        };
+        let mut cur = layered_mi(&make(b, g_rows, g_cols), &g_dist, g_n, theta)?;
+        loop {
+            let flips: Result<Vec<(usize, f64)>, ClaimError> = (0..gcells)
+                .into_par_iter()
+                .map(|i| Ok((i, layered_mi(&make(b ^ (1 << i), g_rows, g_cols), &g_dist, g_n, theta)?)))
+                .collect();
+            let (i, v) = flips?
+                .into_iter()
+                .fold((0, f64::NEG_INFINITY), |a, x| if x.1 > a.1 { x } else { a });
+            if v <= cur * (1.0 + 1e-12) {
+                break;
+            }
+            b ^= 1 << i;
+            cur = v;
+        }
+        if cur > gbest.1 {
+            gbest = (b, cur);
+        }
+    }
+    let greedy_nonplanar = !planar(gbest.0, g_rows, g_cols);
+    ev.push(format!(
+        "greedy (steepest single-cell flips, 3 starts) over the {g_rows} x {g_cols} grid at n = {g_n}: {:.3} bits, layers {}; non-planar: {greedy_nonplanar}",
+        gbest.1,
+        show(gbest.0, g_rows, g_cols)
+    ));
+    let (v, s) = if exhaustive_nonplanar && greedy_nonplanar {
+        (Verdict::Supported, format!("both searches return occluders with opaque cells on several layers; the exhaustive optimum beats the best planar one by {:.2}%", 100.0 * (best.1 / best_planar.1 - 1.0)))
+    } else if exhaustive_nonplanar || greedy_nonplanar {
+        (
+            Verdict::Open,
+            format!(
+                "mixed evidence under this geometry (the seed gives no distances): the exhaustive optimum is {} and the greedy result {}",
+                if exhaustive_nonplanar { "non-planar" } else { "planar" },
+                if greedy_nonplanar { "non-planar" } else { "planar" }
+            ),
+        )
+    } else {
+        (
+            Verdict::Refuted,
+            "both searches return planar occluders: the evidence favours planar optima here".into(),
+        )
+    };
+    Ok(Outcome::new(v, s).with_evidence(ev))
+}
+
+/// MI of a dense `n x n` operator for the design prior (per pixel `theta`, beta, W = 1).
+fn dense_mi(a: &nalgebra::DMatrix<f64>, n: usize, theta: f64, beta: f64) -> Result<f64, ClaimError> {
+    mi(&Operator::Dense(a.clone()), n, theta, Some(beta))
+}
+
+/// Checker for `flat-glass` (Fig 3-48).
+pub fn flat_glass(p: &Params) -> Result<Outcome, ClaimError> {
+    let n = p.u64("n")? as usize;
+    let theta = p.f64("theta")?;
+    let beta = p.f64("beta")?;
+    let (width, y) = (1.0, 1.0);
+    let thicknesses = [0.05, 0.2, 1.0];
+    let indices = [1.5, 2.42, 3.5];
+    let m = 2 * n - 1;
+    // The best occluder under the same geometry: 0/1 cells halfway, point-sampled with the
+    // same near-field falloff (the elementwise product of 3.12), exhaustive.
+    let occl: Result<Vec<(u32, f64)>, ClaimError> = (1u32..1 << m)
+        .into_par_iter()
+        .map(|b| {
+            let cells: Vec<f64> = (0..m).map(|c| ((b >> c) & 1) as f64).collect();
+            let a = point_sampled(&cells, n, false, 0.5, Some(y / width)).map_err(ce)?;
+            Ok((b, dense_mi(&a, n, theta, beta)?))
+        })
+        .collect();
+    let best_occ = occl?
+        .into_iter()
+        .fold((0, f64::NEG_INFINITY), |a, x| if x.1 > a.1 { x } else { a });
+    let mut ev = vec![format!(
+        "n = {n}, width = {width}, distance y = {y}, theta = {theta}, beta = {beta}, W = 1; frames of 2n - 1 = {m} elements, exhaustive over all 2^{m} for each glass and for occluders; best occluder {:.3} bits ({:0m$b})",
+        best_occ.1, best_occ.0
+    )];
+    let mut table = vec![];
+    for &t in &thicknesses {
+        for &ng in &indices {
+            let res: Vec<(u32, f64)> = (0u32..1 << m)
+                .into_par_iter()
+                .map(|b| {
+                    let g: Vec<bool> = (0..m).map(|c| (b >> c) & 1 == 1).collect();
+                    let a = glass_operator(&g, n, width, y, t, ng);
+                    (b, dense_mi(&a, n, theta, beta).unwrap_or(f64::NEG_INFINITY))
+                })
+                .collect();
+            let best = res
+                .into_iter()
+                .fold((0, f64::NEG_INFINITY), |a, x| if x.1 > a.1 { x } else { a });
+            table.push((t, ng, best.1));
+            ev.push(format!(
+                "glass t = {t}, n_g = {ng}: best {:.3} bits (frame {:0m$b}); occluder {:.3}",
+                best.1, best.0, best_occ.1
+            ));
+        }
+    }
+    let thin_lose = table.iter().filter(|r| r.0 < thicknesses[2]).all(|r| r.2 < best_occ.1);
+    let thick_wins = table.iter().filter(|r| r.0 == thicknesses[2]).any(|r| r.2 > best_occ.1);
+    let improves = thicknesses.iter().all(|&t| {
+        let v: Vec<f64> = table.iter().filter(|r| r.0 == t).map(|r| r.2).collect();
+        v.windows(2).all(|w| w[1] >= w[0] - 1e-9)
+    });
+    ev.push(format!(
+        "thinner glass loses to the occluder at every index: {thin_lose}; the thickest glass beats it at some index: {thick_wins}; MI rises with the index at every thickness: {improves}"
+    ));
+    let v = if thin_lose && thick_wins {
+        Verdict::Supported
+    } else if thin_lose {
+        Verdict::HoldsCorrected
+    } else {
+        Verdict::Refuted
+    };
+    let mut o = Outcome::new(
+        v,
+        format!(
+            "best occluder {:.2} bits; best glass by thickness {:?}",
+            best_occ.1,
+            thicknesses
+                .iter()
+                .map(|&t| (
+                    t,
+                    table
+                        .iter()
+                        .filter(|r| r.0 == t)
+                        .map(|r| r.2)
+                        .fold(f64::NEG_INFINITY, f64::max)
+                ))
+                .map(|(t, b)| format!("t = {t}: {b:.2}"))
+                .collect::<Vec<_>>()
+        ),
+    )
+    .with_evidence(ev);
+    if v == Verdict::HoldsCorrected {
+        o = o.with_correction("flat glass loses to the best occluder at every thickness tried, the thickest (t = y, the largest that fits) included; the seed does not give its thicknesses");
+    }
+    Ok(o)
 }

@@ -146,6 +146,24 @@ pub fn separable_rank1(p: &Params) -> Result<Outcome, ClaimError> {
         false,
         format!("rank-1 {side} x {side} masks r c^T (every {step}-th r and c)"),
     )?;
+    // The edge occluder (3.18): its tensor in flatland is the integration matrix (lower
+    // triangular ones) and the first difference is its exact inverse.
+    let mut edge_ok = true;
+    for n in [2usize, 5, 17, 64] {
+        let cells: Vec<i128> = (0..2 * n - 1).map(|c| (c < n) as i128).collect();
+        let t = |i: usize, j: usize| cells[j + n - 1 - i];
+        let d = |i: usize, j: usize| -> i128 { (i == j) as i128 - (j + 1 == i) as i128 };
+        for i in 0..n {
+            for j in 0..n {
+                edge_ok &= t(i, j) == (j <= i) as i128;
+                edge_ok &= (0..n).map(|k| d(i, k) * t(k, j)).sum::<i128>() == (i == j) as i128;
+            }
+        }
+    }
+    ev.push(format!("edge occluder: the transfer matrix is integration (lower-triangular ones) and the first difference inverts it exactly, n = 2, 5, 17, 64: {edge_ok}"));
+    if !edge_ok && bad.is_none() {
+        bad = Some("the edge transfer matrix is not inverted by the first difference".into());
+    }
     let n = 64f64;
     ev.push(format!(
         "cost of one product at n = 64 per side: tensor n^4 = {:.2e} multiply-adds, separable 2 n^3 = {:.2e} (dense U, V) or O(n^2 log n) by FFT",
