@@ -1,5 +1,5 @@
 //! The claims catalog is well formed: every file loads, names a registered
-//! checker, has both tiers, and the Exact group of the spec is complete.
+//! checker, has both tiers, and every claim of the spec named by issues 2-6 is present.
 
 use umbra::claims::{default_catalog_dir, load_catalog, registry};
 
@@ -40,6 +40,23 @@ fn catalog_is_well_formed() {
         "uniform-vs-onoff",
         "random-onoff-correlated",
         "beta-raises-pstar",
+        "grey-entries-conjecture",
+        "sf-vs-random-reconstruction",
+        "mse-mi-agree",
+        "ura-menu-near-optimal",
+        "effective-pixels",
+        "stretched-vs-averaged",
+        "depth-robust",
+        "near-field-switch",
+        "pinhole-optimal-size",
+        "szego-parter",
+        "nonplanar-occluder",
+        "separable-rank1",
+        "equivalent-occluders",
+        "flat-glass",
+        "edge-vs-pinhole",
+        "paraxial-16pct",
+        "half-light",
     ] {
         assert!(claims.iter().any(|c| c.id == id), "missing claim {id}");
     }

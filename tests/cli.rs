@@ -142,3 +142,28 @@ fn design_reports_a_recommendation_and_refuses_impossible_conditions() {
     assert!(v["candidates"].as_array().unwrap().len() >= 6);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn simulate_explains_writes_a_png_and_refuses_bad_scenes() {
+    let dir = std::env::temp_dir().join(format!("umbra-sim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let png = dir.join("run.png");
+    let ex = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/off-halfway.toml");
+    let (code, stdout, _) = umbra(&["simulate", ex, "--explain", "--png", png.to_str().unwrap()]);
+    assert_eq!(code, 0);
+    assert!(stdout.contains("[x] off halfway") && stdout.contains("stretched rectangular Toeplitz"), "{stdout}");
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+    let (code, stdout, _) = umbra(&["simulate", ex, "--json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert!(v["report"]["mi_bits"].as_f64().unwrap() > 0.0);
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "[occluder]\nkind = \"family\"\nfamily = \"singer\"\n[noise]\ntheta = 1.0\n[run]\nn = 63\n[geometry]\ndepth = 0.0\n").unwrap();
+    let (code, _, err) = umbra(&["simulate", bad.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("geometry.depth"), "{err}");
+    let (code, _, err) = umbra(&["simulate", dir.join("missing.toml").to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("cannot read"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -349,3 +349,21 @@ fn every_reconstruction_route_agrees_with_the_dense_solve() {
         "CG reconstruction error {mse} not below the prior variance"
     );
 }
+
+#[test]
+fn every_example_scene_runs_and_beats_its_prior() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    let mut count = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "toml") {
+            let s = SceneFile::load(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            let out = umbra::sim::run::run(&s).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            let r = &out.report;
+            assert!(r.mse_per_pixel.0 < r.prior_variance_per_pixel, "{}: {r:?}", p.display());
+            assert!(r.mi_bits.is_some_and(|m| m > 0.0), "{}", p.display());
+            count += 1;
+        }
+    }
+    assert!(count >= 6, "examples/ has {count} scene files");
+}
