@@ -23,3 +23,19 @@ pub fn linear_fit(points: &[(f64, f64)]) -> (f64, f64, (f64, f64)) {
         .unwrap_or(f64::INFINITY);
     (b, a, (b - t * se, b + t * se))
 }
+
+/// Golden-section search for the maximiser of a unimodal `f` on `[lo, hi]`: `iters` steps,
+/// each shrinking the bracket by 0.618, so the answer is within `(hi - lo) 0.618^iters` of
+/// the maximiser. The first error of `f` is returned as is.
+pub fn golden_max<E>(mut f: impl FnMut(f64) -> Result<f64, E>, lo: f64, hi: f64, iters: usize) -> Result<f64, E> {
+    let (mut lo, mut hi) = (lo, hi);
+    for _ in 0..iters {
+        let (m1, m2) = (lo + (hi - lo) * 0.381_966, hi - (hi - lo) * 0.381_966);
+        if f(m1)? < f(m2)? {
+            lo = m1;
+        } else {
+            hi = m2;
+        }
+    }
+    Ok(0.5 * (lo + hi))
+}

@@ -151,7 +151,10 @@ fn simulate_explains_writes_a_png_and_refuses_bad_scenes() {
     let ex = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/off-halfway.toml");
     let (code, stdout, _) = umbra(&["simulate", ex, "--explain", "--png", png.to_str().unwrap()]);
     assert_eq!(code, 0);
-    assert!(stdout.contains("[x] off halfway") && stdout.contains("stretched rectangular Toeplitz"), "{stdout}");
+    assert!(
+        stdout.contains("[x] off halfway") && stdout.contains("stretched rectangular Toeplitz"),
+        "{stdout}"
+    );
     assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
     let (code, stdout, _) = umbra(&["simulate", ex, "--json"]);
     assert_eq!(code, 0);

@@ -416,7 +416,7 @@ fn effective_pixel_figure(dir: &std::path::Path, md: &mut String) -> Result<(), 
 fn reconstruction_figures(dir: &std::path::Path, md: &mut String) -> Result<(), String> {
     use std::fmt::Write;
     use umbra::claims::checks::reconstruction::candidates;
-    use umbra::sim::compare::compare_in;
+    use umbra::sim::compare::compare;
     let model = umbra::design::design_model(10.0, 0.1, 0.0).map_err(|e| e.to_string())?;
     for (fig, geom, n, family) in [
         ("3-14", "", 127usize, "singer"),
@@ -433,7 +433,7 @@ fn reconstruction_figures(dir: &std::path::Path, md: &mut String) -> Result<(), 
         if !geom.is_empty() {
             cands[3].0 = format!("square box ({m_opt} x {m_opt} cells)");
         }
-        let res = compare_in(geom, &cands, n, 10.0, 0.1, 40, 5).map_err(|e| e.to_string())?;
+        let res = compare(geom, &cands, n, 10.0, 0.1, 40, 5).map_err(|e| e.to_string())?;
         let recons: Vec<&[f64]> = res.iter().map(|c| c.first.reconstruction.as_slice()).collect();
         let png = if geom.is_empty() {
             umbra::sim::picture::compare_1d(&res[0].first.scene, &recons)?

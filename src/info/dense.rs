@@ -16,7 +16,14 @@ pub const MAX_DENSE_N: usize = 4000;
 
 /// The scene covariance `Q = F* D F` (real, circulant) for the model.
 pub fn scene_covariance(model: &Model, n: usize) -> Result<DMatrix<f64>, InfoError> {
-    let d = model.scene_spectrum(n)?;
+    Ok(circulant_from_spectrum(&model.scene_spectrum(n)?))
+}
+
+/// The real symmetric circulant `F* diag(d) F` with eigenvalues `d` (symmetric, `d_k = d_(n-k)`):
+/// first column `c_m = (1/n) sum_k d_k cos(2 pi k m / n)`. O(n^2); entries exact to about
+/// `n eps max d`.
+pub fn circulant_from_spectrum(d: &[f64]) -> DMatrix<f64> {
+    let n = d.len();
     let col: Vec<f64> = (0..n)
         .map(|m| {
             d.iter()
@@ -26,7 +33,7 @@ pub fn scene_covariance(model: &Model, n: usize) -> Result<DMatrix<f64>, InfoErr
                 / n as f64
         })
         .collect();
-    Ok(DMatrix::from_fn(n, n, |i, j| col[(i + n - j) % n]))
+    DMatrix::from_fn(n, n, |i, j| col[(i + n - j) % n])
 }
 
 /// `A = C(a)/n` with `C[i][j] = a[(j - i) mod n]`.

@@ -51,14 +51,5 @@ pub fn onoff_pstar_finite(n: usize, model: &Model) -> Result<f64, InfoError> {
             best = (p, v);
         }
     }
-    let (mut lo, mut hi) = ((best.0 - 0.01).max(1e-6), (best.0 + 0.01).min(1.0 - 1e-6));
-    for _ in 0..60 {
-        let (m1, m2) = (lo + (hi - lo) * 0.381_966, hi - (hi - lo) * 0.381_966);
-        if f(m1)? < f(m2)? {
-            lo = m1;
-        } else {
-            hi = m2;
-        }
-    }
-    Ok(0.5 * (lo + hi))
+    crate::stats::golden_max(f, (best.0 - 0.01).max(1e-6), (best.0 + 0.01).min(1.0 - 1e-6), 60)
 }

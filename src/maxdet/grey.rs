@@ -67,16 +67,13 @@ fn ascend(mut a: Vec<f64>) -> (Vec<f64>, f64) {
                     best = (x, v);
                 }
             }
-            let (mut lo, mut hi) = ((best.0 - 0.005).max(0.0), (best.0 + 0.005).min(1.0));
-            for _ in 0..50 {
-                let (m1, m2) = (lo + (hi - lo) * 0.381_966, hi - (hi - lo) * 0.381_966);
-                if f(m1) < f(m2) {
-                    lo = m1;
-                } else {
-                    hi = m2;
-                }
-            }
-            let x = 0.5 * (lo + hi);
+            let x = crate::stats::golden_max(
+                |x| Ok::<f64, std::convert::Infallible>(f(x)),
+                (best.0 - 0.005).max(0.0),
+                (best.0 + 0.005).min(1.0),
+                50,
+            )
+            .unwrap_or(best.0);
             let x = if f(x) > best.1 { x } else { best.0 };
             if f(x) >= cur {
                 a[j] = x;

@@ -23,13 +23,9 @@ pub struct Comparison {
     pub first: Traces,
 }
 
-/// The scene file of one occluder (`[occluder]` body) at `n`, halfway, exponential-decay scene.
-pub fn scene_text(occluder: &str, n: usize, snr_db: f64, beta: f64, samples: usize, seed: u64) -> String {
-    scene_text_in("", occluder, n, snr_db, beta, samples, seed)
-}
-
-/// As [`scene_text`] with a `[geometry]` body (e.g. `dimension = 2`).
-pub fn scene_text_in(
+/// The scene file of one occluder (`[occluder]` body) at `n`, halfway, exponential-decay
+/// scene, with a `[geometry]` body (empty, or e.g. `dimension = 2`).
+pub fn scene_text(
     geometry: &str,
     occluder: &str,
     n: usize,
@@ -44,20 +40,9 @@ pub fn scene_text_in(
 }
 
 /// Run every `(name, occluder body)` over seeds `1..=seeds` (`samples` scenes each; a random
-/// occluder draws a new mask per seed). Seed `s` gives the same scenes to every candidate.
+/// occluder draws a new mask per seed) under the `[geometry]` body `geometry`. Seed `s` gives
+/// the same scenes to every candidate.
 pub fn compare(
-    cands: &[(String, String)],
-    n: usize,
-    snr_db: f64,
-    beta: f64,
-    seeds: usize,
-    samples: usize,
-) -> Result<Vec<Comparison>, SceneError> {
-    compare_in("", cands, n, snr_db, beta, seeds, samples)
-}
-
-/// As [`compare`] with a `[geometry]` body.
-pub fn compare_in(
     geometry: &str,
     cands: &[(String, String)],
     n: usize,
@@ -72,10 +57,7 @@ pub fn compare_in(
             let rows: Result<Vec<(f64, f64, Traces)>, SceneError> = (1..=seeds as u64)
                 .into_par_iter()
                 .map(|s| {
-                    let f = SceneFile::parse(
-                        &scene_text_in(geometry, occ, n, snr_db, beta, samples, s),
-                        Path::new("."),
-                    )?;
+                    let f = SceneFile::parse(&scene_text(geometry, occ, n, snr_db, beta, samples, s), Path::new("."))?;
                     let o = run(&f)?;
                     Ok((o.report.mse_per_pixel.0, o.report.mi_bits.unwrap_or(f64::NAN), o.traces))
                 })

@@ -108,17 +108,7 @@ fn q_apply(prior: &ScenePrior, op: &Operator, v: &[f64]) -> Vec<f64> {
 
 /// The dense prior covariance of one plane of `n` pixels.
 fn q_dense(prior: &ScenePrior, n: usize) -> DMatrix<f64> {
-    let d = prior.spectrum(n);
-    let col: Vec<f64> = (0..n)
-        .map(|m| {
-            d.iter()
-                .enumerate()
-                .map(|(k, dk)| dk * (2.0 * std::f64::consts::PI * (k * m % n) as f64 / n as f64).cos())
-                .sum::<f64>()
-                / n as f64
-        })
-        .collect();
-    DMatrix::from_fn(n, n, |i, j| col[(i + n - j) % n])
+    crate::info::dense::circulant_from_spectrum(&prior.spectrum(n))
 }
 
 impl<'a> Reconstructor<'a> {

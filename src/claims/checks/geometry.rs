@@ -3,7 +3,7 @@
 
 use crate::claims::params::Params;
 use crate::claims::{ClaimError, Outcome, Verdict};
-use crate::design::menu::{singer_menu, stretch};
+use crate::design::menu::singer_menu_to;
 use crate::sim::averaged::{averaged_square, averaged_square_full};
 use crate::sim::glass::glass_operator;
 use crate::sim::operator::Operator;
@@ -165,15 +165,7 @@ fn modes_above_noise(op: &Operator, n: usize, theta: f64, beta: f64) -> Result<u
     let prior = ScenePrior::new("exp-decay", Some(beta), theta * ns as f64 / n as f64, 0.0).map_err(ce)?;
     let sigma2 = no as f64 / (n * n) as f64;
     let a = op.to_dense().map_err(ce)?;
-    let d = prior.spectrum(ns);
-    let q = nalgebra::DMatrix::from_fn(ns, ns, |i, j| {
-        let m = (i + ns - j) % ns;
-        d.iter()
-            .enumerate()
-            .map(|(k, dk)| dk * (2.0 * std::f64::consts::PI * (k * m % ns) as f64 / ns as f64).cos())
-            .sum::<f64>()
-            / ns as f64
-    });
+    let q = crate::info::dense::circulant_from_spectrum(&prior.spectrum(ns));
     let g = &a * q * a.transpose() / sigma2;
     Ok(nalgebra::SymmetricEigen::new(g)
         .eigenvalues
@@ -185,20 +177,11 @@ fn modes_above_noise(op: &Operator, n: usize, theta: f64, beta: f64) -> Result<u
 /// Menu cells at nominal `n`: Singer masks of scale `m` stretched to `n`, repeated once
 /// (`2n - 1` cells), and the open aperture.
 fn menu_cells(n: usize) -> Result<Vec<(usize, Vec<f64>)>, ClaimError> {
-    let mut out = vec![(1usize, vec![1.0; 2 * n - 1])];
-    for e in singer_menu(top_scale(n))
+    Ok(singer_menu_to(top_scale(n), n)
         .map_err(ClaimError::Check)?
         .into_iter()
-        .skip(1)
-    {
-        let s = crate::families::Family::Singer
-            .construct(e.scale as u64)
-            .map_err(ce)?
-            .seq;
-        let period = stretch(&s, n);
-        out.push((e.scale, (0..2 * n - 1).map(|c| period[c % n]).collect()));
-    }
-    Ok(out)
+        .map(|e| (e.scale, (0..2 * n - 1).map(|c| e.mask[c % n]).collect()))
+        .collect())
 }
 
 /// Checker for `depth-robust` (Fig 3-23).
@@ -289,18 +272,14 @@ pub fn near_field_switch(p: &Params) -> Result<Outcome, ClaimError> {
     let beta = p.f64("beta")?;
     let thetas = [1.0, 100.0, 1e4];
     // Halfway occluders: the open aperture, the pinhole and the Singer menu (repeating).
-    let mut cands: Vec<(String, Vec<f64>)> = vec![("open".into(), vec![1.0; n])];
-    cands.push(("pinhole".into(), (0..n).map(|c| (c == 0) as u8 as f64).collect()));
-    for e in singer_menu(top_scale(n))
-        .map_err(ClaimError::Check)?
-        .into_iter()
-        .skip(1)
-    {
-        let s = crate::families::Family::Singer
-            .construct(e.scale as u64)
-            .map_err(ce)?
-            .seq;
-        cands.push((format!("singer-{}", e.scale), stretch(&s, n)));
+    let mut cands: Vec<(String, Vec<f64>)> = vec![("pinhole".into(), (0..n).map(|c| (c == 0) as u8 as f64).collect())];
+    for e in singer_menu_to(top_scale(n), n).map_err(ClaimError::Check)? {
+        let name = if e.scale == 1 {
+            "open".to_string()
+        } else {
+            format!("singer-{}", e.scale)
+        };
+        cands.push((name, e.mask));
     }
     let (lo, hi) = (p.f64("log10_distance_min")?, p.f64("log10_distance_max")?);
     let ds: Vec<f64> = (0..points)

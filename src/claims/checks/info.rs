@@ -370,16 +370,8 @@ pub fn pstar_claim(_p: &Params) -> Result<Outcome, ClaimError> {
         // Independent check: maximise the limit MI over p by golden-section search.
         let theta = 10.0;
         let f = |p: f64| onoff_per_pixel(p, theta / (w + p * j));
-        let (mut lo, mut hi) = (1e-9, 1.0 - 1e-9);
-        for _ in 0..200 {
-            let (m1, m2) = (lo + (hi - lo) * 0.381_966, hi - (hi - lo) * 0.381_966);
-            if f(m1) < f(m2) {
-                lo = m1;
-            } else {
-                hi = m2;
-            }
-        }
-        let argmax = 0.5 * (lo + hi);
+        let argmax = crate::stats::golden_max(|p| Ok::<f64, std::convert::Infallible>(f(p)), 1e-9, 1.0 - 1e-9, 200)
+            .unwrap_or(f64::NAN);
         ok &= (got - want).abs() < 5e-7 && (argmax - got).abs() < 1e-6;
         ev.push(format!(
             "(W, J) = ({w}, {j}): p* = {got:.6} (reference {want}); numerical argmax of the limit MI {argmax:.6}"

@@ -20,7 +20,7 @@ pub fn sf_vs_random(p: &Params) -> Result<Outcome, ClaimError> {
     let model = crate::design::design_model(10f64.powf(snr / 10.0), beta, 0.0).map_err(ce)?;
     let (m_opt, _) = crate::design::pinhole::optimal_box(n, &model).map_err(ce)?;
     let cands = candidates(flat_family, m_opt);
-    let res: Vec<(String, f64, f64, Option<f64>)> = compare(&cands, n, snr, beta, seeds, samples)
+    let res: Vec<(String, f64, f64, Option<f64>)> = compare("", &cands, n, snr, beta, seeds, samples)
         .map_err(ce)?
         .into_iter()
         .map(|c| (c.name, c.mse, c.half_width, Some(c.mi_bits)))
