@@ -367,3 +367,49 @@ fn every_example_scene_runs_and_beats_its_prior() {
     }
     assert!(count >= 6, "examples/ has {count} scene files");
 }
+
+#[test]
+fn glass_frames_and_image_scenes_run() {
+    let glass = scene(&format!(
+        "[geometry]\ndistance = 1.0\n[glass]\nthickness = 0.3\nindex = 1.5\n{}",
+        BASE.replace("family = \"singer\"", "family = \"singer\"\nrepeat = false")
+            .replace("n = 63", "n = 32")
+    ));
+    let p = plan(&glass).unwrap();
+    assert!(matches!(p.operator, Operator::Dense(_)));
+    assert!(p.effects.iter().any(|e| e.name == "flat glass" && e.present));
+    // All light is kept: every column sums as for the open near-field aperture.
+    let open = point_sampled(&vec![1.0; 63], 32, false, 0.5, Some(1.0)).unwrap();
+    let a = p.operator.to_dense().unwrap();
+    for j in 0..32 {
+        assert!((a.column(j).sum() - open.column(j).sum()).abs() < 1e-12);
+    }
+    assert!(umbra::sim::run::run(&glass).is_ok());
+    let e = SceneFile::parse(
+        &format!("[glass]\nthickness = 0.3\nindex = 0.5\n{BASE}"),
+        Path::new("."),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("glass.index"), "{e}");
+    // An image file as the scene: rescaled to the prior's mean and variance.
+    let dir = std::env::temp_dir().join(format!("umbra-img-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let img = image::GrayImage::from_fn(40, 30, |x, y| image::Luma([((x * 7 + y * 3) % 256) as u8]));
+    let path = dir.join("scene.png");
+    img.save(&path).unwrap();
+    let s = SceneFile::parse(
+        &BASE.replace(
+            "beta = 0.1",
+            &format!("beta = 0.1\nmean = 2.0\nimage = \"{}\"", path.display()),
+        ),
+        Path::new("."),
+    )
+    .unwrap();
+    let out = umbra::sim::run::run(&s).unwrap();
+    let x = &out.traces.scene;
+    let m = x.iter().sum::<f64>() / x.len() as f64;
+    assert!((m - 2.0).abs() < 1e-9, "mean {m}");
+    assert_eq!(out.report.samples, 1, "an image scene is one sample");
+    let _ = std::fs::remove_dir_all(&dir);
+}

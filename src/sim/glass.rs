@@ -3,7 +3,8 @@
 //! Every ray is transmitted; one crossing glass is displaced towards the normal by Snell's
 //! law, `d = t (tan theta_1 - tan theta_2)`, `sin theta_2 = sin theta_1 / n_g`, and lands
 //! `d` closer to the point straight across from its source. Near-field falloff
-//! `y / (pi (y^2 + dx^2))` (flatland, seed 1.3, as in 3.21). A landing point between pixel
+//! `y / (pi (y^2 + dx^2))` (flatland, seed 1.3, as in 3.21), taken relative to its on-axis
+//! value exactly as for occluders, so glass and occluders see the same light. A landing point between pixel
 //! centres is shared linearly between the two (the seed's rule), so the operator is dense.
 
 use super::geometry::scene_pos;
@@ -20,7 +21,8 @@ pub fn glass_operator(g: &[bool], n: usize, width: f64, y: f64, t: f64, index: f
             // The straight ray towards observation pixel centre i.
             let x = scene_pos(i, n) * width;
             let dx = x - s;
-            let light = y / (std::f64::consts::PI * (y * y + dx * dx)) * width / n as f64;
+            // The flatland falloff relative to its on-axis value, as for occluders (3.12).
+            let light = super::geometry::falloff(s / width, x / width, y / width) / n as f64;
             let u = 0.5 * (s + x) / width;
             let c = ((u * (2 * n - 1) as f64) as usize).min(2 * n - 2);
             let land = if g[c] {
@@ -58,10 +60,10 @@ mod tests {
         let open = crate::sim::plan::point_sampled(&vec![1.0; 2 * n - 1], n, false, 0.5, Some(1.0)).unwrap();
         for (g, index) in [(vec![false; 2 * n - 1], 1.5), (vec![true; 2 * n - 1], 1.0)] {
             let a = glass_operator(&g, n, 1.0, 1.0, 0.3, index);
-            // Same geometry, labelled left to right and scaled by 1/pi: flip rows and compare.
+            // Same geometry and light, labelled left to right: flip rows and compare.
             for i in 0..n {
                 for j in 0..n {
-                    let want = open[(n - 1 - i, j)] / std::f64::consts::PI;
+                    let want = open[(n - 1 - i, j)];
                     assert!((a[(i, j)] - want).abs() < 1e-12, "({i}, {j}): {} vs {want}", a[(i, j)]);
                 }
             }

@@ -395,6 +395,34 @@ pub fn plan(s: &SceneFile) -> Result<Plan, SceneError> {
     let cells = mask_1d(s)?;
     let p = cells.iter().sum::<f64>() / cells.len() as f64;
     let dist = near.then_some(g.distance);
+    effects.push(Effect {
+        name: "flat glass",
+        present: s.glass.is_some(),
+        reason: match &s.glass {
+            Some(gl) => format!(
+                "open cells are glass of thickness {} and index {}: rays are displaced by Snell's law, none blocked",
+                gl.thickness, gl.index
+            ),
+            None => "no [glass] table".into(),
+        },
+    });
+    if let Some(gl) = &s.glass {
+        check_dense(n, n).map_err(SceneError)?;
+        let frame: Vec<bool> = cells.iter().map(|&c| c > 0.5).collect();
+        let a = super::glass::glass_operator(&frame, n, 1.0, g.distance, gl.thickness, gl.index);
+        return Ok(Plan {
+            effects,
+            operator: Operator::Dense(a),
+            representation: "dense: refraction moves light by non-integer pixel offsets (shared linearly), with near-field falloff (3.21)".into(),
+            n_scene: n,
+            n_obs: n,
+            planes: 1,
+            p: 1.0,
+            n,
+            mask_side: cells.len(),
+            mask: cells,
+        });
+    }
     let (operator, why, ns, no) = if planes > 1 {
         let h = g.depth * g.distance;
         let mut parts = vec![];

@@ -14,6 +14,8 @@ pub struct SceneFile {
     pub geometry: Geometry,
     /// The occluder.
     pub occluder: Occluder,
+    /// Optional: the occluder's open cells are flat glass (seed 3.21) instead of holes.
+    pub glass: Option<Glass>,
     /// The scene prior (or an image).
     #[serde(default)]
     pub scene: Scene,
@@ -100,6 +102,17 @@ pub struct Occluder {
     /// Whether the mask repeats once (period n: circulant) or not (2n - 1 cells: Toeplitz).
     #[serde(default = "yes")]
     pub repeat: bool,
+}
+
+/// `[glass]`: every open cell of the occluder is a flat glass element of this thickness and
+/// refractive index, every closed cell is air; nothing is blocked (seed 3.21).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Glass {
+    /// Thickness, in observation widths, `0 < t < distance`.
+    pub thickness: f64,
+    /// Refractive index `>= 1` (air is 1).
+    pub index: f64,
 }
 
 /// `[scene]`.
@@ -294,6 +307,21 @@ impl SceneFile {
                     .into(),
             )),
             _ => {}
+        }
+        if let Some(gl) = &self.glass {
+            if !(gl.thickness > 0.0 && gl.thickness < g.distance) {
+                return Err(bad(
+                    "glass.thickness",
+                    gl.thickness,
+                    "strictly between 0 and geometry.distance",
+                ));
+            }
+            if !(gl.index.is_finite() && gl.index >= 1.0) {
+                return Err(bad("glass.index", gl.index, "a refractive index >= 1"));
+            }
+            if g.dimension != 1 || (g.depth - 0.5).abs() > 1e-12 || o.repeat || !g.extra_scene_distances.is_empty() {
+                return Err(SceneError("[glass] frames are simulated in flatland, halfway, non-repeating (occluder.repeat = false), one scene plane".into()));
+            }
         }
         let sc = &self.scene;
         match sc.prior.as_str() {
