@@ -413,3 +413,51 @@ fn glass_frames_and_image_scenes_run() {
     assert_eq!(out.report.samples, 1, "an image scene is one sample");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn one_layer_of_a_layered_occluder_is_the_planar_case(
+        n in 2usize..16,
+        bits in proptest::collection::vec(any::<bool>(), 32),
+        depth in 0.05f64..0.95,
+        repeat in any::<bool>(),
+    ) {
+        use umbra::sim::layers::{layered_operator, Grid, Layer};
+        let cells = if repeat { cells(&bits[..n]) } else { cells(&bits[..2 * n - 1]) };
+        let main = Layer { height: depth * 3.0, cells: cells.clone(), grid: Grid::Mask { n, repeat } };
+        let planar = point_sampled(&cells, n, repeat, depth, None).unwrap();
+        let one = layered_operator(std::slice::from_ref(&main), &[3.0], n).unwrap().to_dense().unwrap();
+        prop_assert!((&one - &planar).abs().max() < 1e-12);
+        // An all-open extra layer changes nothing; an opaque one blocks everything it covers.
+        let open = Layer { height: 1.0, cells: vec![1.0; 5], grid: Grid::Even };
+        let two = layered_operator(&[main.clone(), open], &[3.0], n).unwrap().to_dense().unwrap();
+        prop_assert!((&two - &planar).abs().max() < 1e-12);
+        let shut = Layer { height: 1.0, cells: vec![0.0; 5], grid: Grid::Even };
+        let dark = layered_operator(&[main, shut], &[3.0], n).unwrap().to_dense().unwrap();
+        prop_assert!(dark.abs().max() == 0.0);
+    }
+}
+
+#[test]
+fn extra_layers_in_scene_files() {
+    let s = scene(&format!("[[extra_layer]]\ndepth = 0.3\nseq = \"10110\"\n{BASE}"));
+    let p = plan(&s).unwrap();
+    assert!(p.effects.iter().any(|e| e.name == "non-planar occluder" && e.present));
+    assert!(umbra::sim::run::run(&s).is_ok());
+    let e = SceneFile::parse(
+        &format!("[[extra_layer]]\ndepth = 1.3\nseq = \"10\"\n{BASE}"),
+        Path::new("."),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("extra_layer[0].depth"), "{e}");
+    let e = SceneFile::parse(
+        &format!("[[extra_layer]]\ndepth = 0.3\nseq = \"1x\"\n{BASE}"),
+        Path::new("."),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("extra_layer[0].seq"), "{e}");
+}

@@ -2,20 +2,55 @@
 //! scene planes at several distances, all paraxial and point-sampled. A ray from scene point
 //! `s` on the plane at distance `D` to observation point `x` crosses the layer at height `h`
 //! at `u = x + (h / D)(s - x)` and is blocked if any layer's cell there is opaque (the
-//! transmissions multiply). Cells outside `[0, 1]` are open. The operator is the horizontal
+//! transmissions multiply). Outside `[0, 1]` an evenly gridded layer is open. The operator is the horizontal
 //! concatenation `[A_1 ... A_k]` of one point-sampled `n x n` matrix per scene plane.
 
 use super::geometry::{obs_pos, scene_pos};
 use super::operator::{check_dense, Operator};
 use nalgebra::DMatrix;
 
-/// One occluder layer: height above the observation and its cells across `[0, 1]`.
+/// One occluder layer: height above the observation and its cells.
 #[derive(Debug, Clone)]
 pub struct Layer {
     /// Height above the observation plane (same units as the scene distances).
     pub height: f64,
-    /// Cells (1 open, 0 opaque), evenly across `[0, 1]`.
+    /// Cells (1 open, 0 opaque).
     pub cells: Vec<f64>,
+    /// How the cells sit across `[0, 1]`.
+    pub grid: Grid,
+}
+
+/// Cell layout of a layer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Grid {
+    /// `cells.len()` equal cells across `[0, 1]`.
+    Even,
+    /// The planar occluder's layout at resolution `n` ([`super::geometry::cell`]): `2n - 1`
+    /// cells, or one period of `n` repeated when `repeat`.
+    Mask {
+        /// Resolution.
+        n: usize,
+        /// Whether the `n` cells repeat.
+        repeat: bool,
+    },
+}
+
+impl Layer {
+    /// Transmission of the ray crossing this layer at `u`.
+    fn at(&self, u: f64) -> f64 {
+        match self.grid {
+            Grid::Even if (0.0..1.0).contains(&u) => self.cells[(u * self.cells.len() as f64) as usize],
+            Grid::Even => 1.0,
+            Grid::Mask { n, repeat } => {
+                let c = super::geometry::cell(u, n);
+                if repeat {
+                    self.cells[c % n]
+                } else {
+                    self.cells[c]
+                }
+            }
+        }
+    }
 }
 
 /// The transfer operator of `layers` for scene planes at `distances` (each beyond every
@@ -35,17 +70,7 @@ pub fn layered_operator(layers: &[Layer], distances: &[f64], n: usize) -> Result
         .map(|&d| {
             Operator::Dense(DMatrix::from_fn(n, n, |i, j| {
                 let (s, x) = (scene_pos(j, n), obs_pos(i, n));
-                let t: f64 = layers
-                    .iter()
-                    .map(|l| {
-                        let u = x + l.height / d * (s - x);
-                        if (0.0..1.0).contains(&u) {
-                            l.cells[(u * l.cells.len() as f64) as usize]
-                        } else {
-                            1.0
-                        }
-                    })
-                    .product();
+                let t: f64 = layers.iter().map(|l| l.at(x + l.height / d * (s - x))).product();
                 t / n as f64
             }))
         })

@@ -423,6 +423,47 @@ pub fn plan(s: &SceneFile) -> Result<Plan, SceneError> {
             mask: cells,
         });
     }
+    effects.push(Effect {
+        name: "non-planar occluder",
+        present: !s.extra_layer.is_empty(),
+        reason: format!("{} extra occluding layer(s)", s.extra_layer.len()),
+    });
+    if !s.extra_layer.is_empty() {
+        use super::layers::{layered_operator, Grid, Layer};
+        let mut layers = vec![Layer {
+            height: g.depth * g.distance,
+            cells: cells.clone(),
+            grid: Grid::Mask { n, repeat },
+        }];
+        for l in &s.extra_layer {
+            layers.push(Layer {
+                height: l.depth * g.distance,
+                cells: l.seq.chars().map(|c| (c == '1') as u8 as f64).collect(),
+                grid: Grid::Even,
+            });
+        }
+        let distances: Vec<f64> = std::iter::once(g.distance)
+            .chain(g.extra_scene_distances.iter().copied())
+            .collect();
+        if near {
+            return Err(err(
+                "[[extra_layer]] occluders are simulated under the paraxial approximation: increase geometry.distance",
+            ));
+        }
+        let op = layered_operator(&layers, &distances, n).map_err(SceneError)?;
+        return Ok(Plan {
+            effects,
+            operator: op,
+            representation: "a sum over scene planes of dense point-sampled blocks, each ray's transmission the product over the layers it crosses (3.16)".into(),
+            n_scene: n,
+            n_obs: n,
+            planes,
+            p,
+            n,
+            mask_side: cells.len(),
+            mask: cells,
+        });
+    }
     let (operator, why, ns, no) = if planes > 1 {
         let h = g.depth * g.distance;
         let mut parts = vec![];

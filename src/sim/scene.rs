@@ -16,6 +16,9 @@ pub struct SceneFile {
     pub occluder: Occluder,
     /// Optional: the occluder's open cells are flat glass (seed 3.21) instead of holes.
     pub glass: Option<Glass>,
+    /// Optional `[[extra_layer]]` tables: more occluding layers (a non-planar occluder, 3.16).
+    #[serde(default)]
+    pub extra_layer: Vec<ExtraLayer>,
     /// The scene prior (or an image).
     #[serde(default)]
     pub scene: Scene,
@@ -113,6 +116,17 @@ pub struct Glass {
     pub thickness: f64,
     /// Refractive index `>= 1` (air is 1).
     pub index: f64,
+}
+
+/// `[[extra_layer]]`: one more occluding layer at `depth` (fraction of the way from the
+/// observation to the first scene plane), its cells `seq` evenly across the field of view.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExtraLayer {
+    /// Fraction of the way to the first scene plane, in (0, 1).
+    pub depth: f64,
+    /// Cells, e.g. "1101"; 1 open, 0 opaque.
+    pub seq: String,
 }
 
 /// `[scene]`.
@@ -321,6 +335,27 @@ impl SceneFile {
             }
             if g.dimension != 1 || (g.depth - 0.5).abs() > 1e-12 || o.repeat || !g.extra_scene_distances.is_empty() {
                 return Err(SceneError("[glass] frames are simulated in flatland, halfway, non-repeating (occluder.repeat = false), one scene plane".into()));
+            }
+        }
+        for (i, l) in self.extra_layer.iter().enumerate() {
+            if !(l.depth > 0.0 && l.depth < 1.0) {
+                return Err(bad(
+                    &format!("extra_layer[{i}].depth"),
+                    l.depth,
+                    "strictly between 0 and 1 (inside the gap)",
+                ));
+            }
+            if l.seq.is_empty() || !l.seq.chars().all(|c| c == '0' || c == '1') {
+                return Err(bad(
+                    &format!("extra_layer[{i}].seq"),
+                    &l.seq,
+                    "a non-empty string of 0 and 1",
+                ));
+            }
+            if g.dimension != 1 || self.glass.is_some() {
+                return Err(SceneError(
+                    "[[extra_layer]] occluders are simulated in flatland, without glass".into(),
+                ));
             }
         }
         let sc = &self.scene;

@@ -375,6 +375,7 @@ pub fn nonplanar_occluder(p: &Params) -> Result<Outcome, ClaimError> {
             .map(|(li, h)| crate::sim::layers::Layer {
                 height: h,
                 cells: (0..c).map(|ci| ((bits >> (li * c + ci)) & 1) as f64).collect(),
+                grid: crate::sim::layers::Grid::Even,
             })
             .collect()
     };
