@@ -103,3 +103,25 @@ fn ranking_is_sorted_recommends_an_occluder_and_handles_hard_conditions() {
     let r = rank(40, &model, &far).unwrap();
     assert!(r.notes.iter().any(|n| n.contains("substituted")), "{:?}", r.notes);
 }
+
+#[test]
+fn toeplitz_svd_near_a_vanishing_symbol() {
+    // Symbol 1 - rho e^{if} with rho -> 1 vanishes at f = 0; T_n is then nearly singular
+    // (smallest singular value ~ 1/n), yet the Szego mean still converges to the closed form.
+    use umbra::info::toeplitz::{singular_values, szego_mean, toeplitz_from_symbol};
+    for rho in [0.999, 1.0] {
+        let g = 100.0;
+        let f = |s: f64| (g * s * s).ln_1p();
+        let (a, b) = (1.0 + g * (1.0 + rho * rho), 2.0 * g * rho);
+        let exact = ((a + (a * a - b * b).sqrt()) / 2.0).ln();
+        let mut last = f64::INFINITY;
+        for n in [64usize, 256, 1024] {
+            let sv = singular_values(&toeplitz_from_symbol(&[(0, 1.0), (1, -rho)], n).unwrap());
+            assert!(sv.iter().all(|s| s.is_finite() && *s >= 0.0));
+            let err = (szego_mean(&sv, f) - exact).abs();
+            assert!(err < last, "rho {rho}, n {n}: error {err} did not shrink from {last}");
+            last = err;
+        }
+        assert!(last < 0.02, "rho {rho}: {last}");
+    }
+}

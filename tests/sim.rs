@@ -461,3 +461,32 @@ fn extra_layers_in_scene_files() {
     .to_string();
     assert!(e.contains("extra_layer[0].seq"), "{e}");
 }
+
+#[test]
+fn hard_ends_stay_finite_and_never_worse_than_the_prior() {
+    // Tiny and huge SNR, a singular operator (the open aperture repeating: every AC eigenvalue
+    // is zero) and an ill-conditioned one (a near-field operator at D = 0.02).
+    let cases = [
+        BASE.replace("snr_db = 10.0", "theta = 1e-8"),
+        BASE.replace("snr_db = 10.0", "theta = 1e8"),
+        BASE.replace("kind = \"family\"\nfamily = \"singer\"", "kind = \"open\"")
+            .replace("snr_db = 10.0", "theta = 1e6"),
+        format!(
+            "[geometry]\ndistance = 0.02\n{}",
+            BASE.replace("snr_db = 10.0", "theta = 1e6")
+                .replace("family = \"singer\"", "family = \"singer\"\nrepeat = false")
+                .replace("n = 63", "n = 64")
+        ),
+    ];
+    for text in &cases {
+        let out = umbra::sim::run::run(&scene(text)).unwrap();
+        let r = &out.report;
+        assert!(r.mse_per_pixel.0.is_finite() && r.psnr_db.is_finite(), "{text}: {r:?}");
+        let e = r.expected_mse_per_pixel.unwrap();
+        assert!(
+            e.is_finite() && e >= 0.0 && e <= r.prior_variance_per_pixel * (1.0 + 1e-9),
+            "{text}: {r:?}"
+        );
+        assert!(r.mi_bits.is_some_and(|m| m.is_finite() && m >= 0.0), "{text}: {r:?}");
+    }
+}
