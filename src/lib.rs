@@ -4,6 +4,17 @@
 //!
 //! Module map (see `docs/architecture.md`):
 //! - [`numtheory`]: exact `u64` number theory (primality, primitive roots, residue classes).
+//! - [`families`]: the difference-set constructions with provenance (seed 3.2.2, 3.9, 3.17).
+//! - [`exact`]: integer facts about masks: flatness, determinants, Hadamard's bound, ranks.
+//! - [`maxdet`]: maximal determinants of binary circulants, greedy search, grey optima (3.3, 3.7.3).
+//! - [`mask`]: reading masks (text, CSV, `.npy`) and the exact mask report.
+//! - [`info`]: MI and LMMSE error, closed-form limits, quadrature, Monte Carlo, Toeplitz (3.1-3.14).
+//! - [`design`]: candidate apertures and their ranking (3.4, 3.5, 3.13, 4.1.2).
+//! - [`sim`]: scene files, effect-driven transfer operators, end-to-end reconstruction (1.3, 3.11-3.21).
+//! - [`claims`]: the catalog runner and one checker per claim of the seed.
+//! - [`accuracy`], [`plot`], [`stats`], [`io`]: error against time, charts, fits, atomic writes.
+
+#![warn(missing_docs)]
 
 pub mod accuracy;
 pub mod claims;

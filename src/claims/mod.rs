@@ -123,15 +123,35 @@ pub enum ClaimError {
     /// A file could not be read.
     Io(String),
     /// A claim file is malformed.
-    Parse { file: String, message: String },
+    Parse {
+        /// The file.
+        file: String,
+        /// What is wrong.
+        message: String,
+    },
     /// The file's `id` differs from its name.
-    IdMismatch { file: String, id: String },
+    IdMismatch {
+        /// The file.
+        file: String,
+        /// The id it declares.
+        id: String,
+    },
     /// A checker parameter is missing or has the wrong type.
-    Param { key: String, message: String },
+    Param {
+        /// The parameter.
+        key: String,
+        /// What is wrong with it.
+        message: String,
+    },
     /// `--only` named no claim.
     UnknownClaim(String),
     /// The tier is not in the claim file.
-    UnknownTier { claim: String, tier: String },
+    UnknownTier {
+        /// The claim.
+        claim: String,
+        /// The tier asked for.
+        tier: String,
+    },
     /// A checker failed internally.
     Check(String),
 }

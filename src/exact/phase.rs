@@ -90,7 +90,10 @@ pub enum PhaseFlatness {
     /// `R(u) = 0` for every `u != 0`: `|d_hat_j|^2 = n` for all `j`.
     Flat,
     /// The first shift `u` with `R(u) != 0`.
-    NotFlat { shift: u64 },
+    NotFlat {
+        /// The shift.
+        shift: u64,
+    },
 }
 
 /// Decide exactly whether `d_k = exp(2 pi i e_k / N)` has a delta autocorrelation.

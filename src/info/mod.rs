@@ -25,8 +25,11 @@ pub mod toeplitz;
 pub enum InfoError {
     /// A parameter outside its domain.
     Domain {
+        /// The parameter.
         name: &'static str,
+        /// The value given.
         value: f64,
+        /// What would be accepted.
         accepted: &'static str,
     },
     /// A mask or prior of the wrong size.

@@ -65,15 +65,35 @@ pub enum MaskError {
     /// Only one cell: nothing to correlate.
     TooSmall,
     /// Rows of different lengths.
-    Ragged { line: usize, expected: usize, found: usize },
+    Ragged {
+        /// The line (1-based).
+        line: usize,
+        /// Cells of the first row.
+        expected: usize,
+        /// Cells of this row.
+        found: usize,
+    },
     /// A cell that is not 0 or 1 (position in row-major order, or a line:column text).
-    NonBinary { position: usize, value: String },
+    NonBinary {
+        /// Row-major position.
+        position: usize,
+        /// The value found.
+        value: String,
+    },
     /// A token that could not be read.
-    BadToken { line: usize, token: String },
+    BadToken {
+        /// The line (1-based).
+        line: usize,
+        /// The token.
+        token: String,
+    },
     /// Inconsistent shape.
     Shape(String),
     /// More cells than [`MAX_CELLS`].
-    TooLarge { cells: usize },
+    TooLarge {
+        /// Cells found.
+        cells: usize,
+    },
     /// A malformed `.npy` file.
     Npy(String),
     /// The file could not be read.

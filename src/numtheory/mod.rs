@@ -20,7 +20,12 @@ pub enum NumberTheoryError {
     /// The modulus was required to be an odd prime.
     NotAnOddPrime(u64),
     /// The order `e` of the cyclotomic classes must divide `p - 1`.
-    OrderDoesNotDivide { e: u64, p: u64 },
+    OrderDoesNotDivide {
+        /// The order asked for.
+        e: u64,
+        /// The prime.
+        p: u64,
+    },
     /// The Jacobi symbol needs an odd positive modulus.
     EvenModulus(u64),
 }

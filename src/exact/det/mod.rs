@@ -32,7 +32,12 @@ pub enum DetError {
     /// The row was empty.
     Empty,
     /// The matrix was not square.
-    NotSquare { rows: usize, cols: usize },
+    NotSquare {
+        /// Rows.
+        rows: usize,
+        /// Columns (of the first short or long row).
+        cols: usize,
+    },
     /// The method does not apply to this row (e.g. no difference-set certificate).
     NotApplicable(String),
     /// The size is beyond what the method supports.
