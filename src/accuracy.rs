@@ -218,6 +218,60 @@ pub fn measure() -> Result<Vec<Table>, InfoError> {
         points: pts,
     });
 
+    // Conjugate gradients (the simulator's route beyond 3000 observations) against the dense
+    // Cholesky solve, on a non-repeating Toeplitz operator with a correlated prior.
+    use crate::sim::operator::Operator;
+    use crate::sim::prior::ScenePrior;
+    use crate::sim::reconstruct::{conjugate_gradient, Reconstructor};
+    let n = 1500;
+    let prior = ScenePrior::new("exp-decay", Some(0.1), 100.0, 0.0).map_err(InfoError::Size)?;
+    // A seeded random 0/1 mask (a periodic pattern would make A A^T low-rank and CG trivial).
+    let mut rng = {
+        use rand::SeedableRng;
+        rand_chacha::ChaCha8Rng::seed_from_u64(17)
+    };
+    let c: Vec<f64> = (0..2 * n - 1)
+        .map(|_| (rand::RngExt::random::<f64>(&mut rng) < 0.5) as u8 as f64)
+        .collect();
+    let op = Operator::Toeplitz {
+        rows: n,
+        cols: n,
+        c,
+        scale: 1.0 / n as f64,
+    };
+    let sigma2 = 1.0 / n as f64;
+    let y = op.apply(&prior.sample(n, 1, false, 3, 1));
+    let (solved, td) = time(|| {
+        let r = Reconstructor::new(&op, &prior, sigma2, None).map_err(InfoError::Size)?;
+        let x = r.solve(&y, 0.0).x_hat;
+        let norm = x.iter().map(|v| v * v).sum::<f64>().sqrt();
+        Ok::<_, InfoError>((x, norm))
+    });
+    let (direct, dref) = solved?;
+    let dref = dref.max(1e-300);
+    let mut pts = Vec::new();
+    for tol in [1e-2, 1e-4, 1e-7, 1e-10] {
+        let (x, secs) = time(|| {
+            let s = |v: &[f64]| -> Vec<f64> {
+                let t = prior.apply(&op.apply_t(v));
+                op.apply(&t).iter().zip(v).map(|(a, b)| a + sigma2 * b).collect()
+            };
+            let w = conjugate_gradient(s, &y, tol, 100 * n);
+            prior.apply(&op.apply_t(&w))
+        });
+        let err = x.iter().zip(&direct).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt() / dref;
+        pts.push(Point {
+            setting: format!("relative residual {tol:.0e}"),
+            error: err,
+            seconds: secs,
+            note: format!("dense Cholesky {td:.3e} s"),
+        });
+    }
+    tables.push(Table {
+        method: "LMMSE by conjugate gradients (n = 1500 Toeplitz, exp-decay prior)".into(),
+        reference: "dense Cholesky solve (relative 2-norm error of the estimate)".into(),
+        points: pts,
+    });
     Ok(tables)
 }
 

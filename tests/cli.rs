@@ -136,6 +136,20 @@ fn design_reports_a_recommendation_and_refuses_impossible_conditions() {
     let (code, _, err) = umbra(&["design", "--n", "31", "--theta", "1", "--p", "0.01"]);
     assert_eq!(code, 0);
     assert!(err.contains("substituted"), "{err}");
+    let (code, _, err) = umbra(&[
+        "design",
+        "--sensor-width",
+        "10",
+        "--pixel-pitch",
+        "0.25",
+        "--theta",
+        "1",
+    ]);
+    assert_eq!(code, 0);
+    assert!(err.contains("n = floor(10 / 0.25) = 40"), "{err}");
+    let (code, _, err) = umbra(&["design", "--sensor-width", "10", "--pixel-pitch", "-1", "--theta", "1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("positive"), "{err}");
     let (code, stdout, _) = umbra(&["design", "--n", "31", "--theta", "1", "--json"]);
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();

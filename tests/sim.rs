@@ -310,7 +310,12 @@ fn every_reconstruction_route_agrees_with_the_dense_solve() {
     }
     // Conjugate gradients (forced by size) against the dense route on a Toeplitz operator.
     let prior = ScenePrior::new("exp-decay", Some(0.3), 10.0, 0.0).unwrap();
-    let c: Vec<f64> = (0..2 * 3100 - 1).map(|k| ((k * 7919) % 3 == 0) as u8 as f64).collect();
+    let random_cells = |len: usize, seed: u64| -> Vec<f64> {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        (0..len).map(|_| (rng.random::<f64>() < 0.5) as u8 as f64).collect()
+    };
+    let c = random_cells(2 * 3100 - 1, 9);
     let op = Operator::Toeplitz {
         rows: 3100,
         cols: 3100,
@@ -325,7 +330,7 @@ fn every_reconstruction_route_agrees_with_the_dense_solve() {
         let sub = Operator::Toeplitz {
             rows: 300,
             cols: 300,
-            c: (0..599).map(|k| ((k * 7919) % 3 == 0) as u8 as f64).collect(),
+            c: random_cells(599, 10),
             scale: 1.0 / 300.0,
         };
         let xs = prior.sample(300, 1, false, 5, 1);

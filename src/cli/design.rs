@@ -7,9 +7,15 @@ use umbra::design::rank::{rank, Options};
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Resolution (pixels of scene and observation), 2..=65536.
-    #[arg(long)]
-    n: usize,
+    /// Resolution (pixels of scene and observation), 2..=65536; or give --sensor-width and --pixel-pitch.
+    #[arg(long, required_unless_present = "sensor_width", conflicts_with = "sensor_width")]
+    n: Option<usize>,
+    /// Sensor (observation) width, any length unit; with --pixel-pitch gives n = floor(width / pitch).
+    #[arg(long, requires = "pixel_pitch", allow_hyphen_values = true)]
+    sensor_width: Option<f64>,
+    /// Pixel pitch, in the unit of --sensor-width.
+    #[arg(long, requires = "sensor_width", allow_hyphen_values = true)]
+    pixel_pitch: Option<f64>,
     #[command(flatten)]
     cond: Conditions,
     /// Exposure time for the MSE (noise variance (W + pJ)/(n t)).
@@ -43,7 +49,28 @@ pub fn run(a: Args) -> i32 {
         seed: a.seed,
         ..Options::default()
     };
-    let r = match rank(a.n, &model, &opt) {
+    let n = match (a.n, a.sensor_width, a.pixel_pitch) {
+        (Some(n), _, _) => n,
+        (None, Some(w), Some(pp)) if w.is_finite() && pp.is_finite() && w > 0.0 && pp > 0.0 => {
+            let n = (w / pp).floor();
+            if n > 65536.0 {
+                return fail(format!(
+                    "--sensor-width {w} / --pixel-pitch {pp} = {n} pixels: at most 65536"
+                ));
+            }
+            eprintln!(
+                "n = floor({w} / {pp}) = {n} pixels; a halfway occluder has cells of width pitch/2 = {} (the same unit)",
+                pp / 2.0
+            );
+            n as usize
+        }
+        (None, w, pp) => {
+            return fail(format!(
+                "--sensor-width {w:?} and --pixel-pitch {pp:?}: both must be positive and finite"
+            ))
+        }
+    };
+    let r = match rank(n, &model, &opt) {
         Ok(r) => r,
         Err(e) => return fail(e),
     };
