@@ -237,9 +237,16 @@ fn bad_scene_files_name_the_key() {
     // The family exists but not at this length: the error says which lengths would do.
     let e = plan(&scene(&BASE.replace("n = 63", "n = 64"))).unwrap_err().to_string();
     assert!(e.contains("singer") && e.contains("umbra families"), "{e}");
-    // A dense operator too large for memory is refused with its size.
+    // A dense operator too large for memory is refused with its size, before anything is built.
     let e = umbra::sim::operator::check_dense(1 << 16, 1 << 16).unwrap_err();
     assert!(e.contains("GiB"), "{e}");
+    let big = format!(
+        "[geometry]\ndistance = 0.5\n{}",
+        BASE.replace("n = 63", "n = 20000")
+            .replace("kind = \"family\"\nfamily = \"singer\"", "kind = \"open\"")
+    );
+    let e = plan(&scene(&big)).err().unwrap().to_string();
+    assert!(e.contains("20000 x 20000") && e.contains("GiB"), "{e}");
     // An unreadable image file.
     let e = umbra::sim::run::run(&scene(
         &BASE.replace("beta = 0.1", "beta = 0.1\nimage = \"/nonexistent/x.png\""),
