@@ -95,7 +95,11 @@ pub fn run(s: &SceneFile) -> Result<Outcome, SceneError> {
     )
     .map_err(SceneError)?;
     // Noise `(W + pJ) N_o / N^2` for `N_o` observation pixels at nominal `N` (both squared in 2D).
-    let (n_obs, n_nom) = if two_d { (pl.n_obs * pl.n_obs, n * n) } else { (pl.n_obs, n) };
+    let (n_obs, n_nom) = if two_d {
+        (pl.n_obs * pl.n_obs, n * n)
+    } else {
+        (pl.n_obs, n)
+    };
     let sigma2 = (s.noise.w + pl.p * s.noise.j) * n_obs as f64 / (n_nom * n_nom) as f64;
     let rec = Reconstructor::new(&pl.operator, &prior, sigma2, two_d.then_some(n)).map_err(SceneError)?;
     let mut errs = vec![];

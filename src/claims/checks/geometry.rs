@@ -365,11 +365,17 @@ pub fn nonplanar_occluder(p: &Params) -> Result<Outcome, ClaimError> {
         p.u64("greedy_cells")? as usize,
         p.u64("greedy_n")? as usize,
     );
-    // Scene planes from distance 1 to 2; occluder layers evenly between 0.2 and 0.5.
+    // Scene planes from distance 1 to 2; occluder layers evenly across a span of heights. The
+    // seed gives no distances, so the exhaustive search is run for two spans.
     let distances: Vec<f64> = (0..k).map(|l| 1.0 + l as f64 / (k - 1).max(1) as f64).collect();
-    let heights = |r: usize| -> Vec<f64> { (0..r).map(|i| 0.2 + 0.3 * i as f64 / (r - 1).max(1) as f64).collect() };
-    let make = |bits: u64, r: usize, c: usize| -> Vec<crate::sim::layers::Layer> {
-        heights(r)
+    let spans = [(0.2, 0.5), (0.35, 0.65)];
+    let heights = |r: usize, (lo, hi): (f64, f64)| -> Vec<f64> {
+        (0..r)
+            .map(|i| lo + (hi - lo) * i as f64 / (r - 1).max(1) as f64)
+            .collect()
+    };
+    let make = |bits: u64, r: usize, c: usize, span: (f64, f64)| -> Vec<crate::sim::layers::Layer> {
+        heights(r, span)
             .into_iter()
             .enumerate()
             .map(|(li, h)| crate::sim::layers::Layer {
@@ -393,20 +399,6 @@ pub fn nonplanar_occluder(p: &Params) -> Result<Outcome, ClaimError> {
             message: "the exhaustive grid has at most 16 cells".into(),
         });
     }
-    let all: Result<Vec<(u64, f64)>, ClaimError> = (0u64..1 << cells)
-        .into_par_iter()
-        .map(|b| Ok((b, layered_mi(&make(b, rows, cols), &distances, n, theta)?)))
-        .collect();
-    let all = all?;
-    let best = all
-        .iter()
-        .cloned()
-        .fold((0, f64::NEG_INFINITY), |a, x| if x.1 > a.1 { x } else { a });
-    let best_planar = all
-        .iter()
-        .filter(|x| planar(x.0, rows, cols))
-        .cloned()
-        .fold((0, f64::NEG_INFINITY), |a, x| if x.1 > a.1 { x } else { a });
     let show = |b: u64, r: usize, c: usize| -> String {
         (0..r)
             .map(|li| {
@@ -417,20 +409,38 @@ pub fn nonplanar_occluder(p: &Params) -> Result<Outcome, ClaimError> {
             .collect::<Vec<_>>()
             .join("/")
     };
-    let mut ev = vec![
-        format!(
-            "IID scene of {k} planes at distances 1..2 (theta = {theta}, W = 1, J = 0), n = {n} pixels per plane; occluder cells on layers at heights {:?} (fraction of the nearest plane's distance); a ray is blocked by any opaque cell it crosses",
-            heights(rows)
-        ),
-        format!(
-            "exhaustive over all 2^{cells} {rows} x {cols} occluders: best {:.3} bits, layers (near observation first, # opaque) {}; best planar {:.3} bits, {}",
+    let mut ev = vec![format!(
+        "IID scene of {k} planes at distances 1..2 (theta = {theta}, W = 1, J = 0), n = {n} pixels per plane; occluder cells on evenly spaced layers (heights as fractions of the nearest plane's distance); a ray is blocked by any opaque cell it crosses"
+    )];
+    let mut exhaustive = vec![];
+    for span in spans {
+        let all: Result<Vec<(u64, f64)>, ClaimError> = (0u64..1 << cells)
+            .into_par_iter()
+            .map(|b| Ok((b, layered_mi(&make(b, rows, cols, span), &distances, n, theta)?)))
+            .collect();
+        let all = all?;
+        let best = all
+            .iter()
+            .cloned()
+            .fold((0, f64::NEG_INFINITY), |a, x| if x.1 > a.1 { x } else { a });
+        let best_planar = all
+            .iter()
+            .filter(|x| planar(x.0, rows, cols))
+            .cloned()
+            .fold((0, f64::NEG_INFINITY), |a, x| if x.1 > a.1 { x } else { a });
+        let nonplanar = !planar(best.0, rows, cols) && best.1 > best_planar.1 * (1.0 + 1e-9);
+        ev.push(format!(
+            "exhaustive over all 2^{cells} {rows} x {cols} occluders, layers at {:?}: best {:.3} bits, layers (near observation first, # opaque) {}; best planar {:.3} bits, {}; non-planar optimum: {nonplanar}",
+            heights(rows, span),
             best.1,
             show(best.0, rows, cols),
             best_planar.1,
             show(best_planar.0, rows, cols)
-        ),
-    ];
-    let exhaustive_nonplanar = !planar(best.0, rows, cols) && best.1 > best_planar.1 * (1.0 + 1e-9);
+        ));
+        exhaustive.push((nonplanar, best.1 / best_planar.1 - 1.0));
+    }
+    let exhaustive_nonplanar = exhaustive.iter().all(|e| e.0);
+    let exhaustive_planar = exhaustive.iter().all(|e| !e.0);
     // Greedy bit flips on a larger grid, from the open occluder and from random starts.
     let g_dist = distances.clone();
     let gcells = g_rows * g_cols;
@@ -443,11 +453,16 @@ pub fn nonplanar_occluder(p: &Params) -> Result<Outcome, ClaimError> {
         } else {
             rng.random::<u64>() & ((1u64 << gcells) - 1)
         };
-        let mut cur = layered_mi(&make(b, g_rows, g_cols), &g_dist, g_n, theta)?;
+        let mut cur = layered_mi(&make(b, g_rows, g_cols, spans[0]), &g_dist, g_n, theta)?;
         loop {
             let flips: Result<Vec<(usize, f64)>, ClaimError> = (0..gcells)
                 .into_par_iter()
-                .map(|i| Ok((i, layered_mi(&make(b ^ (1 << i), g_rows, g_cols), &g_dist, g_n, theta)?)))
+                .map(|i| {
+                    Ok((
+                        i,
+                        layered_mi(&make(b ^ (1 << i), g_rows, g_cols, spans[0]), &g_dist, g_n, theta)?,
+                    ))
+                })
                 .collect();
             let (i, v) = flips?
                 .into_iter()
@@ -464,28 +479,58 @@ pub fn nonplanar_occluder(p: &Params) -> Result<Outcome, ClaimError> {
     }
     let greedy_nonplanar = !planar(gbest.0, g_rows, g_cols);
     ev.push(format!(
-        "greedy (steepest single-cell flips, 3 starts) over the {g_rows} x {g_cols} grid at n = {g_n}: {:.3} bits, layers {}; non-planar: {greedy_nonplanar}",
+        "greedy (steepest single-cell flips, 3 starts) over the {g_rows} x {g_cols} grid at n = {g_n}, layers at {:?}: {:.3} bits, layers {}; non-planar: {greedy_nonplanar}",
+        heights(g_rows, spans[0]),
         gbest.1,
         show(gbest.0, g_rows, g_cols)
     ));
     let (v, s) = if exhaustive_nonplanar && greedy_nonplanar {
-        (Verdict::Supported, format!("both searches return occluders with opaque cells on several layers; the exhaustive optimum beats the best planar one by {:.2}%", 100.0 * (best.1 / best_planar.1 - 1.0)))
-    } else if exhaustive_nonplanar || greedy_nonplanar {
         (
-            Verdict::Open,
+            Verdict::Supported,
             format!(
-                "mixed evidence under this geometry (the seed gives no distances): the exhaustive optimum is {} and the greedy result {}",
-                if exhaustive_nonplanar { "non-planar" } else { "planar" },
-                if greedy_nonplanar { "non-planar" } else { "planar" }
+                "every search returns occluders with opaque cells on several layers; the exhaustive optima beat the best planar ones by {:?}%",
+                exhaustive.iter().map(|e| format!("{:.2}", 100.0 * e.1)).collect::<Vec<_>>()
+            ),
+        )
+    } else if exhaustive_planar && !greedy_nonplanar {
+        (
+            Verdict::Refuted,
+            "every search returns a planar occluder: the evidence favours planar optima here".into(),
+        )
+    } else if exhaustive.iter().any(|e| e.0) {
+        (
+            Verdict::HoldsCorrected,
+            format!(
+                "optimal occluders need not be planar, but whether they are depends on the geometry (the seed gives no distances): exhaustive optimum non-planar for layer spans {:?}: {:?}; greedy result non-planar: {greedy_nonplanar}",
+                spans,
+                exhaustive.iter().map(|e| e.0).collect::<Vec<_>>()
             ),
         )
     } else {
         (
-            Verdict::Refuted,
-            "both searches return planar occluders: the evidence favours planar optima here".into(),
+            Verdict::Open,
+            format!("only the greedy search returns a non-planar occluder (non-planar: {greedy_nonplanar}); no exhaustive optimum is non-planar"),
         )
     };
-    Ok(Outcome::new(v, s).with_evidence(ev))
+    let mut o = Outcome::new(v, s).with_evidence(ev);
+    if v == Verdict::HoldsCorrected {
+        let cases: Vec<String> = spans
+            .iter()
+            .zip(&exhaustive)
+            .map(|(sp, e)| {
+                format!(
+                    "{} with layers at {:?}",
+                    if e.0 { "non-planar" } else { "planar" },
+                    heights(rows, *sp)
+                )
+            })
+            .collect();
+        o = o.with_correction(format!(
+            "read \"optimal occluders for scenes with depth need not be planar\": the best {rows} x {cols} occluder is {}",
+            cases.join(" and ")
+        ));
+    }
+    Ok(o)
 }
 
 /// MI of a dense `n x n` operator for the design prior (per pixel `theta`, beta, W = 1).
