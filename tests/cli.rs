@@ -174,6 +174,10 @@ fn simulate_explains_writes_a_png_and_refuses_bad_scenes() {
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     assert!(v["report"]["mi_bits"].as_f64().unwrap() > 0.0);
+    let cp = dir.join("cp.json");
+    let (c1, o1, _) = umbra(&["simulate", ex, "--checkpoint", cp.to_str().unwrap()]);
+    let (c2, o2, _) = umbra(&["simulate", ex, "--checkpoint", cp.to_str().unwrap()]);
+    assert!(c1 == 0 && c2 == 0 && o1 == o2 && cp.exists(), "{o1}\n{o2}");
     let bad = dir.join("bad.toml");
     std::fs::write(&bad, "[occluder]\nkind = \"family\"\nfamily = \"singer\"\n[noise]\ntheta = 1.0\n[run]\nn = 63\n[geometry]\ndepth = 0.0\n").unwrap();
     let (code, _, err) = umbra(&["simulate", bad.to_str().unwrap()]);

@@ -502,3 +502,54 @@ fn hard_ends_stay_finite_and_never_worse_than_the_prior() {
         assert!(r.mi_bits.is_some_and(|m| m.is_finite() && m >= 0.0), "{text}: {r:?}");
     }
 }
+
+#[test]
+fn a_checkpointed_run_resumes_to_the_same_numbers() {
+    use umbra::sim::run::{run, run_checkpointed, Checkpoint, Checkpointing};
+    let dir = std::env::temp_dir().join(format!("umbra-cp-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("cp.json");
+    let full = scene(&BASE.replace("samples = 3", "samples = 12"));
+    let whole = run(&full).unwrap();
+    // A run killed after 5 samples leaves their errors behind (here: written by a 5-sample run).
+    let part = run_checkpointed(
+        &scene(&BASE.replace("samples = 3", "samples = 5")),
+        Some(&Checkpointing {
+            path: &path,
+            fingerprint: "f".into(),
+        }),
+    )
+    .unwrap();
+    let saved: Checkpoint = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(saved.errors.len(), 5);
+    assert_eq!(part.report.samples, 5);
+    let c = Checkpointing {
+        path: &path,
+        fingerprint: "f".into(),
+    };
+    let resumed = run_checkpointed(&full, Some(&c)).unwrap();
+    assert_eq!(
+        resumed.report.mse_per_pixel.0.to_bits(),
+        whole.report.mse_per_pixel.0.to_bits()
+    );
+    assert_eq!(resumed.traces.reconstruction, whole.traces.reconstruction);
+    // A checkpoint of another scene is refused, and so is one that does not reproduce.
+    let other = Checkpointing {
+        path: &path,
+        fingerprint: "g".into(),
+    };
+    assert!(run_checkpointed(&full, Some(&other))
+        .err()
+        .unwrap()
+        .to_string()
+        .contains("different scene"));
+    let mut bad = saved.clone();
+    bad.errors[0] += 1.0;
+    std::fs::write(&path, serde_json::to_string(&bad).unwrap()).unwrap();
+    assert!(run_checkpointed(&full, Some(&c))
+        .err()
+        .unwrap()
+        .to_string()
+        .contains("does not reproduce"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

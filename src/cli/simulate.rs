@@ -14,6 +14,9 @@ pub struct Args {
     /// Write a PNG of scene, observation and reconstruction here.
     #[arg(long)]
     png: Option<PathBuf>,
+    /// Save progress here (atomically, every 5 s) and resume from it if it exists.
+    #[arg(long)]
+    checkpoint: Option<PathBuf>,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -24,7 +27,17 @@ pub fn run(a: Args) -> i32 {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
-    let out = match umbra::sim::run::run(&s) {
+    let cp = match &a.checkpoint {
+        Some(path) => match std::fs::read_to_string(&a.scene) {
+            Ok(text) => Some(umbra::sim::run::Checkpointing {
+                path,
+                fingerprint: umbra::maxdet::checkpoint::fingerprint(&format!("{}\n{text}", env!("CARGO_PKG_VERSION"))),
+            }),
+            Err(e) => return fail(format!("cannot read {}: {e}", a.scene.display())),
+        },
+        None => None,
+    };
+    let out = match umbra::sim::run::run_checkpointed(&s, cp.as_ref()) {
         Ok(o) => o,
         Err(e) => return fail(e),
     };

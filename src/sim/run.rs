@@ -81,8 +81,65 @@ fn image_scene(path: &std::path::Path, n: usize, two_d: bool, prior: &ScenePrior
         .collect())
 }
 
+/// Progress of a run over many samples, saved atomically so that a killed run resumes where it
+/// stopped: the per-sample errors so far, and a fingerprint of the scene they belong to.
+#[derive(Debug, Clone, Serialize, serde::Deserialize)]
+pub struct Checkpoint {
+    /// Fingerprint of the scene-file text (and umbra's version).
+    pub fingerprint: String,
+    /// MSE of each finished sample, in order.
+    pub errors: Vec<f64>,
+}
+
+/// Where and how to checkpoint a run.
+pub struct Checkpointing<'a> {
+    /// The checkpoint file (read if present, rewritten atomically).
+    pub path: &'a std::path::Path,
+    /// Fingerprint of the scene (see [`crate::maxdet::checkpoint::fingerprint`]).
+    pub fingerprint: String,
+}
+
+fn load_checkpoint(c: &Checkpointing) -> Result<Vec<f64>, SceneError> {
+    let Ok(text) = std::fs::read_to_string(c.path) else {
+        return Ok(vec![]);
+    };
+    let cp: Checkpoint = serde_json::from_str(&text).map_err(|e| {
+        SceneError(format!(
+            "checkpoint {}: not a simulate checkpoint ({e}); delete it to start afresh",
+            c.path.display()
+        ))
+    })?;
+    if cp.fingerprint != c.fingerprint {
+        return Err(SceneError(format!(
+            "checkpoint {} belongs to a different scene file (fingerprint {} against {}); delete it or use another path",
+            c.path.display(),
+            cp.fingerprint,
+            c.fingerprint
+        )));
+    }
+    Ok(cp.errors)
+}
+
+fn save_checkpoint(c: &Checkpointing, errors: &[f64]) -> Result<(), SceneError> {
+    let cp = Checkpoint {
+        fingerprint: c.fingerprint.clone(),
+        errors: errors.to_vec(),
+    };
+    let text = serde_json::to_string(&cp).map_err(|e| SceneError(format!("checkpoint: {e}")))?;
+    crate::io::atomic_write(c.path, text.as_bytes())
+        .map_err(|e| SceneError(format!("cannot write checkpoint {}: {e}", c.path.display())))
+}
+
 /// Run a scene file end to end.
 pub fn run(s: &SceneFile) -> Result<Outcome, SceneError> {
+    run_checkpointed(s, None)
+}
+
+/// Run a scene file end to end, saving progress to a checkpoint (every 5 s and at the end) and
+/// resuming from it. Sample `k` uses streams `2k + 1` and `2k + 2` of the seed, so a resumed
+/// run gives the same numbers as an uninterrupted one; sample 0 is always recomputed (for the
+/// pictures) and must reproduce its saved error bit for bit.
+pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Outcome, SceneError> {
     let pl = plan(s)?;
     let n = s.run.n;
     let two_d = s.geometry.dimension == 2;
@@ -102,9 +159,17 @@ pub fn run(s: &SceneFile) -> Result<Outcome, SceneError> {
     };
     let sigma2 = (s.noise.w + pl.p * s.noise.j) * n_obs as f64 / (n_nom * n_nom) as f64;
     let rec = Reconstructor::new(&pl.operator, &prior, sigma2, two_d.then_some(n)).map_err(SceneError)?;
-    let mut errs = vec![];
+    let done = match cp {
+        Some(c) => load_checkpoint(c)?,
+        None => vec![],
+    };
+    let mut errs: Vec<f64> = done.clone();
     let mut first: Option<Traces> = None;
+    let mut last_save = std::time::Instant::now();
     for k in 0..s.run.samples {
+        if k > 0 && k < done.len() {
+            continue;
+        }
         let x = match &s.scene.image {
             Some(p) if k == 0 => image_scene(p, n, two_d, &prior)?,
             Some(_) => break,
@@ -120,7 +185,22 @@ pub fn run(s: &SceneFile) -> Result<Outcome, SceneError> {
                 "the reconstruction is not finite: the system is too ill-conditioned for this route".into(),
             ));
         }
-        errs.push(mse);
+        if k < done.len() {
+            if mse.to_bits() != done[k].to_bits() {
+                return Err(SceneError(format!(
+                    "the checkpoint's sample {k} does not reproduce ({} saved, {mse} now): it was written by another build; delete it",
+                    done[k]
+                )));
+            }
+        } else {
+            errs.push(mse);
+        }
+        if let Some(c) = cp {
+            if last_save.elapsed().as_secs_f64() >= 5.0 {
+                save_checkpoint(c, &errs)?;
+                last_save = std::time::Instant::now();
+            }
+        }
         if first.is_none() {
             first = Some(Traces {
                 scene: x,
@@ -128,6 +208,9 @@ pub fn run(s: &SceneFile) -> Result<Outcome, SceneError> {
                 reconstruction: xh,
             });
         }
+    }
+    if let Some(c) = cp {
+        save_checkpoint(c, &errs)?;
     }
     let traces = first.expect("at least one sample");
     let m = errs.iter().sum::<f64>() / errs.len() as f64;
