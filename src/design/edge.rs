@@ -1,6 +1,6 @@
 //! The edge camera (seed 4.1.2): a non-repeating half-plane occluder.
 
-use crate::info::dense::{mi_dense_matrix, scene_covariance};
+use crate::info::dense::{mi_dense_matrix, mse_dense_matrix, scene_covariance};
 use crate::info::model::Model;
 use crate::info::InfoError;
 use nalgebra::DMatrix;
@@ -35,11 +35,6 @@ pub fn edge_mi(n: usize, model: &Model) -> Result<f64, InfoError> {
 /// `tr Q - tr(Q A^T (A Q A^T + sigma^2/t I)^{-1} A Q)`.
 pub fn edge_mse(n: usize, model: &Model, t: f64) -> Result<f64, InfoError> {
     check(n)?;
-    let (a, q) = (edge_matrix(n), scene_covariance(model, n)?);
     let sigma2 = model.noise.power(0.5) / (n as f64 * t);
-    let aq = &a * &q;
-    let s = &aq * a.transpose() + DMatrix::identity(n, n) * sigma2;
-    let chol = nalgebra::Cholesky::new(s)
-        .ok_or_else(|| InfoError::Accuracy("A Q A^T + sigma^2 I is not positive definite".into()))?;
-    Ok((q.trace() - (aq.transpose() * chol.solve(&aq)).trace()).max(0.0))
+    Ok(mse_dense_matrix(&edge_matrix(n), &scene_covariance(model, n)?, sigma2)?.max(0.0))
 }

@@ -79,12 +79,20 @@ pub fn mse_dense(a: &[f64], model: &Model, t: f64) -> Result<f64, InfoError> {
     let p = check_mask(a)?;
     check_size(a.len())?;
     let n = a.len();
-    let (am, q) = (transfer_matrix(a), scene_covariance(model, n)?);
-    let sigma2 = model.noise.power(p) / (n as f64 * t);
-    let s = &am * &q * am.transpose() + DMatrix::identity(n, n) * sigma2;
+    mse_dense_matrix(
+        &transfer_matrix(a),
+        &scene_covariance(model, n)?,
+        model.noise.power(p) / (n as f64 * t),
+    )
+}
+
+/// LMMSE error (posterior trace) of a general transfer matrix `A` with prior covariance `Q` and
+/// noise variance `sigma2`: `tr Q - tr(Q A^T (A Q A^T + sigma2 I)^{-1} A Q)`, by Cholesky
+/// (relative error about `n eps cond`).
+pub fn mse_dense_matrix(a: &DMatrix<f64>, q: &DMatrix<f64>, sigma2: f64) -> Result<f64, InfoError> {
+    let aq = a * q;
+    let s = &aq * a.transpose() + DMatrix::identity(a.nrows(), a.nrows()) * sigma2;
     let chol = nalgebra::Cholesky::new(s)
         .ok_or_else(|| InfoError::Accuracy("A Q A^T + sigma^2 I is not positive definite".into()))?;
-    let aq = &am * &q;
-    let x = chol.solve(&aq);
-    Ok((q - aq.transpose() * x).trace())
+    Ok(q.trace() - (aq.transpose() * chol.solve(&aq)).trace())
 }

@@ -349,9 +349,8 @@ fn layered_mi(
 ) -> Result<f64, ClaimError> {
     let op = crate::sim::layers::layered_operator(layers, distances, n).map_err(ce)?;
     let a = op.to_dense().map_err(ce)?;
-    let g = nalgebra::DMatrix::identity(n, n) + &a * a.transpose() * (theta * n as f64);
-    let chol = nalgebra::Cholesky::new(g).ok_or_else(|| ce("Gram matrix not positive definite"))?;
-    Ok(2.0 * chol.l().diagonal().iter().map(|v| v.ln()).sum::<f64>() / std::f64::consts::LN_2)
+    let q = nalgebra::DMatrix::identity(a.ncols(), a.ncols()) * theta;
+    crate::info::dense::mi_dense_matrix(&a, &q, 1.0 / n as f64).map_err(ce)
 }
 
 /// Checker for `nonplanar-occluder` (Figs 3-32, 3-33).
@@ -533,11 +532,6 @@ pub fn nonplanar_occluder(p: &Params) -> Result<Outcome, ClaimError> {
     Ok(o)
 }
 
-/// MI of a dense `n x n` operator for the design prior (per pixel `theta`, beta, W = 1).
-fn dense_mi(a: &nalgebra::DMatrix<f64>, n: usize, theta: f64, beta: f64) -> Result<f64, ClaimError> {
-    mi(&Operator::Dense(a.clone()), n, theta, Some(beta))
-}
-
 /// Checker for `flat-glass` (Fig 3-48).
 pub fn flat_glass(p: &Params) -> Result<Outcome, ClaimError> {
     let n = p.u64("n")? as usize;
@@ -554,7 +548,7 @@ pub fn flat_glass(p: &Params) -> Result<Outcome, ClaimError> {
         .map(|b| {
             let cells: Vec<f64> = (0..m).map(|c| ((b >> c) & 1) as f64).collect();
             let a = point_sampled(&cells, n, false, 0.5, Some(y / width)).map_err(ce)?;
-            Ok((b, dense_mi(&a, n, theta, beta)?))
+            Ok((b, mi(&Operator::Dense(a), n, theta, Some(beta))?))
         })
         .collect();
     let best_occ = occl?
@@ -567,15 +561,15 @@ pub fn flat_glass(p: &Params) -> Result<Outcome, ClaimError> {
     let mut table = vec![];
     for &t in &thicknesses {
         for &ng in &indices {
-            let res: Vec<(u32, f64)> = (0u32..1 << m)
+            let res: Result<Vec<(u32, f64)>, ClaimError> = (0u32..1 << m)
                 .into_par_iter()
                 .map(|b| {
                     let g: Vec<bool> = (0..m).map(|c| (b >> c) & 1 == 1).collect();
                     let a = glass_operator(&g, n, width, y, t, ng);
-                    (b, dense_mi(&a, n, theta, beta).unwrap_or(f64::NEG_INFINITY))
+                    Ok((b, mi(&Operator::Dense(a), n, theta, Some(beta))?))
                 })
                 .collect();
-            let best = res
+            let best = res?
                 .into_iter()
                 .fold((0, f64::NEG_INFINITY), |a, x| if x.1 > a.1 { x } else { a });
             table.push((t, ng, best.1));
