@@ -50,9 +50,9 @@ fn bench(c: &mut Criterion) {
     for j in 0..4096 {
         let mut e = vec![rustfft::num_complex::Complex64::new(0.0, 0.0); 4096];
         e[j].re = 1.0;
-        umbra::sim::fft::forward_2d(&mut e, 64, 64);
+        umbra::fft::forward_2d(&mut e, 64, 64);
         e.iter_mut().zip(&d).for_each(|(z, dk)| *z *= dk);
-        umbra::sim::fft::inverse_2d(&mut e, 64, 64);
+        umbra::fft::inverse_2d(&mut e, 64, 64);
         q.set_column(j, &DVector::from_iterator(4096, e.iter().map(|z| z.re)));
     }
     g.sample_size(10).measurement_time(Duration::from_secs(20));

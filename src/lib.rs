@@ -10,6 +10,7 @@
 //! - [`mask`]: reading masks (text, CSV, `.npy`) and the exact mask report.
 //! - [`info`]: MI and LMMSE error, closed-form limits, quadrature, Monte Carlo, Toeplitz (3.1-3.14).
 //! - [`design`]: candidate apertures and their ranking (3.4, 3.5, 3.13, 4.1.2).
+//! - [`fft`]: cached complex FFTs (1D and 2D) shared by the spectra and the simulator.
 //! - [`sim`]: scene files, effect-driven transfer operators, end-to-end reconstruction (1.3, 3.11-3.21).
 //! - [`claims`]: the catalog runner and one checker per claim of the seed.
 //! - [`accuracy`], [`plot`], [`stats`], [`io`]: error against time, charts, fits, atomic writes.
@@ -21,6 +22,7 @@ pub mod claims;
 pub mod design;
 pub mod exact;
 pub mod families;
+pub mod fft;
 pub mod info;
 pub mod io;
 pub mod mask;

@@ -295,9 +295,9 @@ fn every_reconstruction_route_agrees_with_the_dense_solve() {
         for j in 0..n * n {
             let mut e = vec![rustfft::num_complex::Complex64::new(0.0, 0.0); n * n];
             e[j].re = 1.0;
-            umbra::sim::fft::forward_2d(&mut e, n, n);
+            umbra::fft::forward_2d(&mut e, n, n);
             e.iter_mut().zip(&d).for_each(|(z, dk)| *z *= dk);
-            umbra::sim::fft::inverse_2d(&mut e, n, n);
+            umbra::fft::inverse_2d(&mut e, n, n);
             for i in 0..n * n {
                 q[(i, j)] = e[i].re;
             }

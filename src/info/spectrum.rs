@@ -4,7 +4,7 @@
 //! of `C(a)`; those of `A = C(a)/n` are `a_hat_k / n`). Accuracy: each magnitude is
 //! within about `1e-16 * sqrt(sum a_j^2) * log2 n` absolutely (FFT rounding).
 
-use rustfft::{num_complex::Complex64, FftPlanner};
+use rustfft::num_complex::Complex64;
 
 /// `|a_hat_k|` for `k = 0..n-1` (unnormalised DFT).
 pub fn dft_magnitudes(a: &[f64]) -> Vec<f64> {
@@ -13,10 +13,7 @@ pub fn dft_magnitudes(a: &[f64]) -> Vec<f64> {
 
 /// `a_hat_k` for `k = 0..n-1` (unnormalised DFT).
 pub fn dft(a: &[f64]) -> Vec<Complex64> {
-    let mut buf: Vec<Complex64> = a.iter().map(|&x| Complex64::new(x, 0.0)).collect();
-    if buf.is_empty() {
-        return buf;
-    }
-    FftPlanner::new().plan_fft_forward(buf.len()).process(&mut buf);
+    let mut buf = crate::fft::complex(a);
+    crate::fft::forward(&mut buf);
     buf
 }

@@ -27,15 +27,7 @@ pub struct GreyOptimum {
 }
 
 fn spectrum(a: &[f64]) -> Vec<Complex<f64>> {
-    let n = a.len();
-    (0..n)
-        .map(|k| {
-            a.iter()
-                .enumerate()
-                .map(|(j, &x)| Complex::from_polar(x, -2.0 * PI * (j * k % n) as f64 / n as f64))
-                .sum()
-        })
-        .collect()
+    crate::info::spectrum::dft(a)
 }
 
 fn ln_det(s: &[Complex<f64>]) -> f64 {

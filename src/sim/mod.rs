@@ -13,7 +13,6 @@
 
 pub mod averaged;
 pub mod compare;
-pub mod fft;
 pub mod geometry;
 pub mod glass;
 pub mod layers;

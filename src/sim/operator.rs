@@ -4,7 +4,7 @@
 //!
 //! Scenes and observations are flat vectors; 2D images are row-major `rows x cols`.
 
-use super::fft;
+use crate::fft;
 use nalgebra::{DMatrix, DVector};
 use rustfft::num_complex::Complex64;
 

@@ -7,7 +7,7 @@
 //! `(W + p J) n_o / n^2`, operator entries `1/n_s`. At `n_s = n_o = n` these are the
 //! information engine's per-pixel conventions (`d = theta`, `sigma^2 = (W + pJ)/n`).
 
-use super::fft;
+use crate::fft;
 use crate::info::model::{DecayExponent, DecayNormaliser, Prior};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

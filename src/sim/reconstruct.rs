@@ -9,9 +9,9 @@
 //! - larger: conjugate gradients on `A Q A^T + sigma^2 I` (relative residual `1e-10`; MI and
 //!   expected error not computed).
 
-use super::fft;
 use super::operator::Operator;
 use super::prior::ScenePrior;
+use crate::fft;
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
 /// Largest observation count solved by dense Cholesky.

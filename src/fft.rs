@@ -1,4 +1,5 @@
-//! Cached complex FFTs for the simulator (rustfft; plans reused per thread).
+//! Cached complex FFTs (rustfft; plans reused per thread), 1D and 2D, for mask spectra and
+//! the simulator.
 //! Round-trip error about `1e-16 log2 n` relative to the input norm.
 
 use rustfft::num_complex::Complex64;
