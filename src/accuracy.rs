@@ -222,7 +222,7 @@ pub fn measure() -> Result<Vec<Table>, InfoError> {
     // Cholesky solve, on a non-repeating Toeplitz operator with a correlated prior.
     use crate::sim::operator::Operator;
     use crate::sim::prior::ScenePrior;
-    use crate::sim::reconstruct::{conjugate_gradient, Reconstructor};
+    use crate::sim::reconstruct::Reconstructor;
     let n = 1500;
     let prior = ScenePrior::new("exp-decay", Some(0.1), 100.0, 0.0).map_err(InfoError::Size)?;
     // A seeded random 0/1 mask (a periodic pattern would make A A^T low-rank and CG trivial).
@@ -251,14 +251,13 @@ pub fn measure() -> Result<Vec<Table>, InfoError> {
     let dref = dref.max(1e-300);
     let mut pts = Vec::new();
     for tol in [1e-2, 1e-4, 1e-7, 1e-10] {
-        let (x, secs) = time(|| {
-            let s = |v: &[f64]| -> Vec<f64> {
-                let t = prior.apply(&op.apply_t(v));
-                op.apply(&t).iter().zip(v).map(|(a, b)| a + sigma2 * b).collect()
-            };
-            let w = conjugate_gradient(s, &y, tol, 100 * n);
-            prior.apply(&op.apply_t(&w))
-        });
+        let cg = Reconstructor::Cg {
+            op: &op,
+            prior: prior.clone(),
+            sigma2,
+            tol,
+        };
+        let (x, secs) = time(|| cg.solve(&y, 0.0).x_hat);
         let err = x.iter().zip(&direct).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt() / dref;
         pts.push(Point {
             setting: format!("relative residual {tol:.0e}"),

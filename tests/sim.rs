@@ -349,6 +349,7 @@ fn every_reconstruction_route_agrees_with_the_dense_solve() {
             op: &sub,
             prior: prior.clone(),
             sigma2: 1.0 / 300.0,
+            tol: umbra::sim::reconstruct::CG_TOL,
         };
         let want = d2.solve(&ys, 0.0).x_hat;
         close(&d.solve(&ys, 0.0).x_hat, &want, 1e-9) && close(&forced_cg.solve(&ys, 0.0).x_hat, &want, 1e-7)

@@ -6,7 +6,7 @@
 //! - separable `U X V^T` with a separable prior: eigendecompositions of the two `n x n`
 //!   factors `U Q_1 U^T`, `V Q_1 V^T` (O(n^3) instead of O(n^6));
 //! - anything else with at most [`MAX_DIRECT`] observations: dense Cholesky;
-//! - larger: conjugate gradients on `A Q A^T + sigma^2 I` (relative residual `1e-10`; MI and
+//! - larger: conjugate gradients on `A Q A^T + sigma^2 I` (relative residual [`CG_TOL`]; MI and
 //!   expected error not computed).
 
 use super::operator::Operator;
@@ -85,8 +85,13 @@ pub enum Reconstructor<'a> {
         prior: ScenePrior,
         /// Noise variance.
         sigma2: f64,
+        /// Relative residual at which to stop ([`CG_TOL`] by default).
+        tol: f64,
     },
 }
+
+/// The conjugate-gradient route's default stopping point (relative residual).
+pub const CG_TOL: f64 = 1e-10;
 
 fn plane_sizes(op: &Operator) -> Vec<usize> {
     match op {
@@ -194,6 +199,7 @@ impl<'a> Reconstructor<'a> {
                 op,
                 prior: prior.clone(),
                 sigma2,
+                tol: CG_TOL,
             }),
         }
     }
@@ -296,12 +302,12 @@ impl<'a> Reconstructor<'a> {
                 out
             }
             Self::Direct { qat, chol, .. } => (qat * chol.solve(&DVector::from_vec(r))).as_slice().to_vec(),
-            Self::Cg { op, prior, sigma2 } => {
+            Self::Cg { op, prior, sigma2, tol } => {
                 let s = |v: &[f64]| -> Vec<f64> {
                     let t = q_apply(prior, op, &op.apply_t(v));
                     op.apply(&t).iter().zip(v).map(|(a, b)| a + sigma2 * b).collect()
                 };
-                let w = conjugate_gradient(s, &r, 1e-10, 10 * op.rows().max(100));
+                let w = conjugate_gradient(s, &r, *tol, 10 * op.rows().max(100));
                 q_apply(prior, op, &op.apply_t(&w))
             }
         };
