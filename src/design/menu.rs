@@ -135,17 +135,22 @@ pub fn flat_near(p: f64, n: usize) -> Option<(MenuEntry, Option<String>)> {
     Some((e, note))
 }
 
-/// The scale of the menu entry with the largest seed-convention MI under `model` (the seed's
-/// effective pixel count, 3.4). Ties keep the smaller scale. Exact (FFT per entry).
-pub fn winning_scale(menu: &[MenuEntry], model: &Model) -> Result<usize, InfoError> {
-    let mut best = (1usize, f64::NEG_INFINITY);
-    for e in menu {
+/// The index of the menu entry with the largest seed-convention MI under `model`, and that MI
+/// in bits. Ties keep the earlier (smaller-scale) entry. Exact (FFT per entry).
+pub fn best_entry(menu: &[MenuEntry], model: &Model) -> Result<(usize, f64), InfoError> {
+    let mut best = (0usize, f64::NEG_INFINITY);
+    for (i, e) in menu.iter().enumerate() {
         let v = mi_circulant(&e.mask, model)?.seed_bits;
         if v > best.1 {
-            best = (e.scale, v);
+            best = (i, v);
         }
     }
-    Ok(best.0)
+    Ok(best)
+}
+
+/// The scale of the best menu entry ([`best_entry`]): the seed's effective pixel count (3.4).
+pub fn winning_scale(menu: &[MenuEntry], model: &Model) -> Result<usize, InfoError> {
+    Ok(menu.get(best_entry(menu, model)?.0).map_or(1, |e| e.scale))
 }
 
 /// The effective pixel map of Fig 3-6: [`winning_scale`] of `menu` at every `(theta, beta)`

@@ -2,7 +2,7 @@
 //! (seed 3.4-3.7, 3.13, 4.1.2). This is what `umbra design` prints.
 
 use super::edge::{edge_mi, edge_mse, MAX_EDGE_N};
-use super::menu::{flat_near, half_menu, singer_menu};
+use super::menu::{best_entry, flat_near, half_menu, singer_menu};
 use super::pinhole::optimal_box;
 use crate::info::apertures::{box_aperture, open};
 use crate::info::expectation::{onoff_expected_per_pixel, onoff_pstar_finite};
@@ -147,14 +147,7 @@ pub fn rank(n: usize, model: &Model, opt: &Options) -> Result<Ranking, InfoError
     } else {
         half_menu(n)
     };
-    let mut best_menu = (0usize, f64::NEG_INFINITY);
-    for (i, e) in menu.iter().enumerate() {
-        let v = mi_circulant(&e.mask, model)?.seed_bits;
-        if v > best_menu.1 {
-            best_menu = (i, v);
-        }
-    }
-    let winner = &menu[best_menu.0];
+    let winner = &menu[best_entry(&menu, model)?.0];
     out.push(circulant(
         format!("menu: {} at scale {} stretched to {n}", winner.source, winner.scale),
         Kind::Menu,

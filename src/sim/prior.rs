@@ -43,19 +43,23 @@ impl ScenePrior {
         Ok(ScenePrior { prior, variance, mean })
     }
 
+    /// The unscaled spectrum shape of `n` pixels. A single pixel (the stretched operator at an
+    /// extreme depth) is its own DC term, and `d_0 = 1` in every prior.
+    fn shape(&self, n: usize) -> Vec<f64> {
+        if n < 2 {
+            return vec![1.0; n];
+        }
+        self.prior.spectrum(n).expect("Prior::spectrum fails only for n < 2")
+    }
+
     /// Eigenvalues `d_k` of the covariance of one plane of `n` pixels.
     pub fn spectrum(&self, n: usize) -> Vec<f64> {
-        self.prior
-            .spectrum(n)
-            .unwrap_or_else(|_| vec![1.0; n])
-            .iter()
-            .map(|d| d * self.variance)
-            .collect()
+        self.shape(n).iter().map(|d| d * self.variance).collect()
     }
 
     /// 2D eigenvalues `d_kl = variance * s_k s_l` (row-major `n x n`).
     pub fn spectrum_2d(&self, n: usize) -> Vec<f64> {
-        let s = self.prior.spectrum(n).unwrap_or_else(|_| vec![1.0; n]);
+        let s = self.shape(n);
         (0..n * n).map(|q| self.variance * s[q / n] * s[q % n]).collect()
     }
 
