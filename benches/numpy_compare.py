@@ -36,7 +36,7 @@ def main():
                              check=True, capture_output=True, text=True).stdout
         os.unlink(path)
         d = json.loads(out)
-        mu, tu = d["mi"]["seed_bits"], d["mi_seconds"]
+        mu, tu = d["mi"]["mi_bits"], d["mi_seconds"]
         tn = float("inf")
         for _ in range(5):
             t = time.perf_counter()

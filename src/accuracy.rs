@@ -68,7 +68,7 @@ pub fn measure() -> Result<Vec<Table>, InfoError> {
         let a = paley(n)?;
         let (f, tf) = time(|| mi_circulant(&a, &iid));
         let (d, td) = time(|| mi_dense(&a, &iid));
-        let (f, d) = (f?.seed_bits, d?);
+        let (f, d) = (f?.mi_bits, d?);
         pts.push(Point {
             setting: format!("n = {n}"),
             error: (f - d).abs() / d,
@@ -132,7 +132,7 @@ pub fn measure() -> Result<Vec<Table>, InfoError> {
         let lim = flat_total(0.5, 10.0);
         pts.push(Point {
             setting: format!("n = {n}"),
-            error: (v?.seed_bits - lim).abs() / lim,
+            error: (v?.mi_bits - lim).abs() / lim,
             seconds: t,
             note: "flat (Paley) mask, total normalisation".into(),
         });

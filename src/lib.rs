@@ -4,7 +4,7 @@
 //!
 //! Module map (see `docs/architecture.md`):
 //! - [`numtheory`]: exact `u64` number theory (primality, primitive roots, residue classes).
-//! - [`families`]: the difference-set constructions with provenance (seed 3.2.2, 3.9, 3.17).
+//! - [`families`]: the difference-set constructions with provenance (thesis 3.2.2, 3.9, 3.17).
 //! - [`exact`]: integer facts about masks: flatness, determinants, Hadamard's bound, ranks.
 //! - [`maxdet`]: maximal determinants of binary circulants, greedy search, grey optima (3.3, 3.7.3).
 //! - [`mask`]: reading masks (text, CSV, `.npy`) and the exact mask report.
@@ -12,7 +12,7 @@
 //! - [`design`]: candidate apertures and their ranking (3.4, 3.5, 3.13, 4.1.2).
 //! - [`fft`]: cached complex FFTs (1D and 2D) shared by the spectra and the simulator.
 //! - [`sim`]: scene files, effect-driven transfer operators, end-to-end reconstruction (1.3, 3.11-3.21).
-//! - [`claims`]: the catalog runner and one checker per claim of the seed.
+//! - [`claims`]: the catalog runner and one checker per claim of the thesis.
 //! - [`accuracy`], [`plot`], [`stats`], [`io`]: error against time, charts, fits, atomic writes.
 
 #![warn(missing_docs)]

@@ -46,7 +46,7 @@ fn exhaustive_optimum_at_n_15_matches_an_independent_enumeration() {
         assert!((naive_mi(&mask, &d, 1.0, 0.0) - best).abs() < 1e-9 * best);
         // No menu entry and no circulant candidate of the ranking beats the optimum.
         for e in singer_menu(n).unwrap() {
-            assert!(mi_circulant(&e.mask, &model).unwrap().seed_bits <= best * (1.0 + 1e-12));
+            assert!(mi_circulant(&e.mask, &model).unwrap().mi_bits <= best * (1.0 + 1e-12));
         }
         let r = rank(n, &model, &Options::default()).unwrap();
         for c in r
@@ -66,10 +66,23 @@ fn exhaustive_optimum_at_n_15_matches_an_independent_enumeration() {
 #[test]
 fn pinhole_widths_one_and_n_are_the_pinhole_and_the_open_aperture() {
     let model = design_model(10.0, 0.2, 1.0).unwrap();
+    // Closed forms, independent of the FFT: one open cell has |a_hat_k| = 1 at every k; the open
+    // aperture has |a_hat_0| = n and nothing else. Per pixel d_k = theta beta^(u_k), noise W + pJ.
+    let d = |n: usize| model.scene_spectrum(n).unwrap();
     for n in [2usize, 17, 64] {
-        let mi = |a: Vec<f64>| mi_circulant(&a, &model).unwrap().seed_bits;
-        assert_eq!(mi(box_aperture(n, 1).unwrap()), mi(pinhole(n).unwrap()));
-        assert_eq!(mi(box_aperture(n, n).unwrap()), mi(open(n).unwrap()));
+        let mi = |a: Vec<f64>| mi_circulant(&a, &model).unwrap().mi_bits;
+        let (w, j) = (model.noise.w, model.noise.j);
+        let pin: f64 = d(n)
+            .iter()
+            .map(|dk| (dk / (n as f64 * (w + j / n as f64))).ln_1p())
+            .sum::<f64>()
+            / 2f64.ln();
+        let open_mi = (d(n)[0] * n as f64 / (w + j)).ln_1p() / 2f64.ln();
+        assert!((mi(box_aperture(n, 1).unwrap()) - pin).abs() <= 1e-12 * pin, "n = {n}");
+        assert!(
+            (mi(box_aperture(n, n).unwrap()) - open_mi).abs() <= 1e-12 * open_mi,
+            "n = {n}"
+        );
         let (m, v) = optimal_box(n, &model).unwrap();
         assert!((1..=n).contains(&m) && v >= mi(pinhole(n).unwrap()) && v >= mi(open(n).unwrap()));
     }

@@ -1,5 +1,5 @@
 //! Property tests for the exact determinant methods (claim `hadamard-01-bound`
-//! and the exact core of seed 3.2): the three methods agree, `|det|` is
+//! and the exact core of thesis 3.2): the three methods agree, `|det|` is
 //! invariant under rotation, reversal and multipliers, and the complement
 //! relation holds exactly.
 
@@ -31,7 +31,14 @@ proptest! {
         if let Ok(c) = ClosedForm.det(&row) {
             prop_assert_eq!(&b, &c);
         }
-        prop_assert_eq!(det_circulant(&row).unwrap().value, b);
+        // The chooser uses Bareiss at these lengths: compare it with the other methods.
+        prop_assert_eq!(det_circulant(&row).unwrap().value, m);
+    }
+
+    #[test]
+    fn chooser_agrees_with_bareiss_above_its_switch(row in prop::collection::vec(-2i64..3, 25..40)) {
+        // Above the switch the chooser is multimodular: Bareiss is the independent reference.
+        prop_assert_eq!(det_circulant(&row).unwrap().value, Bareiss.det(&row).unwrap());
     }
 
     #[test]

@@ -24,7 +24,7 @@ fn fft_and_dense_agree_to_1e9() {
             for norm in [Normalisation::Total, Normalisation::PerPixel] {
                 let m = model(50.0, 1.0, 2.0, prior, norm);
                 let a: Vec<f64> = (0..n).map(|_| rng.random::<f64>().round()).collect();
-                let f = mi_circulant(&a, &m).unwrap().seed_bits;
+                let f = mi_circulant(&a, &m).unwrap().mi_bits;
                 let d = mi_dense(&a, &m).unwrap();
                 assert!(
                     (f - d).abs() <= 1e-9 * f.abs().max(1e-12),
@@ -119,16 +119,31 @@ fn hard_ends_stay_finite() {
     // Singular circulant: alternating mask of even length has a_hat_(n/2) = 0 exactly.
     let a: Vec<f64> = (0..64).map(|i| (i % 2) as f64).collect();
     let mi = mi_circulant(&a, &model(10.0, 1.0, 0.0, Prior::Iid, Normalisation::Total)).unwrap();
-    assert!(mi.seed_bits.is_finite());
+    assert!(mi.mi_bits.is_finite());
 }
 
 #[test]
-fn fft_mi_at_ten_million() {
-    let n = 10_000_000usize;
-    let a: Vec<f64> = (0..n).map(|i| ((i * 2_654_435_761) >> 7 & 1) as f64).collect();
-    let m = model(1.0, 1.0, 1.0, Prior::Iid, Normalisation::PerPixel);
+fn fft_mi_at_ten_million_matches_the_flat_closed_form() {
+    // A Paley mask of prime length n = 3 mod 4 near 10^7 has |a_hat_0| = (n+1)/2 and
+    // |a_hat_k|^2 = (n+1)/4 exactly, so its MI is known in closed form; the compensated FFT sum
+    // must match it to the float64 floor (stated: about 1e-15 relative, tested at 1e-13).
+    let n = 9_999_991usize;
+    let c = umbra::families::Family::PaleyZero.construct(n as u64).unwrap();
+    let a: Vec<f64> = c.seq.iter().map(|&x| x as f64).collect();
+    let (theta, w, j) = (1.0, 1.0, 1.0);
+    let m = model(theta, w, j, Prior::Iid, Normalisation::PerPixel);
     let v = mi_circulant(&a, &m).unwrap();
-    assert!(v.seed_bits.is_finite() && v.seed_bits_per_pixel > 0.0 && v.seed_bits_per_pixel < 10.0);
+    let nf = n as f64;
+    let p = (nf + 1.0) / (2.0 * nf);
+    let denom = nf * (w + p * j);
+    let closed = ((theta * ((nf + 1.0) / 2.0).powi(2) / denom).ln_1p()
+        + (nf - 1.0) * (theta * (nf + 1.0) / 4.0 / denom).ln_1p())
+        / 2f64.ln();
+    assert!(
+        (v.mi_bits - closed).abs() <= 1e-13 * closed,
+        "{} vs {closed}",
+        v.mi_bits
+    );
 }
 
 #[test]
@@ -138,7 +153,7 @@ fn flat_masks_converge_to_the_limit() {
     let a: Vec<f64> = c.seq.iter().map(|&x| x as f64).collect();
     let m = model(1.0, 1.0, 0.0, Prior::Iid, Normalisation::Total);
     let g = 1.0;
-    let v = mi_circulant(&a, &m).unwrap().seed_bits;
+    let v = mi_circulant(&a, &m).unwrap().mi_bits;
     assert!((v - flat_total(0.5, g)).abs() / flat_total(0.5, g) < 2e-4);
 }
 
@@ -192,7 +207,7 @@ fn dense_log_det_of_ill_conditioned_systems() {
     let mut a: Vec<f64> = (0..64).map(|i| (i % 2) as f64).collect();
     a[0] = 1e-7;
     let m = model(1e10, 1.0, 0.0, Prior::Iid, Normalisation::PerPixel);
-    let f = mi_circulant(&a, &m).unwrap().seed_bits;
+    let f = mi_circulant(&a, &m).unwrap().mi_bits;
     let d = mi_dense(&a, &m).unwrap();
     assert!(f.is_finite() && d.is_finite());
     // The dense path's documented absolute error: about n eps max_k s_k / ln 2 bits.
@@ -215,7 +230,7 @@ fn fft_and_dense_agree_at_n_1000() {
     a.truncate(1000); // not flat any more: a generic 0/1 mask of length 1000
     let decay = Prior::exp_decay(0.3, DecayExponent::ZeroToOne, DecayNormaliser::UnitMean).unwrap();
     let m = model(100.0, 1.0, 3.0, decay, Normalisation::Total);
-    let (f, d) = (mi_circulant(&a, &m).unwrap().seed_bits, mi_dense(&a, &m).unwrap());
+    let (f, d) = (mi_circulant(&a, &m).unwrap().mi_bits, mi_dense(&a, &m).unwrap());
     assert!((f - d).abs() <= 1e-9 * f, "MI: fft {f} dense {d}");
     let (fm, dm) = (mse_circulant(&a, &m, 1.0).unwrap(), mse_dense(&a, &m, 1.0).unwrap());
     assert!((fm - dm).abs() <= 1e-9 * fm, "MSE: fft {fm} dense {dm}");

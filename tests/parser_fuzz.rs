@@ -40,5 +40,10 @@ proptest! {
             .join("\n");
         let m = parse_text(&text).unwrap();
         prop_assert_eq!((m.rows, m.cols), (rows, cols));
+        for i in 0..rows {
+            for j in 0..cols {
+                prop_assert_eq!(m.cells[i * cols + j] as u8, cells[i * 9 + j], "cell ({}, {})", i, j);
+            }
+        }
     }
 }

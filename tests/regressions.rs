@@ -1,5 +1,5 @@
 //! Regression cases for mistakes seen in circulating mask generators, written
-//! from the rules (seed 3.2.2, 3.9): each wrong variant must be caught.
+//! from the rules (thesis 3.2.2, 3.9): each wrong variant must be caught.
 
 use umbra::exact::det::{CirculantDet, ClosedForm, Multimodular};
 use umbra::exact::diffset::flatness_1d;

@@ -129,7 +129,7 @@ proptest! {
         let rec = Reconstructor::new(&op, &prior, sigma2, None).unwrap();
         let model = Model::new(theta, Noise::new(1.0, 0.0).unwrap(), prior.prior, Normalisation::PerPixel).unwrap();
         let Operator::Circulant { row } = &op else { unreachable!() };
-        let engine = mi_circulant(row, &model).unwrap().seed_bits;
+        let engine = mi_circulant(row, &model).unwrap().mi_bits;
         let sim = rec.figures().mi_bits.unwrap();
         prop_assert!((engine - sim).abs() <= 1e-9 * engine.max(1.0), "{engine} vs {sim}");
         // The dense route on the same operator (as a dense matrix) agrees too.

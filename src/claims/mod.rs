@@ -1,19 +1,30 @@
-//! The claims catalog: one TOML file per claim of the seed in `theorems/`, run
-//! by `umbra verify` against the checker it names. A verdict is always the
-//! result of running a checker; a claim file may record the verdict the project
-//! expects, so that a change of verdict is caught as a regression.
+//! The claims catalogue: one TOML file per checkable claim of the thesis in `theorems/`, run by
+//! `umbra verify` against the checker it names.
+//!
+//! A claim file carries everything that decides its verdict (see `docs/conventions.md`,
+//! "Claim files"):
+//! - `[params]`: the thesis' constants, thresholds and tolerances, each as
+//!   `{ value = ..., why = "..." }`;
+//! - `[[readings]]`: every modelling choice the thesis leaves open, with its options; one option
+//!   per axis is the thesis' own setting (`primary = true`). The checker runs once per
+//!   combination of options;
+//! - `[tiers.quick]`, `[tiers.full]`: the ranges each tier covers.
+//!
+//! A verdict is always the result of running a checker; a claim file may record the verdict the
+//! project expects, so that a change of verdict is caught as a regression.
 
+pub mod catalog;
 pub mod checks;
 pub mod params;
 pub mod registry;
 pub mod report;
 pub mod runner;
 
-use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+pub use catalog::{default_catalog_dir, load_catalog, Claim, Expected, Reading};
 
-/// The five verdicts of the catalog.
+use serde::{Deserialize, Serialize};
+
+/// The verdicts of the catalogue.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Hash, PartialOrd, Ord)]
 #[serde(rename_all = "kebab-case")]
 pub enum Verdict {
@@ -27,6 +38,8 @@ pub enum Verdict {
     Supported,
     /// Not yet checkable, with the reason.
     Open,
+    /// The declared readings of the claim disagree; the per-reading verdicts say how.
+    DependsOnReading,
 }
 
 impl Verdict {
@@ -38,7 +51,14 @@ impl Verdict {
             Verdict::Refuted => "refuted",
             Verdict::Supported => "supported",
             Verdict::Open => "open",
+            Verdict::DependsOnReading => "depends-on-reading",
         }
+    }
+}
+
+impl std::fmt::Display for Verdict {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 
@@ -58,29 +78,20 @@ pub enum Kind {
     Empirical,
 }
 
-/// One claim file of `theorems/`.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Claim {
-    /// Identifier; equals the file stem.
-    pub id: String,
-    /// Seed section (e.g. `3.2.2`).
-    pub section: String,
-    /// A short title.
-    pub title: String,
-    /// The claim, in the project's words.
-    pub statement: String,
-    /// How it is checked.
-    pub kind: Kind,
-    /// The checker's registered name (see [`registry`]).
-    pub checker: String,
-    /// The verdict the project expects; a different computed verdict is a regression.
-    pub expected: Option<Verdict>,
-    /// Parameters per tier (`quick`, `full`), passed to the checker.
-    pub tiers: BTreeMap<String, toml::Table>,
+impl Kind {
+    /// Kebab-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Exact => "exact",
+            Kind::Exhaustive => "exhaustive",
+            Kind::Asymptotic => "asymptotic",
+            Kind::MonteCarlo => "monte-carlo",
+            Kind::Empirical => "empirical",
+        }
+    }
 }
 
-/// What a checker found.
+/// What a checker found under one reading.
 #[derive(Debug, Clone, Serialize)]
 pub struct Outcome {
     /// The verdict.
@@ -117,92 +128,63 @@ impl Outcome {
     }
 }
 
-/// Errors loading the catalog or running a checker.
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// Errors loading the catalogue or running a checker.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum ClaimError {
     /// A file could not be read.
+    #[error("{0}")]
     Io(String),
-    /// A claim file is malformed.
+    /// A claim file is malformed (bad input: exit code 2).
+    #[error("{file}: {message}")]
     Parse {
         /// The file.
         file: String,
         /// What is wrong.
         message: String,
     },
-    /// The file's `id` differs from its name.
-    IdMismatch {
-        /// The file.
-        file: String,
-        /// The id it declares.
-        id: String,
-    },
-    /// A checker parameter is missing or has the wrong type.
+    /// The catalogue directory holds no claim file.
+    #[error("no claim file (*.toml) in {0}: pass the catalogue directory with --catalog")]
+    Empty(String),
+    /// `--only` named no claim.
+    #[error("no claim with id {0:?} in the catalogue (see theorems/*.toml)")]
+    UnknownClaim(String),
+    /// A checker parameter is out of its range (found while running).
+    #[error("parameter {key:?}: {message}")]
     Param {
         /// The parameter.
         key: String,
         /// What is wrong with it.
         message: String,
     },
-    /// `--only` named no claim.
-    UnknownClaim(String),
-    /// The tier is not in the claim file.
-    UnknownTier {
-        /// The claim.
-        claim: String,
-        /// The tier asked for.
-        tier: String,
-    },
     /// A checker failed internally.
+    #[error("checker failed: {0}")]
     Check(String),
 }
 
-impl std::fmt::Display for ClaimError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Self::Io(s) => write!(f, "{s}"),
-            Self::Parse { file, message } => write!(f, "{file}: {message}"),
-            Self::IdMismatch { file, id } => write!(f, "{file}: id {id:?} must equal the file name"),
-            Self::Param { key, message } => write!(f, "parameter {key:?}: {message}"),
-            Self::UnknownClaim(id) => write!(f, "no claim with id {id:?} in the catalog (see theorems/*.toml)"),
-            Self::UnknownTier { claim, tier } => {
-                write!(
-                    f,
-                    "claim {claim} has no [tiers.{tier}] table (tiers are quick and full)"
-                )
+impl ClaimError {
+    /// Whether this error is bad input (a malformed catalogue) rather than a failed check.
+    pub fn is_bad_input(&self) -> bool {
+        !matches!(self, ClaimError::Check(_))
+    }
+}
+
+/// One conversion of every library error into a checker failure.
+macro_rules! check_error_from {
+    ($($t:ty),*) => {$(
+        impl From<$t> for ClaimError {
+            fn from(e: $t) -> Self {
+                ClaimError::Check(e.to_string())
             }
-            Self::Check(s) => write!(f, "checker failed: {s}"),
         }
-    }
+    )*};
 }
 
-impl std::error::Error for ClaimError {}
-
-/// The default catalog directory: `theorems/` at the crate root.
-pub fn default_catalog_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("theorems")
-}
-
-/// Load every `*.toml` claim in `dir`, sorted by id.
-pub fn load_catalog(dir: &Path) -> Result<Vec<Claim>, ClaimError> {
-    let entries = std::fs::read_dir(dir).map_err(|e| ClaimError::Io(format!("cannot read {}: {e}", dir.display())))?;
-    let mut claims = Vec::new();
-    for entry in entries {
-        let path = entry.map_err(|e| ClaimError::Io(e.to_string()))?.path();
-        if path.extension().and_then(|s| s.to_str()) != Some("toml") {
-            continue;
-        }
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(&path).map_err(|e| ClaimError::Io(format!("cannot read {file}: {e}")))?;
-        let claim: Claim = toml::from_str(&text).map_err(|e| ClaimError::Parse {
-            file: file.clone(),
-            message: e.to_string(),
-        })?;
-        let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
-        if claim.id != stem {
-            return Err(ClaimError::IdMismatch { file, id: claim.id });
-        }
-        claims.push(claim);
-    }
-    claims.sort_by(|a, b| a.id.cmp(&b.id));
-    Ok(claims)
-}
+check_error_from!(
+    crate::info::InfoError,
+    crate::families::ConditionError,
+    crate::exact::det::DetError,
+    crate::maxdet::SearchError,
+    crate::mask::MaskError,
+    crate::numtheory::NumberTheoryError,
+    String
+);

@@ -1,87 +1,30 @@
-//! Typed access to a tier's parameter table.
+//! Typed checker parameters. A checker is a parameter struct (`#[serde(deny_unknown_fields)]`)
+//! that implements [`Check`]: the catalogue deserialises the merged table of a claim file into
+//! it, so a missing, misspelt or wrongly typed key is bad input, reported before anything runs.
 
-use super::ClaimError;
+use super::{ClaimError, Outcome};
+use serde::de::DeserializeOwned;
 
-/// A tier's parameters, with typed getters that name the missing key.
-pub struct Params<'a>(pub &'a toml::Table);
+/// A checker: its parameters, and the computation that turns them into an outcome.
+pub trait Check: DeserializeOwned {
+    /// Compute the outcome under the parameters of one reading and tier.
+    fn run(&self) -> Result<Outcome, ClaimError>;
+}
 
-impl Params<'_> {
-    /// A non-negative integer parameter.
-    pub fn u64(&self, key: &str) -> Result<u64, ClaimError> {
-        match self.0.get(key) {
-            Some(toml::Value::Integer(i)) if *i >= 0 => Ok(*i as u64),
-            Some(v) => Err(ClaimError::Param {
-                key: key.into(),
-                message: format!("expected a non-negative integer, found {v}"),
-            }),
-            None => Err(ClaimError::Param {
-                key: key.into(),
-                message: "missing from the tier table".into(),
-            }),
-        }
-    }
+/// Deserialise a merged parameter table into `T`, naming the offending key.
+pub fn parse<T: DeserializeOwned>(table: &toml::Table) -> Result<T, ClaimError> {
+    toml::Value::Table(table.clone())
+        .try_into::<T>()
+        .map_err(|e| ClaimError::Param {
+            key: "(claim file)".into(),
+            message: e.to_string().trim().to_string(),
+        })
+}
 
-    /// An integer parameter with a default.
-    pub fn u64_or(&self, key: &str, default: u64) -> Result<u64, ClaimError> {
-        if self.0.contains_key(key) {
-            self.u64(key)
-        } else {
-            Ok(default)
-        }
-    }
-
-    /// A list of non-negative integers.
-    pub fn u64_list(&self, key: &str) -> Result<Vec<u64>, ClaimError> {
-        match self.0.get(key) {
-            Some(toml::Value::Array(a)) => a
-                .iter()
-                .map(|v| match v {
-                    toml::Value::Integer(i) if *i >= 0 => Ok(*i as u64),
-                    _ => Err(ClaimError::Param {
-                        key: key.into(),
-                        message: format!("list entry {v} is not a non-negative integer"),
-                    }),
-                })
-                .collect(),
-            Some(v) => Err(ClaimError::Param {
-                key: key.into(),
-                message: format!("expected a list, found {v}"),
-            }),
-            None => Err(ClaimError::Param {
-                key: key.into(),
-                message: "missing from the tier table".into(),
-            }),
-        }
-    }
-
-    /// A float parameter.
-    pub fn f64(&self, key: &str) -> Result<f64, ClaimError> {
-        match self.0.get(key) {
-            Some(toml::Value::Float(x)) => Ok(*x),
-            Some(toml::Value::Integer(i)) => Ok(*i as f64),
-            Some(v) => Err(ClaimError::Param {
-                key: key.into(),
-                message: format!("expected a number, found {v}"),
-            }),
-            None => Err(ClaimError::Param {
-                key: key.into(),
-                message: "missing from the tier table".into(),
-            }),
-        }
-    }
-
-    /// A string parameter.
-    pub fn str(&self, key: &str) -> Result<&str, ClaimError> {
-        match self.0.get(key) {
-            Some(toml::Value::String(s)) => Ok(s),
-            Some(v) => Err(ClaimError::Param {
-                key: key.into(),
-                message: format!("expected a string, found {v}"),
-            }),
-            None => Err(ClaimError::Param {
-                key: key.into(),
-                message: "missing from the tier table".into(),
-            }),
-        }
+/// A parameter out of its accepted range, found by a checker.
+pub fn out_of_range(key: &str, message: impl Into<String>) -> ClaimError {
+    ClaimError::Param {
+        key: key.into(),
+        message: message.into(),
     }
 }

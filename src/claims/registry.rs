@@ -1,56 +1,83 @@
-//! Checker names, as written in the `checker` field of a claim file, mapped to
-//! the functions that compute a verdict.
+//! Checker names, as written in the `checker` field of a claim file, mapped to the parameter
+//! struct that implements [`Check`] for them.
 
-use super::params::Params;
+use super::params::{parse, Check};
 use super::{checks, ClaimError, Outcome};
 
-/// A checker: reads its tier parameters, computes, returns an outcome.
-pub type Checker = fn(&Params) -> Result<Outcome, ClaimError>;
+/// A registered checker: validation of a parameter table, and the run itself.
+#[derive(Clone, Copy)]
+pub struct Entry {
+    /// The name claim files use.
+    pub name: &'static str,
+    /// Deserialise the table (no computation): catches bad claim files before any run.
+    pub validate: fn(&toml::Table) -> Result<(), ClaimError>,
+    /// Deserialise and run.
+    pub run: fn(&toml::Table) -> Result<Outcome, ClaimError>,
+}
+
+fn validate<C: Check>(t: &toml::Table) -> Result<(), ClaimError> {
+    parse::<C>(t).map(|_| ())
+}
+
+fn run<C: Check>(t: &toml::Table) -> Result<Outcome, ClaimError> {
+    parse::<C>(t)?.run()
+}
+
+fn entry<C: Check>(name: &'static str) -> Entry {
+    Entry {
+        name,
+        validate: validate::<C>,
+        run: run::<C>,
+    }
+}
 
 /// Every registered checker.
-pub const CHECKERS: &[(&str, Checker)] = &[
-    ("hadamard_01_bound", checks::hadamard::bound_01),
-    ("hadamard_attained_iff", checks::attained::attained_iff),
-    ("circulant_core", checks::families::circulant_core),
-    ("dmbc_spectrum", checks::families::dmbc_spectrum),
-    ("paley_euler", checks::families::paley_euler),
-    ("quartic_octic_flat", checks::families::quartic_octic_flat),
-    ("phase_array_flat", checks::phase::phase_array_flat),
-    ("xor_2d_flat", checks::xor2d::xor_2d_flat),
-    ("maxdet_table", checks::maxdet::maxdet_table),
-    ("greedy_gap", checks::maxdet::greedy_gap),
-    ("satellites", checks::maxdet::satellites),
-    ("pinhole_mi", checks::info::pinhole_mi),
-    ("lens_mi", checks::info::lens_mi),
-    ("lens_beats_masks", checks::info::lens_beats_masks),
-    ("sf_limit_iid", checks::info::sf_limit_iid),
-    ("sf_limit_correlated", checks::info::sf_limit_correlated),
-    ("random_onoff_limit", checks::info::random_onoff_limit),
-    ("random_uniform_limit", checks::info::random_uniform_limit),
-    ("pstar", checks::info::pstar_claim),
-    ("uniform_vs_onoff", checks::info::uniform_vs_onoff),
-    ("random_onoff_correlated", checks::info::random_onoff_correlated),
-    ("beta_raises_pstar", checks::info::beta_raises_pstar),
-    ("mse_mi_agree", checks::design::mse_mi_agree),
-    ("pinhole_optimal_size", checks::design::pinhole_optimal_size),
-    ("edge_vs_pinhole", checks::design::edge_vs_pinhole),
-    ("ura_menu", checks::design::ura_menu),
-    ("effective_pixels", checks::design::effective_pixels),
-    ("szego_parter", checks::toeplitz::szego_parter),
-    ("grey_entries", checks::grey::grey_entries),
-    ("half_light", checks::paraxial::half_light),
-    ("sf_vs_random", checks::reconstruction::sf_vs_random),
-    ("stretched_vs_averaged", checks::geometry::stretched_vs_averaged),
-    ("depth_robust", checks::geometry::depth_robust),
-    ("near_field_switch", checks::geometry::near_field_switch),
-    ("nonplanar_occluder", checks::geometry::nonplanar_occluder),
-    ("flat_glass", checks::geometry::flat_glass),
-    ("separable_rank1", checks::separable::separable_rank1),
-    ("equivalent_occluders", checks::separable::equivalent_occluders),
-    ("paraxial_16pct", checks::paraxial::paraxial_16pct),
-];
+pub fn checkers() -> Vec<Entry> {
+    use checks::*;
+    vec![
+        entry::<hadamard::Bound01>("hadamard_01_bound"),
+        entry::<attained::AttainedIff>("hadamard_attained_iff"),
+        entry::<families::CirculantCore>("circulant_core"),
+        entry::<families::DmbcSpectrum>("dmbc_spectrum"),
+        entry::<families::PaleyEuler>("paley_euler"),
+        entry::<families::QuarticOcticFlat>("quartic_octic_flat"),
+        entry::<phase::PhaseArrayFlat>("phase_array_flat"),
+        entry::<xor2d::Xor2dFlat>("xor_2d_flat"),
+        entry::<maxdet::MaxdetTable>("maxdet_table"),
+        entry::<maxdet::GreedyGap>("greedy_gap"),
+        entry::<maxdet::Satellites>("satellites"),
+        entry::<info::PinholeMi>("pinhole_mi"),
+        entry::<info::LensMi>("lens_mi"),
+        entry::<info::LensBeatsMasks>("lens_beats_masks"),
+        entry::<info::SfLimitIid>("sf_limit_iid"),
+        entry::<info::SfLimitCorrelated>("sf_limit_correlated"),
+        entry::<info::RandomOnoffLimit>("random_onoff_limit"),
+        entry::<info::RandomUniformLimit>("random_uniform_limit"),
+        entry::<info::Pstar>("pstar"),
+        entry::<info::UniformVsOnoff>("uniform_vs_onoff"),
+        entry::<info::RandomOnoffCorrelated>("random_onoff_correlated"),
+        entry::<info::BetaRaisesPstar>("beta_raises_pstar"),
+        entry::<design::MseMiAgree>("mse_mi_agree"),
+        entry::<design::PinholeOptimalSize>("pinhole_optimal_size"),
+        entry::<design::EdgeVsPinhole>("edge_vs_pinhole"),
+        entry::<design::UraMenu>("ura_menu"),
+        entry::<design::EffectivePixels>("effective_pixels"),
+        entry::<toeplitz::SzegoParter>("szego_parter"),
+        entry::<grey::GreyEntries>("grey_entries"),
+        entry::<paraxial::HalfLight>("half_light"),
+        entry::<paraxial::Paraxial16pct>("paraxial_16pct"),
+        entry::<reconstruction::SfVsRandom>("sf_vs_random"),
+        entry::<geometry::StretchedVsAveraged>("stretched_vs_averaged"),
+        entry::<geometry::DepthRobust>("depth_robust"),
+        entry::<geometry::NearFieldSwitch>("near_field_switch"),
+        entry::<geometry::NonplanarOccluder>("nonplanar_occluder"),
+        entry::<geometry::FlatGlass>("flat_glass"),
+        entry::<separable::SeparableRank1>("separable_rank1"),
+        entry::<separable::EquivalentOccluders>("equivalent_occluders"),
+    ]
+}
 
 /// The checker registered under `name`.
-pub fn lookup(name: &str) -> Option<Checker> {
-    CHECKERS.iter().find(|(n, _)| *n == name).map(|(_, f)| *f)
+pub fn lookup(name: &str) -> Option<Entry> {
+    checkers().into_iter().find(|e| e.name == name)
 }

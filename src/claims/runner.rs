@@ -1,73 +1,242 @@
-//! Running the catalog: every selected claim's checker on the chosen tier,
-//! in parallel across claims (rayon), with an optional progress callback.
+//! Running the catalogue: every selected claim's checker under every declared reading on the
+//! chosen tier, in parallel (rayon), with an optional progress callback.
+//!
+//! Everything a run needs is validated first (checker names, parameter types, tiers), so a
+//! malformed claim file is bad input before any computation starts. While running, a checker
+//! error or panic makes that reading `open`, with the message: an error never counts as success.
 
-use super::params::Params;
-use super::{registry, Claim, ClaimError, Outcome, Verdict};
+use super::catalog::{Claim, Expected, Reading, ReadingAxis};
+use super::registry::{lookup, Entry};
+use super::{ClaimError, Kind, Outcome, Verdict};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::time::Instant;
+
+/// What one reading of one claim found.
+#[derive(Debug, Clone, Serialize)]
+pub struct ReadingResult {
+    /// The reading (option names joined).
+    pub reading: String,
+    /// Whether it is the thesis' own setting.
+    pub primary: bool,
+    /// The checker's outcome.
+    pub outcome: Outcome,
+    /// The verdict a per-reading `expected` table records for it.
+    pub expected: Option<Verdict>,
+    /// Wall time of the checker, seconds.
+    pub seconds: f64,
+}
+
+/// A declared constant as shown in reports.
+#[derive(Debug, Clone, Serialize)]
+pub struct DeclaredParam {
+    /// Key.
+    pub key: String,
+    /// Value as written.
+    pub value: String,
+    /// Its reason.
+    pub why: String,
+}
 
 /// The result of one claim.
 #[derive(Debug, Clone, Serialize)]
 pub struct ClaimResult {
     /// Claim id.
     pub id: String,
-    /// Seed section.
+    /// Thesis section.
     pub section: String,
     /// Title.
     pub title: String,
+    /// The claim as catalogued.
+    pub statement: String,
     /// How it is checked.
-    pub kind: super::Kind,
-    /// What the checker found.
-    pub outcome: Outcome,
-    /// The expected verdict, if the claim file records one.
+    pub kind: Kind,
+    /// The method prose of the claim file.
+    pub method: String,
+    /// The combined verdict: the common verdict of every reading, or `depends-on-reading`.
+    pub verdict: Verdict,
+    /// One sentence built from the readings' computed summaries.
+    pub summary: String,
+    /// Per reading, the primary first.
+    pub readings: Vec<ReadingResult>,
+    /// The open choices, with their options and reasons.
+    pub reading_axes: Vec<ReadingAxis>,
+    /// The declared constants and thresholds.
+    pub declared: Vec<DeclaredParam>,
+    /// The expected combined verdict, if the claim file records one.
     pub expected: Option<Verdict>,
-    /// Whether the computed verdict differs from the expected one.
+    /// Whether a computed verdict differs from an expected one.
     pub regression: bool,
-    /// Wall time of the checker, seconds.
+    /// Wall time of all readings together, seconds.
     pub seconds: f64,
 }
 
-/// Run the checkers of `claims` on `tier`. `progress` is called once per finished claim.
-pub fn run_claims(
-    claims: &[Claim],
-    tier: &str,
-    progress: &(dyn Fn(&ClaimResult) + Sync),
-) -> Result<Vec<ClaimResult>, ClaimError> {
-    for c in claims {
-        if !c.tiers.contains_key(tier) {
-            return Err(ClaimError::UnknownTier {
-                claim: c.id.clone(),
-                tier: tier.into(),
+impl ClaimResult {
+    /// The primary reading's result.
+    pub fn primary(&self) -> &ReadingResult {
+        self.readings.iter().find(|r| r.primary).unwrap_or(&self.readings[0])
+    }
+}
+
+/// One checker run to do.
+struct Job {
+    claim: usize,
+    reading: Reading,
+    entry: Entry,
+    table: toml::Table,
+}
+
+/// Validate everything a run of `claims` on `tier` needs, without computing anything.
+pub fn validate(claims: &[Claim], tier: &str) -> Result<(), ClaimError> {
+    jobs(claims, tier).map(|_| ())
+}
+
+fn jobs(claims: &[Claim], tier: &str) -> Result<Vec<Job>, ClaimError> {
+    let mut out = Vec::new();
+    for (i, c) in claims.iter().enumerate() {
+        let entry = lookup(&c.checker).ok_or_else(|| ClaimError::Parse {
+            file: format!("{}.toml", c.id),
+            message: format!(
+                "checker {:?} is not registered (see src/claims/registry.rs for the names)",
+                c.checker
+            ),
+        })?;
+        for reading in c.readings() {
+            let table = c.parameters(tier, &reading)?;
+            (entry.validate)(&table).map_err(|e| ClaimError::Parse {
+                file: format!("{}.toml", c.id),
+                message: format!("[tiers.{tier}], reading {:?}: {e}", reading.name),
+            })?;
+            out.push(Job {
+                claim: i,
+                reading,
+                entry,
+                table,
             });
         }
     }
-    let mut results: Vec<ClaimResult> = claims
-        .par_iter()
-        .map(|c| {
-            let start = Instant::now();
-            let outcome = match registry::lookup(&c.checker) {
-                Some(f) => f(&Params(&c.tiers[tier]))
-                    .unwrap_or_else(|e| Outcome::new(Verdict::Open, format!("the checker could not run: {e}"))),
-                None => Outcome::new(
-                    Verdict::Open,
-                    format!("no checker is registered under {:?} yet", c.checker),
-                ),
-            };
-            let r = ClaimResult {
-                id: c.id.clone(),
-                section: c.section.clone(),
-                title: c.title.clone(),
-                kind: c.kind,
-                regression: c.expected.is_some_and(|e| e != outcome.verdict),
-                expected: c.expected,
-                outcome,
-                seconds: start.elapsed().as_secs_f64(),
-            };
-            progress(&r);
-            r
+    Ok(out)
+}
+
+/// Run `entry` on `table`, turning an error or a panic into an `open` outcome.
+pub fn run_guarded(entry: Entry, table: &toml::Table) -> Outcome {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| (entry.run)(table))) {
+        Ok(Ok(o)) => o,
+        Ok(Err(e)) => Outcome::new(Verdict::Open, format!("the checker could not run: {e}")),
+        Err(payload) => {
+            let msg = payload
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_else(|| "unknown panic payload".into());
+            Outcome::new(Verdict::Open, format!("the checker panicked: {msg}"))
+        }
+    }
+}
+
+/// The combined verdict and summary of a claim's readings.
+pub fn combine(readings: &[ReadingResult]) -> (Verdict, String) {
+    let primary = readings.iter().find(|r| r.primary).unwrap_or(&readings[0]);
+    let all_same = readings.iter().all(|r| r.outcome.verdict == primary.outcome.verdict);
+    if readings.len() == 1 {
+        return (primary.outcome.verdict, primary.outcome.summary.clone());
+    }
+    if all_same {
+        return (
+            primary.outcome.verdict,
+            format!(
+                "{} (the same verdict under all {} readings)",
+                primary.outcome.summary,
+                readings.len()
+            ),
+        );
+    }
+    let split: Vec<String> = readings
+        .iter()
+        .map(|r| {
+            format!(
+                "{}{}: {}",
+                r.reading,
+                if r.primary { " (primary)" } else { "" },
+                r.outcome.verdict
+            )
         })
         .collect();
+    (
+        Verdict::DependsOnReading,
+        format!("{}. Primary reading: {}", split.join("; "), primary.outcome.summary),
+    )
+}
+
+/// Progress of a run: checker runs finished, their total, and the claim just finished.
+pub type Progress<'a> = &'a (dyn Fn(usize, usize, &str) + Sync);
+
+/// Run the checkers of `claims` on `tier` under every reading. `progress` is called once per
+/// finished checker run (one claim under one reading).
+pub fn run_claims(claims: &[Claim], tier: &str, progress: Progress) -> Result<Vec<ClaimResult>, ClaimError> {
+    let jobs = jobs(claims, tier)?;
+    let finished = std::sync::atomic::AtomicUsize::new(0);
+    let done: Vec<(usize, ReadingResult)> = jobs
+        .par_iter()
+        .map(|j| {
+            let start = Instant::now();
+            let outcome = run_guarded(j.entry, &j.table);
+            let k = finished.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            progress(k, jobs.len(), &claims[j.claim].id);
+            let expected = match &claims[j.claim].expected {
+                Some(Expected::PerReading(m)) => m.get(&j.reading.name).copied(),
+                _ => None,
+            };
+            (
+                j.claim,
+                ReadingResult {
+                    reading: j.reading.name.clone(),
+                    primary: j.reading.primary,
+                    outcome,
+                    expected,
+                    seconds: start.elapsed().as_secs_f64(),
+                },
+            )
+        })
+        .collect();
+    let mut results = Vec::new();
+    for (i, c) in claims.iter().enumerate() {
+        let readings: Vec<ReadingResult> = done.iter().filter(|d| d.0 == i).map(|d| d.1.clone()).collect();
+        let (verdict, summary) = combine(&readings);
+        let expected = match &c.expected {
+            Some(Expected::All(v)) => Some(*v),
+            _ => None,
+        };
+        let regression = expected.is_some_and(|e| e != verdict)
+            || readings
+                .iter()
+                .any(|r| r.expected.is_some_and(|e| e != r.outcome.verdict));
+        let r = ClaimResult {
+            id: c.id.clone(),
+            section: c.section.clone(),
+            title: c.title.clone(),
+            statement: c.statement.trim().to_string(),
+            kind: c.kind,
+            method: c.method.trim().to_string(),
+            verdict,
+            summary,
+            seconds: readings.iter().map(|r| r.seconds).sum(),
+            readings,
+            reading_axes: c.readings.clone(),
+            declared: c
+                .params
+                .iter()
+                .map(|(k, d)| DeclaredParam {
+                    key: k.clone(),
+                    value: d.value.to_string(),
+                    why: d.why.clone(),
+                })
+                .collect(),
+            expected,
+            regression,
+        };
+        results.push(r);
+    }
     results.sort_by(|a, b| a.id.cmp(&b.id));
     Ok(results)
 }

@@ -95,7 +95,7 @@ pub fn run(a: Args) -> i32 {
             .map(|c| (c.name.clone(), c.mi_bits_per_pixel.max(0.0)))
             .collect();
         let title = format!("MI per pixel (bits), n = {}, theta = {}", r.n, model.theta);
-        let svg = match umbra::plot::bar_chart(&title, "bits per pixel (seed convention)", &bars) {
+        let svg = match umbra::plot::bar_chart(&title, "bits per pixel (thesis convention)", &bars) {
             Ok(s) => s,
             Err(e) => return fail(e),
         };

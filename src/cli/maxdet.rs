@@ -232,7 +232,10 @@ fn table(to: usize, greedy_to: usize, restarts: usize, random: usize, sat_to: us
         results.push(r);
     }
     let ns: Vec<usize> = (4..=greedy_to).collect();
-    let gaps = gap_rows(&ns, to, restarts, random, 1);
+    let gaps = match gap_rows(&ns, to, restarts, random, 1) {
+        Ok(g) => g,
+        Err(e) => return fail(e),
+    };
     md.push_str("\n## Fig 3-4: ratio to Hadamard's bound\n\n| n | optimum | greedy mean | greedy best | random mean |\n|---|---|---|---|---|\n");
     for g in &gaps {
         let _ = writeln!(

@@ -70,13 +70,22 @@ pub fn fail(msg: impl std::fmt::Display) -> i32 {
     2
 }
 
-/// Print a value as pretty JSON.
+/// Write `text` to standard output. A closed pipe (`| head`) ends the command quietly with
+/// status 0; any other write error (a full device) is reported with status 2.
+pub fn out(text: &str) -> i32 {
+    use std::io::Write;
+    let mut o = std::io::stdout().lock();
+    match o.write_all(text.as_bytes()).and_then(|_| o.flush()) {
+        Ok(()) => 0,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => 0,
+        Err(e) => fail(format!("cannot write to standard output: {e}")),
+    }
+}
+
+/// Print a value as pretty JSON (through [`out`]).
 pub fn print_json<T: serde::Serialize>(v: &T) -> i32 {
     match serde_json::to_string_pretty(v) {
-        Ok(s) => {
-            println!("{s}");
-            0
-        }
+        Ok(s) => out(&format!("{s}\n")),
         Err(e) => fail(format!("cannot serialise the output: {e}")),
     }
 }

@@ -88,7 +88,7 @@ pub fn run(a: Args) -> i32 {
     }
     println!("PSNR            {:.2} dB (first sample)", r.psnr_db);
     match r.mi_bits {
-        Some(m) => println!("MI              {m:.4} bits (seed convention)"),
+        Some(m) => println!("MI              {m:.4} bits (thesis convention)"),
         None => println!("MI              not computed on the conjugate-gradient route"),
     }
     0

@@ -1,9 +1,9 @@
-//! `umbra verify`: run the claims catalog.
+//! `umbra verify`: run the claims catalogue.
 
 use super::{fail, print_json};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use umbra::claims::{default_catalog_dir, load_catalog, report, runner, ClaimError};
 
 #[derive(clap::Args)]
@@ -11,19 +11,31 @@ pub struct Args {
     /// Tier: quick (CI, under a minute) or full (heavy ranges).
     #[arg(long, default_value = "quick", value_parser = ["quick", "full"])]
     tier: String,
-    /// Run only these claims (repeatable).
+    /// Run only these claims (repeatable); nothing is written then.
     #[arg(long)]
     only: Vec<String>,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
-    /// Catalog directory (default: theorems/ of the crate).
+    /// Catalogue directory (default: theorems/ in the current directory).
     #[arg(long)]
     catalog: Option<PathBuf>,
-    /// Where to write the Markdown verdicts (default docs/verdicts.md for the quick tier,
-    /// docs/verdicts-full.md for the full tier); `-` to skip writing.
+    /// Where to write the Markdown verdicts (default: docs/verdicts.md beside the catalogue for
+    /// the quick tier, docs/verdicts-full.md for the full tier); `-` to skip writing.
     #[arg(long)]
     out: Option<String>,
+}
+
+/// The default verdict page of `tier` for the catalogue in `dir`: `docs/` beside it.
+fn default_out(dir: &Path, tier: &str) -> PathBuf {
+    dir.parent()
+        .unwrap_or(Path::new(""))
+        .join("docs")
+        .join(if tier == "quick" {
+            "verdicts.md"
+        } else {
+            "verdicts-full.md"
+        })
 }
 
 pub fn run(a: Args) -> i32 {
@@ -38,20 +50,36 @@ pub fn run(a: Args) -> i32 {
         }
         claims.retain(|c| a.only.contains(&c.id));
     }
+    // Bad claim files are bad input: refuse them before computing anything.
+    if let Err(e) = runner::validate(&claims, &a.tier) {
+        return fail(e);
+    }
+    let out = match a.out.as_deref() {
+        Some("-") => None,
+        Some(p) => Some(PathBuf::from(p)),
+        None if a.only.is_empty() => Some(default_out(&dir, &a.tier)),
+        None => None,
+    };
+    if let Some(p) = &out {
+        if let Err(e) = umbra::io::check_writable(p) {
+            return fail(format!("cannot write {}: {e}", p.display()));
+        }
+    }
     let bar = if std::io::stderr().is_terminal() && !a.json {
-        let b = ProgressBar::new(claims.len() as u64);
+        let b = ProgressBar::new(0);
         b.set_style(
-            ProgressStyle::with_template("{bar:30} {pos}/{len} claims {elapsed} {msg}")
+            ProgressStyle::with_template("{bar:30} {pos}/{len} checker runs {elapsed} (eta {eta}) {msg}")
                 .unwrap_or(ProgressStyle::default_bar()),
         );
         Some(b)
     } else {
         None
     };
-    let progress = |r: &runner::ClaimResult| {
+    let progress = |done: usize, total: usize, id: &str| {
         if let Some(b) = &bar {
-            b.set_message(r.id.clone());
-            b.inc(1);
+            b.set_length(total as u64);
+            b.set_position(done as u64);
+            b.set_message(id.to_string());
         }
     };
     let results = match runner::run_claims(&claims, &a.tier, &progress) {
@@ -61,32 +89,27 @@ pub fn run(a: Args) -> i32 {
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let default_out = if a.tier == "quick" {
-        "docs/verdicts.md"
-    } else {
-        "docs/verdicts-full.md"
-    };
-    let out = a.out.unwrap_or_else(|| {
-        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join(default_out)
-            .display()
-            .to_string()
-    });
-    if out != "-" && a.only.is_empty() {
-        if let Err(e) = umbra::io::atomic_write(
-            std::path::Path::new(&out),
-            report::markdown(&results, &a.tier).as_bytes(),
-        ) {
-            return fail(format!("cannot write {out}: {e}"));
-        }
-    }
-    let regressions: Vec<&str> = results.iter().filter(|r| r.regression).map(|r| r.id.as_str()).collect();
     let code = if a.json {
         print_json(&results)
     } else {
-        print!("{}", report::table(&results));
-        0
+        super::out(&report::table(&results))
     };
+    if code != 0 {
+        return code;
+    }
+    eprintln!(
+        "catalogue: {} ({} claims, {} tier)",
+        dir.display(),
+        claims.len(),
+        a.tier
+    );
+    if let Some(p) = &out {
+        if let Err(e) = umbra::io::atomic_write(p, report::markdown(&results, &a.tier).as_bytes()) {
+            return fail(format!("cannot write {}: {e}", p.display()));
+        }
+        eprintln!("wrote {}", p.display());
+    }
+    let regressions: Vec<&str> = results.iter().filter(|r| r.regression).map(|r| r.id.as_str()).collect();
     if !regressions.is_empty() {
         eprintln!(
             "error: computed verdicts differ from the expected ones for: {}",
@@ -94,5 +117,5 @@ pub fn run(a: Args) -> i32 {
         );
         return 1;
     }
-    code
+    0
 }

@@ -1,4 +1,4 @@
-//! The edge camera (seed 4.1.2): a non-repeating half-plane occluder.
+//! The edge camera (thesis 4.1.2): a non-repeating half-plane occluder.
 
 use crate::info::dense::{mi_dense_matrix, mse_dense_matrix, scene_covariance};
 use crate::info::model::Model;
@@ -23,7 +23,7 @@ fn check(n: usize) -> Result<(), InfoError> {
     Ok(())
 }
 
-/// Seed-convention MI (bits) of the edge camera, `log2 det(I + A Q A^T / sigma^2)` with
+/// Thesis-convention MI (bits) of the edge camera, `log2 det(I + A Q A^T / sigma^2)` with
 /// `sigma^2 = (W + J/2)/n`. Dense Cholesky: relative error about `n eps cond`.
 pub fn edge_mi(n: usize, model: &Model) -> Result<f64, InfoError> {
     check(n)?;

@@ -1,4 +1,4 @@
-//! Menus of spectrally flat masks (seed 3.4, 3.5).
+//! Menus of spectrally flat masks (thesis 3.4, 3.5).
 
 use crate::families::{Family, ALL_FAMILIES};
 use crate::info::mi::mi_circulant;
@@ -62,7 +62,7 @@ pub struct MenuEntry {
     pub mask: Vec<f64>,
 }
 
-/// The seed's menu at `n = 2^K - 1` (3.5): the open aperture (scale 1) and the Singer masks at
+/// The thesis' menu at `n = 2^K - 1` (3.5): the open aperture (scale 1) and the Singer masks at
 /// every scale `2^k - 1 <= n`, stretched to `n`.
 pub fn singer_menu(n: usize) -> Result<Vec<MenuEntry>, String> {
     singer_menu_to(n, n)
@@ -135,12 +135,12 @@ pub fn flat_near(p: f64, n: usize) -> Option<(MenuEntry, Option<String>)> {
     Some((e, note))
 }
 
-/// The index of the menu entry with the largest seed-convention MI under `model`, and that MI
+/// The index of the menu entry with the largest thesis-convention MI under `model`, and that MI
 /// in bits. Ties keep the earlier (smaller-scale) entry. Exact (FFT per entry).
 pub fn best_entry(menu: &[MenuEntry], model: &Model) -> Result<(usize, f64), InfoError> {
     let mut best = (0usize, f64::NEG_INFINITY);
     for (i, e) in menu.iter().enumerate() {
-        let v = mi_circulant(&e.mask, model)?.seed_bits;
+        let v = mi_circulant(&e.mask, model)?.mi_bits;
         if v > best.1 {
             best = (i, v);
         }
@@ -148,7 +148,7 @@ pub fn best_entry(menu: &[MenuEntry], model: &Model) -> Result<(usize, f64), Inf
     Ok(best)
 }
 
-/// The scale of the best menu entry ([`best_entry`]): the seed's effective pixel count (3.4).
+/// The scale of the best menu entry ([`best_entry`]): the thesis' effective pixel count (3.4).
 pub fn winning_scale(menu: &[MenuEntry], model: &Model) -> Result<usize, InfoError> {
     Ok(menu.get(best_entry(menu, model)?.0).map_or(1, |e| e.scale))
 }

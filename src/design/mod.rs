@@ -1,7 +1,7 @@
-//! Occluder design (seed 3.4, 3.5, 3.13, 4.1.2): the candidate apertures a camera designer
+//! Occluder design (thesis 3.4, 3.5, 3.13, 4.1.2): the candidate apertures a camera designer
 //! chooses between, and their ranking by MI under given conditions.
 //!
-//! - [`menu`]: flat masks at every available scale, resampled to the resolution (the seed's
+//! - [`menu`]: flat masks at every available scale, resampled to the resolution (the thesis'
 //!   "menus" of 3.4-3.5), and the flat family nearest a requested transmissivity.
 //! - [`pinhole`]: the optimal circulant box ("pinhole") width by exhaustive 1D search (3.13).
 //! - [`edge`]: the edge camera, a non-repeating half-plane occluder (4.1.2), by the dense path.
@@ -16,7 +16,7 @@ pub mod rank;
 use crate::info::model::{DecayExponent, DecayNormaliser, Model, Noise, Normalisation, Prior};
 use crate::info::InfoError;
 
-/// The conditions of the seed's design figures (3-6, 3-7): `W = 1`, shot noise `J`, per-pixel
+/// The conditions of the thesis' design figures (3-6, 3-7): `W = 1`, shot noise `J`, per-pixel
 /// normalisation, exponential-decay prior with `u_k = 2k/n` and `Z = 1`. `beta` is clamped to
 /// `[1e-12, 1 - 1e-12]` so that grid end points stay valid.
 pub fn design_model(theta: f64, beta: f64, j: f64) -> Result<Model, InfoError> {

@@ -1,5 +1,5 @@
 //! Every candidate aperture evaluated under one set of conditions and ranked by MI
-//! (seed 3.4-3.7, 3.13, 4.1.2). This is what `umbra design` prints.
+//! (thesis 3.4-3.7, 3.13, 4.1.2). This is what `umbra design` prints.
 
 use super::edge::{edge_mi, edge_mse, MAX_EDGE_N};
 use super::menu::{best_entry, flat_near, half_menu, singer_menu};
@@ -43,7 +43,7 @@ pub struct Candidate {
     pub kind: Kind,
     /// Transmissivity.
     pub p: f64,
-    /// Seed-convention MI in bits (`log2 det(I + A Q A^T / sigma^2)`).
+    /// Thesis-convention MI in bits (`log2 det(I + A Q A^T / sigma^2)`).
     pub mi_bits: f64,
     /// `mi_bits / n`.
     pub mi_bits_per_pixel: f64,
@@ -112,8 +112,8 @@ fn circulant(
         name,
         kind,
         p: mi.p,
-        mi_bits: mi.seed_bits,
-        mi_bits_per_pixel: mi.seed_bits_per_pixel,
+        mi_bits: mi.mi_bits,
+        mi_bits_per_pixel: mi.mi_bits_per_pixel,
         mse: mse_circulant(&a, model, t)?,
         frequencies_above_noise: Some(above),
         note,
@@ -141,7 +141,7 @@ pub fn rank(n: usize, model: &Model, opt: &Options) -> Result<Ranking, InfoError
     let t = crate::info::positive("t", opt.t)?;
     let mut notes = vec![];
     let mut out = vec![];
-    // The menu (3.4): Singer masks at n = 2^K - 1 as in the seed, flat ~1/2 families otherwise.
+    // The menu (3.4): Singer masks at n = 2^K - 1 as in the thesis, flat ~1/2 families otherwise.
     let menu = if (n + 1).is_power_of_two() && n >= 3 {
         singer_menu(n).map_err(InfoError::Size)?
     } else {

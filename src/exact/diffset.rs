@@ -1,4 +1,4 @@
-//! Difference sets and exact spectral flatness (seed 3.2.2, 3.9, 3.17.2).
+//! Difference sets and exact spectral flatness (thesis 3.2.2, 3.9, 3.17.2).
 //!
 //! A 0/1 row `a` of length `v` and weight `k` is the indicator of a cyclic
 //! `(v, k, lambda)` difference set iff its periodic autocorrelation is two-level:
@@ -89,7 +89,7 @@ fn offenders(vals: &[u64], h: &BTreeMap<u64, u64>, index_offset: u64) -> Vec<(u6
 /// component is zero, `R(u, v) = A + B [u=0] + C [v=0] + D [u=0][v=0]`, then
 /// `|C_hat(i, j)|^2 = A rc [i=0][j=0] + B c [j=0] + C r [i=0] + D` exactly: four
 /// levels (DC-DC, DC-AC, AC-DC, AC-AC). This is the structure of the XOR
-/// outer product of two flat sequences (seed 3.17.2).
+/// outer product of two flat sequences (thesis 3.17.2).
 #[derive(Debug, Clone, Serialize, PartialEq, Eq)]
 pub struct Spectrum2D {
     /// Rows `r` and columns `c`.

@@ -1,5 +1,5 @@
 //! Deciding the existence of a cyclic `(v, k, lambda)` difference set by exact
-//! search (used for seed 3.2.2's "attains (3.8) iff" statement).
+//! search (used for thesis 3.2.2's "attains (3.8) iff" statement).
 //!
 //! Three tools, all exact:
 //! - **Coset projection.** If `D` is a difference set in `Z_v` and `m | v`, the

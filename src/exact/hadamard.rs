@@ -1,6 +1,6 @@
-//! Hadamard's bound in exact integer arithmetic (seed 3.2.1, eqs 3.6-3.8), the
+//! Hadamard's bound in exact integer arithmetic (thesis 3.2.1, eqs 3.6-3.8), the
 //! {0,1} -> {+-1} doubling map, and bordered Hadamard matrices with circulant core
-//! (seed 3.2.2).
+//! (thesis 3.2.2).
 
 use num_bigint::BigInt;
 use num_traits::{Signed, Zero};
@@ -49,7 +49,7 @@ pub fn bound_01_is_integer_square(n: u64) -> bool {
     &r * &r == q
 }
 
-/// The doubling map of seed 3.2.1: an `n x n` {0,1} matrix `B` becomes the
+/// The doubling map of thesis 3.2.1: an `n x n` {0,1} matrix `B` becomes the
 /// `(n+1) x (n+1)` {+-1} matrix with first row all `+1`, first column `-1` below
 /// it, and `2B - 1` in the lower right block. Its determinant is `2^n det B`
 /// (border `B` by `[1 0; 0 2B]`, then subtract the first row from the others).
@@ -67,7 +67,7 @@ pub fn doubling_map(b: &[Vec<u8>]) -> Vec<Vec<i64>> {
 
 /// The bordered {+-1} matrix of order `n + 1` from a 0/1 circulant first row of
 /// weight `(n+1)/2`: 0 -> -1 in the core `C[i][j] = a[(j-i) mod n]`, then a first row
-/// and column of `-1` (seed 3.2.2).
+/// and column of `-1` (thesis 3.2.2).
 pub fn bordered_hadamard(row: &[u8]) -> Vec<Vec<i8>> {
     let n = row.len();
     let mut h = vec![vec![-1i8; n + 1]; n + 1];
@@ -103,6 +103,70 @@ pub fn is_hadamard(h: &[Vec<i8>]) -> bool {
     })
 }
 
+/// The exact determinant of an integer matrix: Bareiss in checked `i128`, and over `BigInt`
+/// when an intermediate would overflow.
+pub fn det_exact(m: &[Vec<i64>]) -> Result<BigInt, crate::exact::det::DetError> {
+    use crate::exact::det::{bareiss_det, bareiss_det_i128};
+    match bareiss_det_i128(m) {
+        Some(d) => Ok(BigInt::from(d)),
+        None => {
+            let big: Vec<Vec<BigInt>> = m.iter().map(|r| r.iter().map(|&x| BigInt::from(x)).collect()).collect();
+            bareiss_det(&big)
+        }
+    }
+}
+
+/// Largest order [`max_det_01_exhaustive`] accepts: `C(2^7, 7)` is about `6e10` sets of rows.
+pub const MAX_EXHAUSTIVE_01_N: usize = 7;
+
+/// Maximum `|det|` over all {0,1} matrices of order `1 <= n <= 7` (OEIS A003432). Row order
+/// only changes the sign and a repeated row gives 0, so it suffices to scan the `C(2^n, n)` sets
+/// of `n` distinct rows. Exact: Bareiss on a stack array of `i128`; an overflow (impossible
+/// below the bound, whose value at `n = 7` is 32) is an error, never a zero.
+pub fn max_det_01_exhaustive(n: usize) -> Result<i64, crate::exact::det::DetError> {
+    use crate::exact::det::DetError;
+    use rayon::prelude::*;
+    if !(1..=MAX_EXHAUSTIVE_01_N).contains(&n) {
+        return Err(DetError::TooLarge(format!(
+            "the exhaustive 0/1 maximum takes 1 <= n <= {MAX_EXHAUSTIVE_01_N}; got {n}"
+        )));
+    }
+    let total = 1u32 << n;
+    fn det_bits(rows: &[u32], n: usize) -> Option<i64> {
+        let mut a = [[0i128; 8]; 8];
+        for (i, &r) in rows.iter().enumerate() {
+            for (j, slot) in a[i].iter_mut().enumerate().take(n) {
+                *slot = (r >> j & 1) as i128;
+            }
+        }
+        crate::exact::det::bareiss_in_place(&mut a[..n]).map(|d| d as i64)
+    }
+    fn scan(rows: &mut Vec<u32>, n: usize, total: u32, best: &mut i64) -> Option<()> {
+        if rows.len() == n {
+            *best = (*best).max(det_bits(rows, n)?.abs());
+            return Some(());
+        }
+        let start = rows.last().map_or(0, |&r| r + 1);
+        for r in start..total {
+            rows.push(r);
+            scan(rows, n, total, best)?;
+            rows.pop();
+        }
+        Some(())
+    }
+    let maxima: Option<Vec<i64>> = (0..total)
+        .into_par_iter()
+        .map(|first| {
+            let mut rows = vec![first];
+            let mut best = 0i64;
+            scan(&mut rows, n, total, &mut best).map(|_| best)
+        })
+        .collect();
+    maxima
+        .map(|m| m.into_iter().max().unwrap_or(0))
+        .ok_or_else(|| DetError::TooLarge(format!("i128 overflow in an order-{n} 0/1 determinant")))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -120,6 +184,27 @@ mod tests {
         let dd = bareiss_det_i128(&doubling_map(&b)).unwrap();
         assert_eq!(db, 2);
         assert_eq!(dd, 8 * db);
+    }
+
+    #[test]
+    fn exhaustive_maxima_match_oeis_a003432() {
+        // OEIS A003432 (maximal determinant of an n x n (0,1)-matrix): 1, 1, 2, 3, 5, 9.
+        let got: Vec<i64> = (1..=5).map(|n| max_det_01_exhaustive(n).unwrap()).collect();
+        assert_eq!(got, vec![1, 1, 2, 3, 5]);
+        assert!(max_det_01_exhaustive(8).is_err() && max_det_01_exhaustive(0).is_err());
+    }
+
+    #[test]
+    fn det_exact_falls_back_to_bigint() {
+        // diag(2^40, 2^40, 2^40): the product 2^120 fits i128 but the Bareiss products overflow.
+        let big = 1i64 << 40;
+        let m = vec![
+            vec![big, 0, 0, 0],
+            vec![0, big, 0, 0],
+            vec![0, 0, big, 0],
+            vec![0, 0, 0, big],
+        ];
+        assert_eq!(det_exact(&m).unwrap(), BigInt::from(2).pow(160));
     }
 
     #[test]

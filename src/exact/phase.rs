@@ -1,4 +1,4 @@
-//! Exact spectral flatness of sequences of roots of unity (seed 3.22).
+//! Exact spectral flatness of sequences of roots of unity (thesis 3.22).
 //!
 //! A sequence `d_k = zeta^(e_k)`, `zeta = exp(2 pi i / N)`, has periodic
 //! autocorrelation `R(u) = sum_k zeta^(e_k - e_(k+u))`, an element of `Z[zeta]`.

@@ -1,7 +1,7 @@
-//! Complex quadratic ("chirp", phase-array) sequences of seed 3.22.
+//! Complex quadratic ("chirp", phase-array) sequences of thesis 3.22.
 //!
 //! Entries are roots of unity `exp(2 pi i e_k / (2n))`, represented exactly by
-//! their exponents `e_k mod 2n`. Two readings of the seed's garbled formula:
+//! their exponents `e_k mod 2n`. Two readings of the thesis' garbled formula:
 //! - [`ChirpRule::ByLengthParity`] (Zadoff-Chu): `e_k = k(k-1)` for odd `n`,
 //!   `e_k = (k-1)^2` for even `n`;
 //! - [`ChirpRule::ByIndexParity`], the literal OCR reading: `e_k = k^2 - k` for odd
@@ -9,7 +9,7 @@
 //!
 //! Which of them is flat is decided exactly in [`crate::exact::phase`].
 
-/// Which reading of the seed's formula to use.
+/// Which reading of the thesis' formula to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ChirpRule {
     /// Choose the quadratic by the parity of the length `n` (Zadoff-Chu).

@@ -15,6 +15,7 @@
 //! | `lehmer-octic` | prime 8a^2+1 = 64b^2+9, a, b odd | (p, (p-1)/8, (p-9)/64) | 3.9 |
 //! | `lehmer-octic-zero` | prime 8a^2+49 = 64b^2+441, a odd, b even | (p, (p+7)/8, (p+7)/64) | 3.9 |
 
+pub mod certify;
 pub mod chirp;
 pub mod mura;
 pub mod residue;

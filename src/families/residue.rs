@@ -1,5 +1,5 @@
 //! Residue-class constructions modulo a prime: Paley (quadratic), Hall (sextic),
-//! Chowla and Lehmer (quartic, octic). Seed 3.2.2 and 3.9.
+//! Chowla and Lehmer (quartic, octic). Thesis 3.2.2 and 3.9.
 
 use super::Family;
 use crate::numtheory::{is_prime, jacobi, pow_mod, CyclotomicClasses};
@@ -100,7 +100,7 @@ pub fn paley(p: u64, with_zero: bool) -> Vec<u8> {
         .collect()
 }
 
-/// Paley sequence from Euler's criterion `i^((p-1)/2) = 1 mod p` (seed 3.2.2), an
+/// Paley sequence from Euler's criterion `i^((p-1)/2) = 1 mod p` (thesis 3.2.2), an
 /// independent computation used to check [`paley`].
 pub fn paley_by_euler(p: u64, with_zero: bool) -> Vec<u8> {
     (0..p)

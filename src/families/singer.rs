@@ -1,4 +1,4 @@
-//! Singer difference sets of length `2^m - 1` from m-sequences (seed 3.2.2).
+//! Singer difference sets of length `2^m - 1` from m-sequences (thesis 3.2.2).
 //!
 //! A primitive polynomial `f` of degree `m` over GF(2) drives a linear feedback
 //! shift register whose output has period `2^m - 1` and weight `2^(m-1)`; its

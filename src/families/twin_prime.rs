@@ -1,4 +1,4 @@
-//! Twin-prime difference sets (Stanton-Sprott 1958, Whiteman 1962), seed 3.2.2.
+//! Twin-prime difference sets (Stanton-Sprott 1958, Whiteman 1962), thesis 3.2.2.
 //!
 //! For primes `p` and `q = p + 2`, `v = pq`, identify `Z_v` with `Z_p x Z_q`.
 //! `D = { x : x = 0 mod q } u { x : x != 0 mod p, x != 0 mod q, (x/p)(x/q) = 1 }`

@@ -1,4 +1,4 @@
-//! The XOR outer product of two 0/1 sequences (seed 3.17.2): `C[i][j] = a_i xor b_j`.
+//! The XOR outer product of two 0/1 sequences (thesis 3.17.2): `C[i][j] = a_i xor b_j`.
 //!
 //! For flat `a` (length `n`, weight `(n+1)/2`) and `b` (length `m`, weight
 //! `(m+1)/2`), writing `s = 1 - 2a`, `t = 1 - 2b` gives `C = (1 - s t^T) / 2`, so

@@ -1,4 +1,4 @@
-//! Standard apertures as masks of length `n` (seed 3.7, 3.13, 4.1.2).
+//! Standard apertures as masks of length `n` (thesis 3.7, 3.13, 4.1.2).
 
 use super::InfoError;
 
@@ -7,7 +7,7 @@ pub fn pinhole(n: usize) -> Result<Vec<f64>, InfoError> {
     box_aperture(n, 1)
 }
 
-/// Circulant box ("circulant pinhole") of `m` open cells, `p = m/n`, seed 3.13:
+/// Circulant box ("circulant pinhole") of `m` open cells, `p = m/n`, thesis 3.13:
 /// `|a_hat_k|^2 = sin^2(pi k m / n) / sin^2(pi k / n)` exactly for `k != 0`, `m^2` at `k = 0`.
 pub fn box_aperture(n: usize, m: usize) -> Result<Vec<f64>, InfoError> {
     if n < 2 || m == 0 || m > n {
@@ -32,7 +32,7 @@ pub fn box_power_spectrum(n: usize, m: usize) -> Vec<f64> {
         .collect()
 }
 
-/// Edge occluder (half-open), seed 4.1.2: the first `ceil(n/2)` cells open.
+/// Edge occluder (half-open), thesis 4.1.2: the first `ceil(n/2)` cells open.
 pub fn edge(n: usize) -> Result<Vec<f64>, InfoError> {
     box_aperture(n, n.div_ceil(2))
 }

@@ -52,7 +52,7 @@ fn check_size(n: usize) -> Result<(), InfoError> {
     Ok(())
 }
 
-/// Seed-convention MI (bits) of a general transfer matrix `A` with covariance `Q` and noise `sigma2`.
+/// Thesis-convention MI (bits) of a general transfer matrix `A` with covariance `Q` and noise `sigma2`.
 pub fn mi_dense_matrix(a: &DMatrix<f64>, q: &DMatrix<f64>, sigma2: f64) -> Result<f64, InfoError> {
     let n = a.nrows();
     let m = DMatrix::identity(n, n) + a * q * a.transpose() / sigma2;
@@ -62,7 +62,7 @@ pub fn mi_dense_matrix(a: &DMatrix<f64>, q: &DMatrix<f64>, sigma2: f64) -> Resul
     Ok(2.0 * chol.l().diagonal().iter().map(|x| x.ln()).sum::<f64>() / std::f64::consts::LN_2)
 }
 
-/// Seed-convention MI (bits) of the circulant mask by the dense path.
+/// Thesis-convention MI (bits) of the circulant mask by the dense path.
 pub fn mi_dense(a: &[f64], model: &Model) -> Result<f64, InfoError> {
     let p = check_mask(a)?;
     check_size(a.len())?;
@@ -95,4 +95,16 @@ pub fn mse_dense_matrix(a: &DMatrix<f64>, q: &DMatrix<f64>, sigma2: f64) -> Resu
     let chol = nalgebra::Cholesky::new(s)
         .ok_or_else(|| InfoError::Accuracy("A Q A^T + sigma^2 I is not positive definite".into()))?;
     Ok(q.trace() - (aq.transpose() * chol.solve(&aq)).trace())
+}
+
+/// Modes an observation resolves above the noise: the eigenvalues of `A Q A^T / sigma^2` that
+/// are at least `threshold` (at 1, each such mode carries at least one bit in the thesis'
+/// convention). Dense symmetric eigen-decomposition, `O(m^3)` for `m` observations.
+pub fn resolved_modes_dense(a: &DMatrix<f64>, q: &DMatrix<f64>, sigma2: f64, threshold: f64) -> usize {
+    let g = a * q * a.transpose() / sigma2;
+    nalgebra::SymmetricEigen::new(g)
+        .eigenvalues
+        .iter()
+        .filter(|&&l| l >= threshold)
+        .count()
 }

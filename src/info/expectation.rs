@@ -1,8 +1,8 @@
-//! Finite-n expected MI of random on-off masks in the form of the seed's Lemma 3.7.1 /
+//! Finite-n expected MI of random on-off masks in the form of the thesis' Lemma 3.7.1 /
 //! eq 3.23: the DC term exactly (its magnitude is the number of open cells,
 //! `K ~ Binomial(n, p)`), plus, for each AC frequency, the expectation under the
 //! Gaussian law `|a_hat_k|^2 = n p(1-p) E`, `E ~ Exp(1)` (chi-squared with two degrees of
-//! freedom over 2). The AC law is exact for Gaussian entries and conjectured (the seed's
+//! freedom over 2). The AC law is exact for Gaussian entries and conjectured (the thesis'
 //! universality conjecture) for Bernoulli ones; Monte Carlo tests it.
 //!
 //! Accuracy: the Binomial sum and `e^x E1(x)` are accurate to about `1e-14` relative.
@@ -13,7 +13,7 @@ use super::InfoError;
 use statrs::distribution::{Binomial, Discrete};
 use std::f64::consts::LN_2;
 
-/// Expected seed-convention MI per pixel (bits) of a Bernoulli(`p`) mask of length `n`.
+/// Expected thesis-convention MI per pixel (bits) of a Bernoulli(`p`) mask of length `n`.
 pub fn onoff_expected_per_pixel(n: usize, p: f64, model: &Model) -> Result<f64, InfoError> {
     if !(p > 0.0 && p < 1.0) {
         return Err(InfoError::Domain {

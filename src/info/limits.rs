@@ -1,5 +1,5 @@
-//! Closed-form `n -> infinity` limits (seed 3.7; conventions.md 3, 4). All in bits,
-//! seed convention (no factor 1/2). "Per pixel" means `lim I/n` with `d_i = theta`;
+//! Closed-form `n -> infinity` limits (thesis 3.7; docs/conventions.md 3-5). All in bits,
+//! thesis convention (no factor 1/2). "Per pixel" means `lim I/n` with `d_i = theta`;
 //! "total" means `lim I` with `d_i = theta / n`.
 //!
 //! Accuracy: every function here is accurate to about `1e-14` relative or better
@@ -40,7 +40,7 @@ pub fn onoff_per_pixel(p: f64, gamma_p: f64) -> f64 {
     expected_ln1p_exp(p * (1.0 - p) * gamma_p) / LN_2
 }
 
-/// The seed's printed Prop 3.7.2: `E log2(1 + alpha_p gamma_p X^2)` with
+/// The thesis' printed Prop 3.7.2: `E log2(1 + alpha_p gamma_p X^2)` with
 /// `alpha_p = p(1-p)/2` and `X` of density `|x| e^(-x^2)`, so `X^2 ~ Exp(1)`.
 pub fn onoff_per_pixel_as_printed(p: f64, gamma_p: f64) -> f64 {
     expected_ln1p_exp(p * (1.0 - p) / 2.0 * gamma_p) / LN_2
@@ -51,7 +51,7 @@ pub fn uniform_per_pixel(gamma_half: f64) -> f64 {
     expected_ln1p_exp(gamma_half / 12.0) / LN_2
 }
 
-/// The seed's printed (3.16): `1/24` in place of `1/12`.
+/// The thesis' printed (3.16): `1/24` in place of `1/12`.
 pub fn uniform_per_pixel_as_printed(gamma_half: f64) -> f64 {
     expected_ln1p_exp(gamma_half / 24.0) / LN_2
 }
@@ -137,4 +137,31 @@ pub fn gap_onoff_uniform() -> f64 {
 /// High-SNR gap between flat and random on-off masks at the same `p`: `gamma_E / ln 2`.
 pub fn gap_flat_onoff() -> f64 {
     EULER_GAMMA / LN_2
+}
+
+/// The limit of the AC mean `(1/n) sum_(k != 0) d_k / theta` of a prior's spectrum:
+/// `int_0^1 beta^u / Z du = (1 - beta) / (Z ln(1/beta))` for exponential decay, 1 for IID.
+pub fn prior_ac_mean(prior: &super::model::Prior) -> f64 {
+    match *prior {
+        super::model::Prior::Iid => 1.0,
+        super::model::Prior::ExpDecay { beta, .. } => (1.0 - beta) / (prior.z() * -beta.ln()),
+    }
+}
+
+/// Total normalisation (`d_i = theta beta^(u_i) / (Z n)`), any mask of transmissivity `p`
+/// whose AC power obeys Parseval (flat masks exactly, random masks in expectation),
+/// `n -> infinity`: `log2(1 + p^2 gamma_p) + p(1-p) gamma_p m / ln 2` with `m` the prior's AC
+/// mean ([`prior_ac_mean`]). Every AC term is small, so only the mean of the spectrum counts;
+/// the DC term keeps its full value. At `p = 1/2`, IID: (3.11); exponential decay, `Z = 1`:
+/// (3.20).
+pub fn parseval_total(p: f64, theta: f64, noise: &super::model::Noise, prior: &super::model::Prior) -> f64 {
+    let g = noise.gamma(theta, p);
+    (p * p * g).ln_1p() / LN_2 + p * (1.0 - p) * g * prior_ac_mean(prior) / LN_2
+}
+
+/// Finite-`n` prediction of the per-pixel MI from an AC limit: `(n-1)/n` of the AC limit
+/// `ac` plus the DC term's share `log2(1 + n p^2 gamma_p) / n` (the DC magnitude is `p n`).
+pub fn finite_n_per_pixel(n: usize, p: f64, gamma_p: f64, ac: f64) -> f64 {
+    let nf = n as f64;
+    ac * (nf - 1.0) / nf + (gamma_p * p * p * nf).ln_1p() / LN_2 / nf
 }

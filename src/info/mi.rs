@@ -2,7 +2,7 @@
 //!
 //! With `A = C(a)/n` and `sigma^2 = (W + pJ)/n`, the frequency-`k` SNR is
 //! `s_k = d_k |a_hat_k|^2 / (n (W + p J))`, and
-//! - MI (seed convention, bits) `= sum_k log2(1 + s_k)` (Shannon: half);
+//! - MI (thesis convention, bits) `= sum_k log2(1 + s_k)` (Shannon: half);
 //! - LMMSE error with exposure `t` (noise `sigma^2 / t`) `= sum_k [1/d_k + t |a_hat_k|^2 / (n (W + pJ))]^-1`.
 //!
 //! Terms use `ln_1p` and are added by compensated summation, so nothing overflows or
@@ -22,19 +22,19 @@ pub struct MiValue {
     pub n: usize,
     /// Transmissivity `p = mean(a)`.
     pub p: f64,
-    /// The seed's convention, `log2 det(I + A Q A^T / sigma^2)`, bits.
-    pub seed_bits: f64,
-    /// Shannon's MI, bits (half of `seed_bits`).
+    /// The thesis' convention, `log2 det(I + A Q A^T / sigma^2)`, bits.
+    pub mi_bits: f64,
+    /// Shannon's MI, bits (half of `mi_bits`).
     pub shannon_bits: f64,
-    /// `seed_bits / n`.
-    pub seed_bits_per_pixel: f64,
+    /// `mi_bits / n`.
+    pub mi_bits_per_pixel: f64,
 }
 
 impl MiValue {
     /// The value in a convention.
     pub fn bits(&self, c: Convention) -> f64 {
         match c {
-            Convention::Seed => self.seed_bits,
+            Convention::LogDet => self.mi_bits,
             Convention::Shannon => self.shannon_bits,
         }
     }
@@ -98,7 +98,7 @@ pub fn frequency_snrs(a: &[f64], model: &Model) -> Result<Vec<f64>, InfoError> {
 }
 
 /// `|a_hat_k|^2` for `k = 0..=n/2` only (the rest mirror them), from a real-input FFT.
-fn half_power_spectrum(a: &[f64]) -> Vec<f64> {
+pub fn half_power_spectrum(a: &[f64]) -> Vec<f64> {
     let n = a.len();
     let fft = plan(n);
     let mut input = a.to_vec();
@@ -117,7 +117,6 @@ pub fn mi_circulant(a: &[f64], model: &Model) -> Result<MiValue, InfoError> {
     let p = check_mask(a)?;
     let n = a.len();
     let half = half_power_spectrum(a);
-    let denom = n as f64 * model.noise.power(p);
     let d: Option<Vec<f64>> = match model.prior {
         super::model::Prior::Iid => None,
         _ => Some(model.scene_spectrum(n)?),
@@ -126,19 +125,35 @@ pub fn mi_circulant(a: &[f64], model: &Model) -> Result<MiValue, InfoError> {
         super::model::Normalisation::Total => model.theta / n as f64,
         super::model::Normalisation::PerPixel => model.theta,
     };
-    let term = |k: usize| {
-        let dk = d.as_ref().map_or(d_iid, |d| d[k]);
-        let mult = if k == 0 || 2 * k == n { 1.0 } else { 2.0 };
-        mult * (dk * half[k] / denom).ln_1p()
-    };
-    let seed_bits = super::accurate_sum((0..half.len()).map(term)) / std::f64::consts::LN_2;
+    let mi_bits = mi_half(&half, n, |k| d.as_ref().map_or(d_iid, |d| d[k]), model.noise.power(p));
     Ok(MiValue {
         n,
         p,
-        seed_bits,
-        shannon_bits: seed_bits / 2.0,
-        seed_bits_per_pixel: seed_bits / n as f64,
+        mi_bits,
+        shannon_bits: mi_bits / 2.0,
+        mi_bits_per_pixel: mi_bits / n as f64,
     })
+}
+
+/// The number of frequencies a circulant mask resolves above the noise: `#{k : s_k >= threshold}`
+/// with `s_k = d_k |a_hat_k|^2 / (n (W + pJ))` (at `threshold = 1` each such frequency carries at
+/// least one bit in the thesis' convention). One of the readings of "effective pixels"
+/// (`docs/conventions.md`).
+pub fn resolved_modes(a: &[f64], model: &Model, threshold: f64) -> Result<usize, InfoError> {
+    Ok(frequency_snrs(a, model)?.iter().filter(|&&s| s >= threshold).count())
+}
+
+/// Thesis-convention MI in bits from a half power spectrum `|a_hat_k|^2`, `k = 0..=n/2`, of a
+/// length-`n` mask: `sum_k log2(1 + d_k |a_hat_k|^2 / (n (W + pJ)))`, each `0 < k < n/2` counted
+/// twice (the spectrum and the prior are symmetric). `noise_power` is `W + pJ`. Compensated sum.
+/// Lets a search evaluate many conditions on spectra computed once.
+pub fn mi_half(half: &[f64], n: usize, d: impl Fn(usize) -> f64, noise_power: f64) -> f64 {
+    let denom = n as f64 * noise_power;
+    let term = |k: usize| {
+        let mult = if k == 0 || 2 * k == n { 1.0 } else { 2.0 };
+        mult * (d(k) * half[k] / denom).ln_1p()
+    };
+    super::accurate_sum((0..half.len()).map(term)) / std::f64::consts::LN_2
 }
 
 /// LMMSE error (trace of the posterior covariance) with exposure time `t > 0`.

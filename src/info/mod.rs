@@ -1,8 +1,8 @@
-//! Numerical information theory of masks (seed 3.1, 3.6-3.10; conventions.md 1-5).
+//! Numerical information theory of masks (thesis 3.1, 3.6-3.10; docs/conventions.md 1-6).
 //!
 //! Conventions, named everywhere: the transfer matrix is `A = C(a) / n`; eigenvalues of
 //! `A` are `a_hat_k / n` with `a_hat` the unnormalised DFT of the mask; noise variance
-//! `sigma^2 = (W + p J) / n`; MI in bits, by default the seed's `log2 det(I + A Q A^T / sigma^2)`
+//! `sigma^2 = (W + p J) / n`; MI in bits, by default the thesis' `log2 det(I + A Q A^T / sigma^2)`
 //! (no factor 1/2), with Shannon's value (half of it) beside it. Scene normalisation is
 //! explicit: [`model::Normalisation::Total`] (`d_i = theta / n`) or
 //! [`model::Normalisation::PerPixel`] (`d_i = theta`).

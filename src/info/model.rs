@@ -1,7 +1,7 @@
-//! The imaging model as types (seed 1.4, 3.1; conventions.md 1, 4).
+//! The imaging model as types (thesis 1.4, 3.1; docs/conventions.md 1-4).
 
 use super::{nonneg, positive, InfoError};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Noise: ambient power `W` and total scene intensity `J` (shot noise); `sigma^2 = (W + p J)/n`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -31,14 +31,14 @@ impl Noise {
         self.w + p * self.j
     }
 
-    /// The SNR term `gamma_p = theta / (W + p J)` (seed 3.7.1).
+    /// The SNR term `gamma_p = theta / (W + p J)` (thesis 3.7.1).
     pub fn gamma(&self, theta: f64, p: f64) -> f64 {
         theta / self.power(p)
     }
 }
 
 /// Scene normalisation.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Normalisation {
     /// `d_i = theta / n`: the scene's total variance is fixed; the MI stays bounded.
@@ -48,17 +48,17 @@ pub enum Normalisation {
 }
 
 /// MI convention.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Convention {
-    /// The seed's `log2 det(I + A Q A^T / sigma^2)`, no factor 1/2.
-    Seed,
-    /// Shannon's mutual information of the real Gaussian channel: half the seed's value.
+    /// The thesis' `log2 det(I + A Q A^T / sigma^2)`, no factor 1/2.
+    LogDet,
+    /// Shannon's mutual information of the real Gaussian channel: half the thesis' value.
     Shannon,
 }
 
 /// How `u_k` runs over the half spectrum in the exponential-decay prior.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum DecayExponent {
     /// `u_k = 2k / n`.
@@ -68,7 +68,7 @@ pub enum DecayExponent {
 }
 
 /// Normaliser `Z` of the exponential-decay prior.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum DecayNormaliser {
     /// `Z = 1`.
@@ -83,7 +83,7 @@ pub enum DecayNormaliser {
 pub enum Prior {
     /// IID scene: every `d_i = 1`.
     Iid,
-    /// Exponential decay (seed 1.4.2): `d_1 = 1`, `d_(k+1) = d_(n-k+1) = beta^(u_k) / Z`.
+    /// Exponential decay (thesis 1.4.2): `d_1 = 1`, `d_(k+1) = d_(n-k+1) = beta^(u_k) / Z`.
     ExpDecay {
         /// Correlation parameter, `0 < beta < 1`.
         beta: f64,
@@ -129,23 +129,35 @@ impl Prior {
 
     /// The unscaled spectrum `d_0..d_(n-1)` (index 0 = DC), symmetric `d_k = d_(n-k)`.
     pub fn spectrum(&self, n: usize) -> Result<Vec<f64>, InfoError> {
-        if n < 2 {
-            return Err(InfoError::Size(format!("n = {n}: a scene needs at least 2 pixels")));
+        self.spectrum_on_grid(n, n)
+    }
+
+    /// The spectrum on a grid of `n` pixels of the scene whose exponent runs over a reference
+    /// grid of `reference` pixels: `u_k` is computed with `reference` in place of `n`, so that
+    /// frequency `k` (cycles per scene width) keeps the same variance on every grid. This is how
+    /// one continuous scene is represented at several resolutions (`docs/conventions.md`).
+    pub fn spectrum_on_grid(&self, n: usize, reference: usize) -> Result<Vec<f64>, InfoError> {
+        if n < 2 || reference < 2 {
+            return Err(InfoError::Size(format!(
+                "n = {n}, reference {reference}: a scene needs at least 2 pixels"
+            )));
         }
         Ok(match *self {
             Prior::Iid => vec![1.0; n],
             Prior::ExpDecay { beta, exponent, .. } => {
                 let z = self.z();
-                let half = (n - 1) / 2;
+                let half = (reference - 1) / 2;
                 let mut d = vec![0.0; n];
                 d[0] = 1.0;
                 for (k, dk) in d.iter_mut().enumerate().skip(1) {
                     let kk = k.min(n - k); // symmetric index 1..=n/2
                     let u = match exponent {
-                        DecayExponent::TwoKOverN => 2.0 * kk as f64 / n as f64,
-                        DecayExponent::ZeroToOne if half > 1 => ((kk - 1) as f64 / (half - 1) as f64).min(1.0),
+                        DecayExponent::TwoKOverN => 2.0 * kk as f64 / reference as f64,
+                        DecayExponent::ZeroToOne if half > 1 => (kk - 1) as f64 / (half - 1) as f64,
                         DecayExponent::ZeroToOne => 0.0,
                     };
+                    // On the reference grid itself u stays in [0, 1]; finer grids continue the decay.
+                    let u = if n == reference { u.min(1.0) } else { u };
                     *dk = beta.powf(u) / z;
                 }
                 d
@@ -188,3 +200,19 @@ impl Model {
         Ok(self.prior.spectrum(n)?.into_iter().map(|d| d * scale).collect())
     }
 }
+
+/// `Display` by the name used in claim files, scene files and JSON (kebab-case).
+macro_rules! display_kebab {
+    ($t:ty) => {
+        impl std::fmt::Display for $t {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                let v = serde_json::to_value(self).map_err(|_| std::fmt::Error)?;
+                f.write_str(v.as_str().unwrap_or("?"))
+            }
+        }
+    };
+}
+display_kebab!(Normalisation);
+display_kebab!(Convention);
+display_kebab!(DecayExponent);
+display_kebab!(DecayNormaliser);

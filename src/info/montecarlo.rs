@@ -49,7 +49,7 @@ pub struct Estimate {
     pub samples: usize,
 }
 
-/// Mean per-pixel seed-convention MI over `samples` random masks of length `n`.
+/// Mean per-pixel thesis-convention MI over `samples` random masks of length `n`.
 pub fn mi_per_pixel(
     mask: RandomMask,
     n: usize,
@@ -66,7 +66,7 @@ pub fn mi_per_pixel(
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
             rng.set_stream(s as u64 + 1);
             let a = mask.sample(n, &mut rng);
-            mi_circulant(&a, model).map(|m| m.seed_bits_per_pixel)
+            mi_circulant(&a, model).map(|m| m.mi_bits_per_pixel)
         })
         .collect();
     let v = vals?;

@@ -1,4 +1,4 @@
-//! Toeplitz (non-repeating) transfer matrices and the Szego / Avram-Parter theorem (seed 3.14).
+//! Toeplitz (non-repeating) transfer matrices and the Szego / Avram-Parter theorem (thesis 3.14).
 //!
 //! A non-repeating mask of length `2n - 1` gives the `n x n` Toeplitz matrix
 //! `T_ij = a[i - j + n - 1]` (`A = T / n`). Avram-Parter: for a *fixed* symbol
@@ -91,7 +91,7 @@ pub fn parter_limit(coeffs: &[(i64, f64)], f: impl Fn(f64) -> f64, tol: f64) -> 
 /// The same mean by the periodic trapezoid rule on `m` points (FFT of the zero-padded
 /// coefficients): exact for trigonometric polynomials of degree `< m`, and spectrally
 /// accurate for smooth `F`; compare `m` and `2m` to bound its error. For symbols whose degree
-/// grows with `n` (the seed's mask families), where adaptive quadrature would need thousands
+/// grows with `n` (the thesis' mask families), where adaptive quadrature would need thousands
 /// of oscillations resolved.
 pub fn parter_trapezoid(coeffs: &[(i64, f64)], f: impl Fn(f64) -> f64, m: usize) -> f64 {
     use rustfft::{num_complex::Complex, FftPlanner};
@@ -103,7 +103,7 @@ pub fn parter_trapezoid(coeffs: &[(i64, f64)], f: impl Fn(f64) -> f64, m: usize)
     super::accurate_sum(buf.iter().map(|z| f(z.norm()))) / m as f64
 }
 
-/// Seed-convention MI (bits) of the non-repeating mask `a` of length `2n - 1`:
+/// Thesis-convention MI (bits) of the non-repeating mask `a` of length `2n - 1`:
 /// `log2 det(I + A Q A^T / sigma^2)` with `A = T / n`, `sigma^2 = (W + pJ)/n` and `p` the
 /// mean of `a`. Dense Cholesky (relative error about `n eps cond`).
 pub fn mi_toeplitz(a: &[f64], model: &Model) -> Result<f64, InfoError> {
@@ -136,6 +136,24 @@ pub fn mi_toeplitz_svd(t: &DMatrix<f64>, p: f64, model: &Model) -> Result<f64, I
         / std::f64::consts::LN_2)
 }
 
+/// The Toeplitz coefficients `(k, 1)` of a non-repeating box of `width` open cells starting at
+/// offset 0 (thesis 3.14's wide pinhole; `A = T / n` has entries 0 or `1/n`).
+pub fn box_coefficients(width: usize) -> Vec<(i64, f64)> {
+    (0..width.max(1) as i64).map(|k| (k, 1.0)).collect()
+}
+
+/// The Toeplitz coefficients of a non-repeating random on-off mask of `2n - 1` cells, each
+/// open with probability `p`, from stream `n` of the ChaCha8 generator seeded with `seed`.
+pub fn random_coefficients(n: usize, p: f64, seed: u64) -> Vec<(i64, f64)> {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(n as u64);
+    (-(n as i64) + 1..n as i64)
+        .filter(|_| rng.random::<f64>() < p)
+        .map(|k| (k, 1.0))
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -155,7 +173,7 @@ mod tests {
             (&t - &dense_c).abs().max() < 1e-12,
             "the periodic extension is the circulant"
         );
-        let fft = crate::info::mi::mi_circulant(&row, &model).unwrap().seed_bits;
+        let fft = crate::info::mi::mi_circulant(&row, &model).unwrap().mi_bits;
         let svd = mi_toeplitz_svd(&t, row.iter().sum::<f64>() / n as f64, &model).unwrap();
         assert!((fft - svd).abs() < 1e-9 * fft, "{fft} vs {svd}");
     }

@@ -140,17 +140,14 @@ fn ln_p_bound(n: usize, k: usize) -> f64 {
     (n as f64 - 1.0) / 2.0 * ((k * (n - k)) as f64 / (n - 1) as f64).ln()
 }
 
-/// Exact `P = |det circ(a)| / k` of a 0/1 row of weight `k`.
-pub fn exact_p(row: &[u8]) -> BigInt {
+/// Exact `P = |det circ(a)| / k` of a 0/1 row of weight `k` (0 for the zero row).
+pub fn exact_p(row: &[u8]) -> Result<BigInt, crate::exact::det::DetError> {
     let r: Vec<i64> = row.iter().map(|&b| b as i64).collect();
     let k: i64 = r.iter().sum();
     if k == 0 {
-        return BigInt::zero();
+        return Ok(BigInt::zero());
     }
-    Multimodular
-        .det(&r)
-        .map(|d| d.abs() / BigInt::from(k))
-        .unwrap_or_default()
+    Multimodular.det(&r).map(|d| d.abs() / BigInt::from(k))
 }
 
 /// The two objectives from `P` at weight `k`: `(n - k) P` and `|n - 2k| 2^(n-1) P`.
@@ -188,6 +185,7 @@ struct ChunkOut {
     best_pm: Option<Best>,
     words: u64,
     exact: u64,
+    error: Option<String>,
 }
 
 struct ChunkVisitor<'a> {
@@ -217,7 +215,13 @@ impl Visitor for ChunkVisitor<'_> {
             return;
         }
         self.out.exact += 1;
-        let p = exact_p(a);
+        let p = match exact_p(a) {
+            Ok(p) => p,
+            Err(e) => {
+                self.out.error.get_or_insert(format!("exact determinant of {a:?}: {e}"));
+                return;
+            }
+        };
         if p.is_zero() {
             return;
         }
@@ -369,6 +373,10 @@ pub fn search(opts: &SearchOptions, progress: &(dyn Fn(usize, usize) + Sync)) ->
             out: ChunkOut::default(),
         };
         walk_chunk(n, c, &mut v);
+        if let Some(e) = v.out.error.take() {
+            save_err.lock().expect("lock").get_or_insert(SearchError::Det(e));
+            return;
+        }
         let mut g = shared.lock().expect("lock");
         let (st, dn, last) = &mut *g;
         st.best01 = Best::combine(st.best01.take(), v.out.best01);

@@ -31,14 +31,23 @@ pub struct GapRow {
 }
 
 /// Compute the rows for `n` in `ns`; the exhaustive optimum only for `n <= exhaustive_max`.
-pub fn gap_rows(ns: &[usize], exhaustive_max: usize, restarts: usize, random: usize, seed: u64) -> Vec<GapRow> {
+/// A failed exhaustive search is an error, never a missing optimum.
+pub fn gap_rows(
+    ns: &[usize],
+    exhaustive_max: usize,
+    restarts: usize,
+    random: usize,
+    seed: u64,
+) -> Result<Vec<GapRow>, super::SearchError> {
     ns.par_iter()
         .map(|&n| {
             let (optimum, optimum_value) = if n <= exhaustive_max {
-                let r = search(&SearchOptions::new(n), &|_, _| {}).ok();
-                match r.and_then(|r| r.best01) {
+                let r = search(&SearchOptions::new(n), &|_, _| {})?;
+                match r.best01 {
                     Some(b) => {
-                        let v: BigInt = b.value.parse().unwrap_or_default();
+                        let v: BigInt = b.value.parse().map_err(|_| {
+                            super::SearchError::Det(format!("n = {n}: value {:?} is not an integer", b.value))
+                        })?;
                         (Some(ratio_to_hadamard_01(&v, n as u64)), Some(b.value))
                     }
                     None => (None, None),
@@ -53,7 +62,7 @@ pub fn gap_rows(ns: &[usize], exhaustive_max: usize, restarts: usize, random: us
             let r: Vec<f64> = (0..random)
                 .map(|_| ratio_to_hadamard_01(&exact_abs_det(&random_row(n, &mut rng)), n as u64))
                 .collect();
-            GapRow {
+            Ok(GapRow {
                 n,
                 optimum,
                 optimum_value,
@@ -61,7 +70,7 @@ pub fn gap_rows(ns: &[usize], exhaustive_max: usize, restarts: usize, random: us
                 greedy_best: g.iter().copied().fold(0.0, f64::max),
                 random_mean: r.iter().sum::<f64>() / r.len().max(1) as f64,
                 samples: (restarts, random),
-            }
+            })
         })
         .collect()
 }

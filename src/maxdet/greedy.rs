@@ -1,7 +1,7 @@
 //! Greedy bit-flip search and random rows for binary circulant determinants
-//! (seed 3.3, Fig 3-4).
+//! (thesis 3.3, Fig 3-4).
 //!
-//! Greedy, as the seed describes it: pick a bit uniformly at random; flip it if
+//! Greedy, as the thesis describes it: pick a bit uniformly at random; flip it if
 //! that increases `|det circ(a)|`; stop after `3n` consecutive checks without an
 //! improvement. "Increases" is decided on `ln |det|` in floating point (the
 //! spectrum is updated in O(n) per check) with a relative margin of 1e-9, so a
@@ -115,12 +115,13 @@ pub fn greedy(n: usize, rng: &mut ChaCha8Rng) -> Vec<u8> {
     greedy_from(start, rng).0
 }
 
-/// Exact `|det circ(row)|`.
+/// Exact `|det circ(row)|` of a non-empty 0/1 row (multimodular; it fails only for an empty
+/// row or one beyond its size limit, and then this panics rather than return a wrong zero).
 pub fn exact_abs_det(row: &[u8]) -> BigInt {
     Multimodular
         .det(&row.iter().map(|&b| b as i64).collect::<Vec<_>>())
         .map(|d| d.abs())
-        .unwrap_or_default()
+        .unwrap_or_else(|e| panic!("exact determinant of a {}-cell row: {e}", row.len()))
 }
 
 /// Exact lower bounds for the {0,1} and {+-1} maxima from `2n` seeded greedy runs
@@ -131,7 +132,8 @@ pub fn lower_bounds(n: usize, seed: u64) -> (BigInt, BigInt) {
     for _ in 0..2 * n {
         let row = greedy(n, &mut rng);
         let k = row.iter().filter(|&&b| b == 1).count();
-        let p = exact_p(&row);
+        // A failed determinant contributes nothing: 0 is always a valid lower bound.
+        let p = exact_p(&row).unwrap_or_default();
         // (n - min(k, n-k)) P is the better of the row and its complement.
         let (v01, vpm) = objectives(n, k.min(n - k), &p);
         b01 = b01.max(v01);

@@ -1,4 +1,4 @@
-//! Grey (non-binary) circulants of maximal determinant (seed 3.7.3): maximise
+//! Grey (non-binary) circulants of maximal determinant (thesis 3.7.3): maximise
 //! `ln |det C(a)| = sum_k ln |a_hat_k|` over `a in [0, 1]^n` by coordinate ascent.
 //!
 //! Unlike a general matrix, whose determinant is affine in each entry (so its maximum over a

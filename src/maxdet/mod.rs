@@ -1,4 +1,4 @@
-//! Maximal determinants of binary circulants (seed 3.2.2, 3.3): exhaustive
+//! Maximal determinants of binary circulants (thesis 3.2.2, 3.3): exhaustive
 //! search over Lyndon words, greedy bit-flip search, random rows, and the
 //! satellite statistics of the greedy landscape.
 //!
@@ -7,6 +7,7 @@
 //! `1 - 2a` has `|det| = |n - 2k| 2^(n-1) P`. One pass over the aperiodic necklaces
 //! of weight `k <= n/2` therefore solves both the {0,1} and the {+-1} problem.
 
+pub mod attainment;
 pub mod checkpoint;
 pub mod exhaustive;
 pub mod gap;
@@ -31,12 +32,16 @@ pub enum SearchError {
     Merge(String),
     /// An output file could not be written.
     Io(String),
+    /// An exact determinant could not be computed (never counted as zero).
+    Det(String),
 }
 
 impl std::fmt::Display for SearchError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Self::BadN(s) | Self::BadShard(s) | Self::Checkpoint(s) | Self::Merge(s) | Self::Io(s) => write!(f, "{s}"),
+            Self::BadN(s) | Self::BadShard(s) | Self::Checkpoint(s) | Self::Merge(s) | Self::Io(s) | Self::Det(s) => {
+                write!(f, "{s}")
+            }
         }
     }
 }

@@ -1,4 +1,4 @@
-//! Satellites of the greedy landscape (seed 3.3, Fig 3-5).
+//! Satellites of the greedy landscape (thesis 3.3, Fig 3-5).
 //!
 //! A local optimum of greedy search is a row none of whose `n` one-bit neighbours
 //! has a strictly larger `|det|` (greedy stops at exactly these rows). If `L(n)` of
@@ -104,4 +104,28 @@ pub fn fit_growth(rows: &[SatelliteRow]) -> (f64, (f64, f64)) {
     let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.n as f64, r.satellites)).collect();
     let (b, (lo, hi)) = super::gap::log_slope(&pts);
     (b.exp(), (lo.exp(), hi.exp()))
+}
+
+/// Restarted greedy search, measured: for each of `trials` independent runs (ChaCha8 streams of
+/// `seed`), the number of greedy runs from uniformly random rows until one ends at a row whose
+/// exact `|det|` equals `optimum` (the exhaustive maximum). `cap` bounds the runs per trial; a
+/// trial that hits the cap is reported as `None`, never as a success.
+pub fn restarts_to_optimum(
+    n: usize,
+    optimum: &num_bigint::BigInt,
+    trials: u64,
+    seed: u64,
+    cap: u64,
+) -> Vec<Option<u64>> {
+    (0..trials)
+        .into_par_iter()
+        .map(|t| {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (n as u64) << 32);
+            rng.set_stream(t + 1);
+            (1..=cap).find(|_| {
+                let row = super::greedy::greedy(n, &mut rng);
+                exact_abs_det(&row) == *optimum
+            })
+        })
+        .collect()
 }

@@ -1,5 +1,5 @@
 //! Legendre and Jacobi symbols, Euler's criterion, primitive roots and the
-//! cyclotomic classes of order `e` (seed 3.2.2 for quadratic residues, 3.9 for
+//! cyclotomic classes of order `e` (thesis 3.2.2 for quadratic residues, 3.9 for
 //! quartic and octic residues).
 
 use super::modarith::{mul_mod, pow_mod};
@@ -39,7 +39,7 @@ pub fn jacobi(a: u64, n: u64) -> Result<i8, NumberTheoryError> {
     Ok(if n == 1 { t } else { 0 })
 }
 
-/// Euler's criterion: `a^((p-1)/2) mod p`, mapped to `{-1, 0, 1}` (seed 3.2.2).
+/// Euler's criterion: `a^((p-1)/2) mod p`, mapped to `{-1, 0, 1}` (thesis 3.2.2).
 /// For an odd prime `p` this equals the Legendre symbol.
 pub fn euler_criterion(a: u64, p: u64) -> Result<i8, NumberTheoryError> {
     if p < 3 || !is_prime(p) {

@@ -1,4 +1,4 @@
-//! The naive square discretisation of an off-halfway occluder (seed 3.11, Fig 3-21 middle):
+//! The naive square discretisation of an off-halfway occluder (thesis 3.11, Fig 3-21 middle):
 //! `n x n`, each entry the fraction of the observation pixel from which the scene pixel's
 //! centre is visible, so entries are non-binary wherever a mask edge falls inside the pixel's
 //! footprint on the occluder. At depth 1/2 every footprint is exactly one mask cell and this

@@ -1,4 +1,4 @@
-//! Masks compared end to end (seed 3.7.5, Figs 3-14/3-15): for each candidate occluder, run
+//! Masks compared end to end (thesis 3.7.5, Figs 3-14/3-15): for each candidate occluder, run
 //! the simulator over many seeds and report the mean reconstruction error with a 95% interval.
 
 use super::run::{run, Traces};
@@ -75,4 +75,21 @@ pub fn compare(
             })
         })
         .collect()
+}
+
+/// The occluders of Figs 3-14/3-15: a flat family, random on-off p = 1/2, a 1-cell pinhole and
+/// the optimal-width pinhole of `m_opt` cells.
+pub fn candidates(flat_family: &str, m_opt: usize) -> Vec<(String, String)> {
+    vec![
+        (
+            "spectrally flat".into(),
+            format!("kind = \"family\"\nfamily = \"{flat_family}\""),
+        ),
+        ("random on-off p = 1/2".into(), "kind = \"random\"\np = 0.5".into()),
+        ("pinhole (1 cell)".into(), "kind = \"pinhole\"".into()),
+        (
+            format!("optimal pinhole ({m_opt} cells)"),
+            format!("kind = \"box\"\nopen_cells = {m_opt}"),
+        ),
+    ]
 }

@@ -1,9 +1,9 @@
 //! Flatland geometry of a planar occluder between a scene plane and an observation plane
-//! (seed 1.3, 1.4, 3.11, 3.12). Positions are in units of the observation width; scene and
+//! (thesis 1.3, 1.4, 3.11, 3.12). Positions are in units of the observation width; scene and
 //! observation have the same width (1) and are centred on each other.
 //!
 //! - Scene pixel `j` of `n_s` sits at `s_j = (j + 1/2)/n_s`; observation pixel `i` of `n_o` at
-//!   `x_i = 1 - (i + 1/2)/n_o` (the seed's reversed labelling, 1.4, which makes the halfway
+//!   `x_i = 1 - (i + 1/2)/n_o` (the thesis' reversed labelling, 1.4, which makes the halfway
 //!   occluder Toeplitz rather than Hankel).
 //! - The occluder plane is a fraction `f` of the way from the observation to the scene; the ray
 //!   from `s` to `x` crosses it at `u = (1 - f) x + f s`, in `[0, 1]`.

@@ -1,11 +1,11 @@
-//! Flat glass aperture frames (seed 3.21, Fig 3-48): a frame of `2n - 1` elements halfway
+//! Flat glass aperture frames (thesis 3.21, Fig 3-48): a frame of `2n - 1` elements halfway
 //! between scene and observation, each either flat glass (thickness `t`, index `n_g`) or air.
 //! Every ray is transmitted; one crossing glass is displaced towards the normal by Snell's
 //! law, `d = t (tan theta_1 - tan theta_2)`, `sin theta_2 = sin theta_1 / n_g`, and lands
 //! `d` closer to the point straight across from its source. Near-field falloff
-//! `y / (pi (y^2 + dx^2))` (flatland, seed 1.3, as in 3.21), taken relative to its on-axis
+//! `y / (pi (y^2 + dx^2))` (flatland, thesis 1.3, as in 3.21), taken relative to its on-axis
 //! value exactly as for occluders, so glass and occluders see the same light. A landing point between pixel
-//! centres is shared linearly between the two (the seed's rule), so the operator is dense.
+//! centres is shared linearly between the two (the thesis' rule), so the operator is dense.
 
 use super::geometry::scene_pos;
 use nalgebra::DMatrix;

@@ -1,4 +1,4 @@
-//! Non-planar occluders and scenes with depth (seed 3.16): occluder cells on several layers,
+//! Non-planar occluders and scenes with depth (thesis 3.16): occluder cells on several layers,
 //! scene planes at several distances, all paraxial and point-sampled. A ray from scene point
 //! `s` on the plane at distance `D` to observation point `x` crosses the layer at height `h`
 //! at `u = x + (h / D)(s - x)` and is blocked if any layer's cell there is opaque (the

@@ -1,4 +1,4 @@
-//! The simulator (seed 1.3, 1.4, 3.6, 3.7.5, 3.11, 3.12, 3.16, 3.18): scene files, the effects
+//! The simulator (thesis 1.3, 1.4, 3.6, 3.7.5, 3.11, 3.12, 3.16, 3.18): scene files, the effects
 //! a geometry calls for, the cheapest exact transfer operator for them, and end-to-end LMMSE
 //! reconstructions.
 //!

@@ -1,5 +1,5 @@
 //! Transfer operators, each the cheapest exact representation of one kind of geometry
-//! (seed 1.4, 3.11, 3.12, 3.16, 3.18). Every operator can also be expanded to its dense
+//! (thesis 1.4, 3.11, 3.12, 3.16, 3.18). Every operator can also be expanded to its dense
 //! matrix, and the property tests check that the fast product equals the dense one.
 //!
 //! Scenes and observations are flat vectors; 2D images are row-major `rows x cols`.

@@ -1,4 +1,4 @@
-//! From a scene file to the cheapest exact operator (seed 1.3, 3.11, 3.12, 3.16, 3.18):
+//! From a scene file to the cheapest exact operator (thesis 1.3, 3.11, 3.12, 3.16, 3.18):
 //! decide which effects the geometry calls for, say why, and build the operator.
 
 use super::geometry::{cell, crossing, falloff, obs_pos, paraxial_error, scene_pos};
@@ -236,7 +236,7 @@ pub fn rank_one(m: &[f64], k: usize) -> Option<(Vec<f64>, Vec<f64>)> {
 /// Entry `(i, j)` of the halfway 2D transfer tensor (unnormalised), observation pixel
 /// `i = (i1, i2)`, scene pixel `j = (j1, j2)` (row-major): the mask cell
 /// `(j1 - i1 + n - 1, j2 - i2 + n - 1)` of a `(2n - 1)`-square mask, or
-/// `((j1 - i1) mod n, (j2 - i2) mod n)` of a repeating `n`-square one (seed 3.17, 3.18).
+/// `((j1 - i1) mod n, (j2 - i2) mod n)` of a repeating `n`-square one (thesis 3.17, 3.18).
 pub fn tensor_entry<T: Copy>(cells: &[T], n: usize, repeat: bool, i: usize, j: usize) -> T {
     let (i1, i2, j1, j2) = (i / n, i % n, j / n, j % n);
     if repeat {

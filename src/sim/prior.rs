@@ -1,4 +1,4 @@
-//! Scene priors and samples for the simulator (seed 1.4.2): stationary Gaussian scenes
+//! Scene priors and samples for the simulator (thesis 1.4.2): stationary Gaussian scenes
 //! `x = mu + F^{-1} (sqrt(d) . F w)`, `w` white, whose covariance is exactly the circulant
 //! `Q = F* diag(d) F` the information engine uses; 2D scenes use `d_kl = d_k d_l`.
 //!
@@ -30,6 +30,9 @@ pub struct ScenePrior {
     pub variance: f64,
     /// Mean.
     pub mean: f64,
+    /// The grid the exponential-decay exponent refers to (`None`: each grid its own). With a
+    /// reference, planes of different pixel counts represent the same continuous scene.
+    pub reference: Option<usize>,
 }
 
 impl ScenePrior {
@@ -40,7 +43,19 @@ impl ScenePrior {
             _ => Prior::exp_decay(beta.unwrap_or(0.5), DecayExponent::TwoKOverN, DecayNormaliser::One)
                 .map_err(|e| e.to_string())?,
         };
-        Ok(ScenePrior { prior, variance, mean })
+        Ok(ScenePrior {
+            prior,
+            variance,
+            mean,
+            reference: None,
+        })
+    }
+
+    /// The same prior with its exponent referred to a grid of `n` pixels (one continuous scene
+    /// at every resolution).
+    pub fn with_reference(mut self, n: usize) -> Self {
+        self.reference = Some(n.max(2));
+        self
     }
 
     /// The unscaled spectrum shape of `n` pixels. A single pixel (the stretched operator at an
@@ -49,7 +64,9 @@ impl ScenePrior {
         if n < 2 {
             return vec![1.0; n];
         }
-        self.prior.spectrum(n).expect("Prior::spectrum fails only for n < 2")
+        self.prior
+            .spectrum_on_grid(n, self.reference.unwrap_or(n))
+            .expect("Prior::spectrum_on_grid fails only for grids of fewer than 2 pixels")
     }
 
     /// Eigenvalues `d_k` of the covariance of one plane of `n` pixels.

@@ -1,4 +1,4 @@
-//! LMMSE reconstruction `x_hat = mu + Q A^T (A Q A^T + sigma^2 I)^{-1} (y - A mu)` (seed 3.8,
+//! LMMSE reconstruction `x_hat = mu + Q A^T (A Q A^T + sigma^2 I)^{-1} (y - A mu)` (thesis 3.8,
 //! 3.10), with the operator's MI `log2 det(I + A Q A^T / sigma^2)` and the expected
 //! (posterior) error, each by the cheapest exact route the operator and prior allow:
 //!
@@ -26,7 +26,7 @@ pub struct Solved {
     pub route: &'static str,
 }
 
-/// The operator's seed-convention MI (bits) and expected squared error (sum over scene
+/// The operator's thesis-convention MI (bits) and expected squared error (sum over scene
 /// pixels), when the route gives them.
 #[derive(Debug, Clone, Copy)]
 pub struct Figures {

@@ -1,4 +1,4 @@
-//! End-to-end runs (seed 3.7.5): sample scenes, observe them through the planned operator
+//! End-to-end runs (thesis 3.7.5): sample scenes, observe them through the planned operator
 //! with noise, reconstruct by LMMSE, and report the error, PSNR and MI.
 
 use super::plan::{plan, Plan};
@@ -28,7 +28,7 @@ pub struct RunReport {
     pub prior_variance_per_pixel: f64,
     /// PSNR in dB of the first sample: `10 log10(range^2 / MSE)`, range = max - min of the scene.
     pub psnr_db: f64,
-    /// Seed-convention MI of the operator (bits), when computable.
+    /// Thesis-convention MI of the operator (bits), when computable.
     pub mi_bits: Option<f64>,
     /// Noise variance per observation pixel.
     pub sigma2: f64,

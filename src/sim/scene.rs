@@ -14,7 +14,7 @@ pub struct SceneFile {
     pub geometry: Geometry,
     /// The occluder.
     pub occluder: Occluder,
-    /// Optional: the occluder's open cells are flat glass (seed 3.21) instead of holes.
+    /// Optional: the occluder's open cells are flat glass (thesis 3.21) instead of holes.
     pub glass: Option<Glass>,
     /// Optional `[[extra_layer]]` tables: more occluding layers (a non-planar occluder, 3.16).
     #[serde(default)]
@@ -42,7 +42,7 @@ pub struct Geometry {
     #[serde(default = "half")]
     pub depth: f64,
     /// Extra scene planes, as distances (same units); the occluder stays at
-    /// `depth * distance` above the observation (seed 3.16).
+    /// `depth * distance` above the observation (thesis 3.16).
     #[serde(default)]
     pub extra_scene_distances: Vec<f64>,
     /// Largest tolerated relative departure from the paraxial approximation (default 0.01).
@@ -108,7 +108,7 @@ pub struct Occluder {
 }
 
 /// `[glass]`: every open cell of the occluder is a flat glass element of this thickness and
-/// refractive index, every closed cell is air; nothing is blocked (seed 3.21).
+/// refractive index, every closed cell is air; nothing is blocked (thesis 3.21).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Glass {

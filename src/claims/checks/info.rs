@@ -1,552 +1,995 @@
-//! Claims of seed 3.7 (Information group): pinhole and lens MI, lens against masks,
-//! flat-mask limits (IID and correlated), random on-off and uniform limits, p*, and
-//! the uniform-against-on-off comparison. Every number is computed here.
+//! Claims of thesis 3.7 (information): pinhole and lens MI, lens against masks, flat-mask
+//! limits (IID and correlated), random on-off and uniform limits, p*, uniform against on-off,
+//! the correlated random on-off formula and Remark 5. Every number is computed here from the
+//! library; every threshold comes from the claim file.
 
-use crate::claims::params::Params;
+use super::{fmt_list, fmt_vals, rel, Rate};
+use crate::claims::params::Check;
 use crate::claims::{ClaimError, Outcome, Verdict};
 use crate::families::Family;
+use crate::info::expectation::{onoff_expected_per_pixel, onoff_pstar_finite};
 use crate::info::limits::*;
-use crate::info::mi::mi_circulant;
+use crate::info::mi::{frequency_snrs, mi_circulant};
 use crate::info::model::{DecayExponent, DecayNormaliser, Model, Noise, Normalisation, Prior};
 use crate::info::montecarlo::{mi_per_pixel, RandomMask};
 use crate::info::quad::integrate;
-use crate::info::InfoError;
+use serde::Deserialize;
+use std::f64::consts::LN_2;
 
-fn ce(e: InfoError) -> ClaimError {
-    ClaimError::Check(e.to_string())
+fn model(theta: f64, w: f64, j: f64, prior: Prior, norm: Normalisation) -> Result<Model, ClaimError> {
+    Ok(Model::new(theta, Noise::new(w, j)?, prior, norm)?)
 }
 
-fn iid(theta: f64, w: f64, j: f64, norm: Normalisation) -> Result<Model, ClaimError> {
-    Model::new(theta, Noise::new(w, j).map_err(ce)?, Prior::Iid, norm).map_err(ce)
+/// The thesis' MI of a circulant mask in a normalisation: `I` (total) or `I/n` (per pixel),
+/// the quantity each normalisation's formulas describe.
+fn reported_mi(a: &[f64], m: &Model) -> Result<f64, ClaimError> {
+    let v = mi_circulant(a, m)?;
+    Ok(match m.normalisation {
+        Normalisation::Total => v.mi_bits,
+        Normalisation::PerPixel => v.mi_bits_per_pixel,
+    })
 }
 
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs().max(1e-300)
-}
-
-/// Per-pixel MI averaged over the AC frequencies only (`k != 0`): the DC term's share
-/// `log2(1 + s_0)/n` vanishes like `log(n)/n` and is reported separately.
-fn ac_average(a: &[f64], model: &Model) -> Result<(f64, f64), ClaimError> {
-    let s = crate::info::mi::frequency_snrs(a, model).map_err(ce)?;
-    let n = s.len() as f64;
-    let ac = s[1..].iter().map(|x| x.ln_1p()).sum::<f64>() / std::f64::consts::LN_2 / (n - 1.0);
-    Ok((ac, s[0].ln_1p() / std::f64::consts::LN_2 / n))
-}
-
-/// Least-squares slope of `ln err` against `ln n` (errors below 1e-14 are left out).
-fn rate(points: &[(f64, f64)]) -> f64 {
-    let pts: Vec<(f64, f64)> = points
-        .iter()
-        .filter(|p| p.1 > 1e-14)
-        .map(|&(n, e)| (n.ln(), e.ln()))
-        .collect();
-    if pts.len() < 2 {
-        return f64::NEG_INFINITY;
+fn norm_name(n: Normalisation) -> &'static str {
+    match n {
+        Normalisation::Total => "total (d_i = theta/n, I)",
+        Normalisation::PerPixel => "per pixel (d_i = theta, I/n)",
     }
-    crate::stats::linear_fit(&pts).0
 }
 
-const CONDITIONS: [(f64, f64, f64); 4] = [(1.0, 1.0, 0.0), (100.0, 1.0, 1.0), (1e4, 1.0, 10.0), (1e-3, 1.0, 0.0)];
+/// A printed closed form checked against exact finite-n values: holds within `tolerance`, or
+/// holds with a correction when the same formula matches after `theta -> n theta` (the other
+/// normalisation), or is refuted.
+fn printed_vs_exact(
+    label: &str,
+    worst_printed: (f64, String),
+    worst_rescaled: (f64, String),
+    tolerance: f64,
+    norm: Normalisation,
+    evidence: Vec<String>,
+) -> Outcome {
+    let (e, at) = worst_printed;
+    let (er, at_r) = worst_rescaled;
+    if e <= tolerance {
+        Outcome::new(
+            Verdict::Holds,
+            format!(
+                "{label} equals the exact MI, {}, to {e:.1e} relative (tolerance {tolerance:.0e})",
+                norm_name(norm)
+            ),
+        )
+        .with_evidence(evidence)
+    } else if er <= tolerance {
+        Outcome::new(
+            Verdict::HoldsCorrected,
+            format!("{label} is off by up to {:.3e} relative {}; after theta -> n theta it matches to {er:.1e}", e, norm_name(norm)),
+        )
+        .with_correction(format!(
+            "{label} is the MI with d_i = theta/n; with {} it holds only after theta -> n theta (worst error as printed {e:.3e} at {at}; rescaled {er:.1e} at {at_r})",
+            norm_name(norm)
+        ))
+        .with_evidence(evidence)
+    } else {
+        Outcome::new(
+            Verdict::Refuted,
+            format!("{label} misses the exact MI by {e:.3e} relative at {at}"),
+        )
+        .with_correction(format!(
+            "worst relative error {e:.3e} at {at}; rescaled {er:.3e} at {at_r}"
+        ))
+        .with_evidence(evidence)
+    }
+}
+
+/// The worst relative error, with where it occurs, of `printed(n, theta, W, J)` against the
+/// exact value `exact(n, model)` over every `n` and condition, and of the same formula after
+/// `theta -> n theta` (the other normalisation).
+type Worst = (f64, String);
+fn scan_printed(
+    ns: &[u64],
+    conditions: &[[f64; 3]],
+    norm: Normalisation,
+    exact: &dyn Fn(usize, &Model) -> Result<f64, ClaimError>,
+    printed: &dyn Fn(usize, f64, f64, f64) -> f64,
+) -> Result<(Worst, Worst), ClaimError> {
+    let (mut worst, mut worst_r) = ((0.0f64, String::new()), (0.0f64, String::new()));
+    for &n in ns {
+        let n = n as usize;
+        for &[theta, w, j] in conditions {
+            let v = exact(n, &model(theta, w, j, Prior::Iid, norm)?)?;
+            let at = format!("n = {n}, (theta, W, J) = ({theta}, {w}, {j})");
+            let e = rel(v, printed(n, theta, w, j));
+            let er = rel(v, printed(n, theta * n as f64, w, j));
+            if e >= worst.0 {
+                worst = (e, at.clone());
+            }
+            if er >= worst_r.0 {
+                worst_r = (er, at);
+            }
+        }
+    }
+    Ok((worst, worst_r))
+}
 
 /// `pinhole-mi` (eq 3.10).
-pub fn pinhole_mi(p: &Params) -> Result<Outcome, ClaimError> {
-    let ns = p.u64_list("n")?;
-    let mut worst = 0.0f64;
-    for &n in &ns {
-        let mut a = vec![0.0; n as usize];
-        a[0] = 1.0;
-        for (theta, w, j) in CONDITIONS {
-            let exact = mi_circulant(&a, &iid(theta, w, j, Normalisation::Total)?)
-                .map_err(ce)?
-                .seed_bits;
-            worst = worst.max(rel(exact, pinhole_total(n as usize, theta, w, j)));
-        }
-    }
-    let v = if worst < 1e-10 {
-        Verdict::Holds
-    } else {
-        Verdict::Refuted
-    };
-    Ok(Outcome::new(
-        v,
-        format!("(3.10) equals the exact pinhole MI (total normalisation) to {worst:.1e} relative"),
-    )
-    .with_evidence(vec![
-        format!("exact FFT MI of the one-cell mask, d_i = theta/n, n in {ns:?}, (theta, W, J) in {CONDITIONS:?}"),
-        "with d_i = theta (per pixel) the same mask gives n log2(1 + theta/(nW + J)) instead".into(),
-    ]))
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PinholeMi {
+    n: Vec<u64>,
+    conditions: Vec<[f64; 3]>,
+    normalisation: Normalisation,
+    tolerance: f64,
 }
 
-/// `lens-mi` (3.7.1): `I/n = log2(1 + theta/(W+J))` with `A = I`, `d_i = theta/n`.
-pub fn lens_mi(p: &Params) -> Result<Outcome, ClaimError> {
-    let ns = p.u64_list("n")?;
-    let mut worst = 0.0f64;
-    for &n in &ns {
-        let n = n as usize;
-        for (theta, w, j) in CONDITIONS {
-            let m = iid(theta, w, j, Normalisation::Total)?;
-            let q = crate::info::dense::scene_covariance(&m, n).map_err(ce)?;
-            let dense = crate::info::dense::mi_dense_matrix(&nalgebra::DMatrix::identity(n, n), &q, (w + j) / n as f64)
-                .map_err(ce)?;
-            worst = worst.max(rel(dense / n as f64, lens_total_per_pixel(theta, w, j)));
-        }
+impl Check for PinholeMi {
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        let (worst, worst_r) = scan_printed(
+            &self.n,
+            &self.conditions,
+            self.normalisation,
+            &|n, m| {
+                let mut a = vec![0.0; n];
+                a[0] = 1.0;
+                Ok(mi_circulant(&a, m)?.mi_bits)
+            },
+            &|n, theta, w, j| pinhole_total(n, theta, w, j),
+        )?;
+        let ev = vec![format!(
+            "exact FFT MI of the one-cell mask, {}, n in {:?}, (theta, W, J) in {:?}: worst relative error of (3.10) {:.2e} at {}",
+            norm_name(self.normalisation),
+            self.n,
+            self.conditions,
+            worst.0,
+            worst.1
+        )];
+        Ok(printed_vs_exact(
+            "(3.10)",
+            worst,
+            worst_r,
+            self.tolerance,
+            self.normalisation,
+            ev,
+        ))
     }
-    let v = if worst < 1e-10 {
-        Verdict::Holds
-    } else {
-        Verdict::Refuted
-    };
-    Ok(Outcome::new(
-        v,
-        format!("dense log det with A = I matches log2(1 + theta/(W+J)) per pixel to {worst:.1e}"),
-    )
-    .with_evidence(vec![format!(
-        "Cholesky log det, n in {ns:?}, (theta, W, J) in {CONDITIONS:?}; the lens passes all light (p = 1)"
-    )]))
+}
+
+/// `lens-mi` (3.7.1): `I/n = log2(1 + theta/(W+J))` with `A = I`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LensMi {
+    n: Vec<u64>,
+    conditions: Vec<[f64; 3]>,
+    normalisation: Normalisation,
+    tolerance: f64,
+}
+
+impl Check for LensMi {
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        let (worst, worst_r) = scan_printed(
+            &self.n,
+            &self.conditions,
+            self.normalisation,
+            &|n, m| {
+                let q = crate::info::dense::scene_covariance(m, n)?;
+                let eye = nalgebra::DMatrix::identity(n, n);
+                Ok(crate::info::dense::mi_dense_matrix(&eye, &q, m.noise.power(1.0) / n as f64)? / n as f64)
+            },
+            &|_, theta, w, j| lens_total_per_pixel(theta, w, j),
+        )?;
+        let ev = vec![format!(
+            "Cholesky log det with A = I (p = 1), {}, n in {:?}, (theta, W, J) in {:?}",
+            norm_name(self.normalisation),
+            self.n,
+            self.conditions
+        )];
+        Ok(printed_vs_exact(
+            "log2(1 + theta/(W+J)) per pixel",
+            worst,
+            worst_r,
+            self.tolerance,
+            self.normalisation,
+            ev,
+        ))
+    }
 }
 
 /// `lens-beats-masks`: no absorbing mask beats the lens.
-pub fn lens_beats_masks(p: &Params) -> Result<Outcome, ClaimError> {
-    let ns = p.u64_list("n")?;
-    let samples = p.u64("samples")? as usize;
-    let mut worst = 0.0f64;
-    let mut count = 0;
-    use rand::SeedableRng;
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(p.u64_or("seed", 1)?);
-    for &n in &ns {
-        let n = n as usize;
-        let mut masks: Vec<Vec<f64>> = Vec::new();
-        for _ in 0..samples {
-            masks.push(RandomMask::OnOff { p: 0.5 }.sample(n, &mut rng));
-            masks.push(RandomMask::OnOff { p: 0.1 }.sample(n, &mut rng));
-            masks.push(RandomMask::Uniform.sample(n, &mut rng));
-        }
-        let mut pin = vec![0.0; n];
-        pin[0] = 1.0;
-        masks.push(pin);
-        masks.push(vec![1.0; n]);
-        for (theta, w, j) in CONDITIONS {
-            let m = iid(theta, w, j, Normalisation::Total)?;
-            let lens = n as f64 * lens_total_per_pixel(theta, w, j);
-            for a in &masks {
-                worst = worst.max(mi_circulant(a, &m).map_err(ce)?.seed_bits / lens);
-                count += 1;
-            }
-        }
-    }
-    let v = if worst <= 1.0 { Verdict::Holds } else { Verdict::Refuted };
-    Ok(Outcome::new(v, format!("{count} mask/condition pairs: largest MI(mask)/MI(lens) = {worst:.4}"))
-        .with_evidence(vec![
-            "proof: |a_hat_k| <= sum a = pn, so each frequency's SNR theta |a_hat_k|^2/(n^2 (W+pJ)) <= theta p^2/(W+pJ) <= theta/(W+J), the lens's".into(),
-            format!("numerically: random on-off (p = 0.5, 0.1), uniform, pinhole and open masks, n in {ns:?}"),
-        ]))
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LensBeatsMasks {
+    n: Vec<u64>,
+    samples: u64,
+    seed: u64,
+    conditions: Vec<[f64; 3]>,
+    random_p: Vec<f64>,
+    normalisation: Normalisation,
 }
 
-/// `sf-limit-iid` (Prop 3.7.1).
-pub fn sf_limit_iid(p: &Params) -> Result<Outcome, ClaimError> {
-    let ns = p.u64_list("n")?;
-    let mut ev = Vec::new();
-    let mut ok = true;
-    for (theta, w, j) in CONDITIONS {
-        let mut line = format!("(theta, W, J) = ({theta}, {w}, {j}):");
-        let g = theta / (w + 0.5 * j);
-        let (mut tot, mut per) = (Vec::new(), Vec::new());
-        for &n in &ns {
-            let c = Family::PaleyZero
-                .construct(n)
-                .map_err(|e| ClaimError::Check(e.to_string()))?;
-            let a: Vec<f64> = c.seq.iter().map(|&x| x as f64).collect();
-            let total = mi_circulant(&a, &iid(theta, w, j, Normalisation::Total)?)
-                .map_err(ce)?
-                .seed_bits;
-            let (ac, dc) = ac_average(&a, &iid(theta, w, j, Normalisation::PerPixel)?)?;
-            let (et, ep) = (rel(total, flat_total(0.5, g)), rel(ac, flat_per_pixel(0.5, g)));
-            line.push_str(&format!(
-                " n={n}: total err {et:.2e}, per-pixel (AC) err {ep:.2e}, DC share {dc:.1e};"
-            ));
-            tot.push((n as f64, et));
-            per.push((n as f64, ep));
+impl Check for LensBeatsMasks {
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        use rand::SeedableRng;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(self.seed);
+        let (mut worst, mut count) = ((0.0f64, String::new()), 0usize);
+        for &n in &self.n {
+            let n = n as usize;
+            let mut masks: Vec<(String, Vec<f64>)> = Vec::new();
+            for s in 0..self.samples {
+                for &p in &self.random_p {
+                    masks.push((
+                        format!("on-off p = {p} #{s}"),
+                        RandomMask::OnOff { p }.sample(n, &mut rng),
+                    ));
+                }
+                masks.push((format!("uniform #{s}"), RandomMask::Uniform.sample(n, &mut rng)));
+            }
+            masks.push(("pinhole".into(), crate::info::apertures::pinhole(n)?));
+            masks.push(("open".into(), vec![1.0; n]));
+            for &[theta, w, j] in &self.conditions {
+                let m = model(theta, w, j, Prior::Iid, self.normalisation)?;
+                // The lens: A = I, every eigenvalue 1, sigma^2 = (W + J)/n (p = 1).
+                let lens: f64 = m
+                    .scene_spectrum(n)?
+                    .iter()
+                    .map(|d| (d * n as f64 / (w + j)).ln_1p())
+                    .sum::<f64>()
+                    / LN_2;
+                for (name, a) in &masks {
+                    let r = mi_circulant(a, &m)?.mi_bits / lens;
+                    if r > worst.0 {
+                        worst = (r, format!("{name}, n = {n}, (theta, W, J) = ({theta}, {w}, {j})"));
+                    }
+                    count += 1;
+                }
+            }
         }
-        // The total-normalisation error is O(gamma/n): fit its rate where n >= gamma.
-        let asym: Vec<(f64, f64)> = tot.iter().copied().filter(|p| p.0 >= g).collect();
-        let (rt, rp) = (rate(&asym), rate(&per));
-        line.push_str(&format!(
-            " error ~ n^{rt:.2} (total, over n >= gamma), n^{rp:.2} (per pixel)"
-        ));
-        ok &=
-            rt < -0.8 && rp < -0.8 && tot.last().map_or(1.0, |x| x.1) < 0.05 && per.last().map_or(1.0, |x| x.1) < 0.01;
-        ev.push(line);
+        let v = if worst.0 <= 1.0 {
+            Verdict::Holds
+        } else {
+            Verdict::Refuted
+        };
+        Ok(
+            Outcome::new(v, format!("{count} mask/condition pairs: largest MI(mask)/MI(lens) = {:.4} ({})", worst.0, worst.1))
+                .with_evidence(vec![format!(
+                    "{}: random on-off (p in {:?}), uniform, pinhole and open masks, n in {:?}, {} samples each; the lens (A = I) from its eigenvalues",
+                    norm_name(self.normalisation),
+                    self.random_p,
+                    self.n,
+                    self.samples
+                )]),
+        )
     }
-    ev.push("the printed limit log2(1 + gamma/4) + gamma/(4 ln 2) is the total-normalisation limit (d_i = theta/n, as the seed's proof assumes): the DC term gives log2(1 + gamma/4), the n - 1 AC terms gamma/(4 ln 2)".into());
-    ev.push(
-        "per pixel (d_i = theta) the limit of I/n is log2(1 + gamma/4), the DC term vanishing like log(n)/n".into(),
-    );
-    let v = if ok { Verdict::Holds } else { Verdict::Refuted };
-    Ok(Outcome::new(
-        v,
-        "exact finite-n MI of Paley masks converges to both forms (total and per pixel)",
-    )
-    .with_evidence(ev))
+}
+
+/// Exact per-pixel MI of a mask averaged over its AC frequencies only (`k != 0`), and the DC
+/// term's share `log2(1 + s_0)/n`.
+fn ac_average(a: &[f64], m: &Model) -> Result<(f64, f64), ClaimError> {
+    let s = frequency_snrs(a, m)?;
+    let n = s.len() as f64;
+    let ac = s[1..].iter().map(|x| x.ln_1p()).sum::<f64>() / LN_2 / (n - 1.0);
+    Ok((ac, s[0].ln_1p() / LN_2 / n))
+}
+
+fn paley(n: u64) -> Result<Vec<f64>, ClaimError> {
+    Ok(Family::PaleyZero.construct(n)?.seq.iter().map(|&x| x as f64).collect())
+}
+
+/// `sf-limit-iid` (Prop 3.7.1, eq 3.11).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SfLimitIid {
+    n: Vec<u64>,
+    conditions: Vec<[f64; 3]>,
+    normalisation: Normalisation,
+    rate_max: f64,
+    final_tolerance: f64,
+}
+
+impl Check for SfLimitIid {
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        let mut ev = Vec::new();
+        let (mut printed_ok, mut corrected_ok) = (true, true);
+        let mut rates = Vec::new();
+        for &[theta, w, j] in &self.conditions {
+            let g = theta / (w + 0.5 * j);
+            let m = model(theta, w, j, Prior::Iid, self.normalisation)?;
+            // The printed limit is (3.11); the limit of the reading's own quantity is the
+            // library's closed form for this normalisation.
+            let printed = flat_total(0.5, g);
+            let own = match self.normalisation {
+                Normalisation::Total => flat_total(0.5, g),
+                Normalisation::PerPixel => flat_per_pixel(0.5, g),
+            };
+            let (mut ep, mut eo) = (Vec::new(), Vec::new());
+            let mut line = format!("(theta, W, J) = ({theta}, {w}, {j}), gamma = {g}:");
+            for &n in &self.n {
+                let a = paley(n)?;
+                let v = match self.normalisation {
+                    Normalisation::Total => reported_mi(&a, &m)?,
+                    Normalisation::PerPixel => ac_average(&a, &m)?.0,
+                };
+                let (e1, e2) = (rel(v, printed), rel(v, own));
+                line.push_str(&format!(
+                    " n={n}: {v:.6} (err vs (3.11) {e1:.2e}, vs own limit {e2:.2e});"
+                ));
+                ep.push((n as f64, e1));
+                eo.push((n as f64, e2));
+            }
+            // Errors are O(gamma/n): fit the rate where n >= gamma.
+            let asym: Vec<(f64, f64)> = eo.iter().copied().filter(|p| p.0 >= g).collect();
+            let r = Rate::fit(&asym);
+            line.push_str(&format!(" error of the own limit ~ {}", r.describe()));
+            let last = |v: &[(f64, f64)]| v.last().map_or(f64::INFINITY, |x| x.1);
+            printed_ok &= last(&ep) <= self.final_tolerance && r.slope <= self.rate_max;
+            corrected_ok &= last(&eo) <= self.final_tolerance && r.slope <= self.rate_max;
+            rates.push(r.slope);
+            ev.push(line);
+        }
+        let scope = norm_name(self.normalisation);
+        let (v, s) = if printed_ok {
+            (
+                Verdict::Holds,
+                format!(
+                    "exact finite-n MI of Paley masks, {scope}, converges to (3.11) at rates n^{} ",
+                    fmt_vals(&rates, 2)
+                ),
+            )
+        } else if corrected_ok {
+            (
+                Verdict::HoldsCorrected,
+                format!(
+                    "{scope}: the exact MI converges to the library's own limit (rates n^{}), not to (3.11)",
+                    fmt_vals(&rates, 2)
+                ),
+            )
+        } else {
+            (
+                Verdict::Refuted,
+                format!("{scope}: the exact MI converges to neither form"),
+            )
+        };
+        let mut o = Outcome::new(v, s).with_evidence(ev);
+        if v == Verdict::HoldsCorrected {
+            let g = self.conditions[0][0] / (self.conditions[0][1] + 0.5 * self.conditions[0][2]);
+            o = o.with_correction(format!(
+                "{scope} the limit is log2(1 + gamma/4) (the DC term's share vanishes like log(n)/n): at gamma = {g} that is {:.6} bits, while (3.11) gives {:.6}",
+                flat_per_pixel(0.5, g),
+                flat_total(0.5, g)
+            ));
+        }
+        Ok(o)
+    }
 }
 
 /// `sf-limit-correlated` (eq 3.20, Remark 4).
-pub fn sf_limit_correlated(p: &Params) -> Result<Outcome, ClaimError> {
-    let n = p.u64("n")?;
-    let c = Family::PaleyZero
-        .construct(n)
-        .map_err(|e| ClaimError::Check(e.to_string()))?;
-    let a: Vec<f64> = c.seq.iter().map(|&x| x as f64).collect();
-    let mut ev = Vec::new();
-    let (mut worst_q, mut worst_n, mut worst_beta1) = (0.0f64, 0.0f64, 0.0f64);
-    for beta in [0.01, 0.1, 0.5, 0.9] {
-        for gamma in [0.1, 10.0, 1e4] {
-            let prior = Prior::exp_decay(beta, DecayExponent::TwoKOverN, DecayNormaliser::One).map_err(ce)?;
-            let m = Model::new(gamma, Noise::new(1.0, 0.0).map_err(ce)?, prior, Normalisation::PerPixel).map_err(ce)?;
-            let closed = flat_correlated_per_pixel(gamma / 4.0, beta);
-            let q = integrate(
-                |u| (gamma / 4.0 * beta.powf(u)).ln_1p() / std::f64::consts::LN_2,
-                0.0,
-                1.0,
-                1e-13,
-            )
-            .map_err(ce)?;
-            worst_q = worst_q.max((closed - q.value).abs());
-            let (ac, _) = ac_average(&a, &m)?;
-            worst_n = worst_n.max(rel(ac, closed));
-        }
-    }
-    for gamma in [0.1f64, 10.0, 1e4] {
-        let iidv = (gamma / 4.0).ln_1p() / std::f64::consts::LN_2;
-        worst_beta1 = worst_beta1.max(rel(flat_correlated_per_pixel(gamma / 4.0, 1.0 - 1e-5), iidv));
-    }
-    ev.push(format!(
-        "dilogarithm closed form against quadrature of int_0^1 log2(1 + c beta^u) du: max abs difference {worst_q:.1e}"
-    ));
-    ev.push(format!("exact finite-n MI of the Paley mask averaged over its AC frequencies, n = {n}, exponential prior (u_k = 2k/n, Z = 1): max relative difference from the limit {worst_n:.2e} (the DC share vanishes like log(n)/n)"));
-    ev.push(format!("Remark 4, beta -> 1: at beta = 1 - 1e-5 the correlated limit is within {worst_beta1:.1e} (relative) of the IID value log2(1 + gamma/4)"));
-    // The printed (3.20) is the total-normalisation limit:
-    // log2(1 + gamma/4) + gamma (1 - beta) / (4 ln 2 ln(1/beta)).
-    let mut worst_printed = 0.0f64;
-    for beta in [0.1, 0.5, 0.9] {
-        for gamma in [0.1, 10.0] {
-            let prior = Prior::exp_decay(beta, DecayExponent::TwoKOverN, DecayNormaliser::One).map_err(ce)?;
-            let m = Model::new(gamma, Noise::new(1.0, 0.0).map_err(ce)?, prior, Normalisation::Total).map_err(ce)?;
-            let total = mi_circulant(&a, &m).map_err(ce)?.seed_bits;
-            let ln2 = std::f64::consts::LN_2;
-            let printed = (gamma / 4.0).ln_1p() / ln2 + gamma * (1.0 - beta) / (4.0 * ln2 * (1.0 / beta).ln());
-            worst_printed = worst_printed.max(rel(total, printed));
-        }
-    }
-    ev.push(format!(
-        "printed (3.20), total normalisation (d_i = theta beta^(u_i) / n): exact finite-n MI at n = {n} within {worst_printed:.2e} relative of log2(1 + gamma/4) + gamma (1 - beta)/(4 ln 2 ln(1/beta))"
-    ));
-    let v = if worst_q < 1e-10 && worst_n < 2e-2 && worst_beta1 < 1e-4 && worst_printed < 1e-2 {
-        Verdict::Holds
-    } else {
-        Verdict::Refuted
-    };
-    Ok(Outcome::new(v, format!("closed form = quadrature ({worst_q:.0e}); finite n = {n} within {worst_n:.1e}; beta -> 1 gives the IID limit")).with_evidence(ev))
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SfLimitCorrelated {
+    n: Vec<u64>,
+    betas: Vec<f64>,
+    gammas: Vec<f64>,
+    normalisation: Normalisation,
+    exponent: DecayExponent,
+    z: DecayNormaliser,
+    quadrature_tolerance: f64,
+    finite_n_tolerance: f64,
+    beta_to_one: f64,
+    beta_to_one_tolerance: f64,
 }
 
-/// Shared Monte Carlo comparison of a printed and a corrected per-pixel limit.
+impl Check for SfLimitCorrelated {
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        let noise = Noise::new(1.0, 0.0)?;
+        let mut worst_q = 0.0f64;
+        // Per n: the worst relative error against the own limit and against (3.20).
+        let mut own_err: Vec<(f64, f64)> = Vec::new();
+        let mut printed_err: Vec<(f64, f64, String)> = Vec::new();
+        for &n in &self.n {
+            let a = paley(n)?;
+            let (mut wo, mut wp) = (0.0f64, (0.0f64, String::new()));
+            for &beta in &self.betas {
+                let prior = Prior::exp_decay(beta, self.exponent, self.z)?;
+                for &gamma in &self.gammas {
+                    let m = Model::new(gamma, noise, prior, self.normalisation)?;
+                    let own = match self.normalisation {
+                        Normalisation::PerPixel => {
+                            let c = gamma / 4.0 / prior.z();
+                            let closed = flat_correlated_per_pixel(c, beta);
+                            let q = integrate(|u| (c * beta.powf(u)).ln_1p() / LN_2, 0.0, 1.0, 1e-13)?;
+                            worst_q = worst_q.max((closed - q.value).abs());
+                            closed
+                        }
+                        Normalisation::Total => parseval_total(0.5, gamma, &noise, &prior),
+                    };
+                    let v = match self.normalisation {
+                        Normalisation::Total => reported_mi(&a, &m)?,
+                        Normalisation::PerPixel => ac_average(&a, &m)?.0,
+                    };
+                    wo = wo.max(rel(v, own));
+                    // The printed (3.20): log2(1 + gamma/4) + gamma (1 - beta) / (4 ln 2 ln(1/beta)).
+                    let printed = (gamma / 4.0).ln_1p() / LN_2 + gamma * (1.0 - beta) / (4.0 * LN_2 * -beta.ln());
+                    let e = rel(v, printed);
+                    if e > wp.0 {
+                        wp = (e, format!("beta = {beta}, gamma = {gamma}"));
+                    }
+                }
+            }
+            own_err.push((n as f64, wo));
+            printed_err.push((n as f64, wp.0, wp.1));
+        }
+        let mut worst_b1 = 0.0f64;
+        for &gamma in &self.gammas {
+            let iid = (gamma / 4.0).ln_1p() / LN_2;
+            worst_b1 = worst_b1.max(rel(flat_correlated_per_pixel(gamma / 4.0, self.beta_to_one), iid));
+        }
+        let scope = norm_name(self.normalisation);
+        let last_own = own_err.last().map_or(f64::INFINITY, |e| e.1);
+        let last_printed = printed_err
+            .last()
+            .map_or((f64::INFINITY, String::new()), |e| (e.1, e.2.clone()));
+        let rate = Rate::fit(&own_err);
+        let ev = vec![
+            format!(
+                "Paley masks n = {:?}, exponential-decay prior ({}, Z {}), {scope}, beta in {:?}, gamma in {:?}",
+                self.n, self.exponent, self.z, self.betas, self.gammas
+            ),
+            format!(
+                "exact finite-n MI against the reading's own limit: max relative difference {} at n = {:?} (rate {})",
+                fmt_vals(&own_err.iter().map(|e| e.1).collect::<Vec<_>>(), 6),
+                self.n,
+                rate.describe()
+            ),
+            format!(
+                "printed (3.20) against the exact MI: max relative difference {} at n = {:?} (worst at {})",
+                fmt_vals(&printed_err.iter().map(|e| e.1).collect::<Vec<_>>(), 6),
+                self.n,
+                last_printed.1
+            ),
+            format!("dilogarithm closed form against quadrature (per pixel only): max abs difference {worst_q:.1e}"),
+            format!(
+                "Remark 4: at beta = {} the correlated per-pixel limit is within {worst_b1:.1e} (relative) of the IID value",
+                self.beta_to_one
+            ),
+        ];
+        let own_ok = last_own <= self.finite_n_tolerance && worst_q <= self.quadrature_tolerance;
+        let remark4 = worst_b1 <= self.beta_to_one_tolerance;
+        let printed_ok = last_printed.0 <= self.finite_n_tolerance;
+        let n_max = self.n.last().copied().unwrap_or(0);
+        let (v, s) = match (printed_ok, own_ok && remark4) {
+            (true, true) => (
+                Verdict::Holds,
+                format!("{scope}: exact MI at n = {n_max} within {:.1e} of (3.20); Remark 4 to {worst_b1:.0e}", last_printed.0),
+            ),
+            (false, true) => (
+                Verdict::HoldsCorrected,
+                format!(
+                    "{scope}: (3.20) misses the exact MI by {:.2e} at n = {n_max}; the reading's own limit matches to {last_own:.1e}",
+                    last_printed.0
+                ),
+            ),
+            _ => (
+                Verdict::Refuted,
+                format!(
+                    "{scope}: neither (3.20) nor the own limit matches at n = {n_max} (errors {:.2e}, {last_own:.2e})",
+                    last_printed.0
+                ),
+            ),
+        };
+        let mut o = Outcome::new(v, s).with_evidence(ev);
+        if v == Verdict::HoldsCorrected {
+            o = o.with_correction(match self.normalisation {
+                Normalisation::PerPixel => format!(
+                    "per pixel the limit is [Li2(-c beta) - Li2(-c)] / (ln(1/beta) ln 2) with c = gamma/(4Z) (matches to {last_own:.1e}); (3.20) is off by up to {:.1}% ({})",
+                    100.0 * last_printed.0,
+                    last_printed.1
+                ),
+                Normalisation::Total => format!(
+                    "with Z {} the AC term of (3.20) carries the prior's AC mean (1 - beta)/(Z ln(1/beta)); as printed it is off by up to {:.1}% ({})",
+                    self.z,
+                    100.0 * last_printed.0,
+                    last_printed.1
+                ),
+            });
+        }
+        Ok(o)
+    }
+}
+
+/// Monte Carlo comparison of a printed and a corrected per-pixel limit, at the largest `n`.
+struct McComparison {
+    corrected_ok: bool,
+    printed_ok: bool,
+    evidence: Vec<String>,
+}
+
 fn mc_compare(
     mask: RandomMask,
     p_open: f64,
-    ns: &[u64],
-    samples: usize,
-    seed: u64,
+    c: &McCommon,
     limits: &dyn Fn(f64) -> (f64, f64),
-) -> Result<(bool, bool, Vec<String>), ClaimError> {
+) -> Result<McComparison, ClaimError> {
     let (mut corrected_ok, mut printed_ok) = (true, true);
-    let mut ev = Vec::new();
-    for (theta, w, j) in [(1.0, 1.0, 0.0), (10.0, 1.0, 1.0), (100.0, 1.0, 0.0)] {
-        let model = iid(theta, w, j, Normalisation::PerPixel)?;
+    let mut evidence = Vec::new();
+    for &[theta, w, j] in &c.conditions {
+        let m = model(theta, w, j, Prior::Iid, Normalisation::PerPixel)?;
         let gamma = theta / (w + p_open * j);
         let (corr, printed) = limits(gamma);
-        for &n in ns {
-            let e = mi_per_pixel(mask, n as usize, &model, samples, seed).map_err(ce)?;
-            // Finite-n prediction: (n-1)/n of the AC limit plus the DC term's share.
-            let dc = (gamma * p_open * p_open * n as f64).ln_1p() / std::f64::consts::LN_2 / n as f64;
-            let pred = corr * (n as f64 - 1.0) / n as f64 + dc;
-            let pred_printed = printed * (n as f64 - 1.0) / n as f64 + dc;
-            let tol = e.half_width + 0.02 * corr;
-            if n == *ns.last().unwrap_or(&n) {
+        for (i, &n) in c.n.iter().enumerate() {
+            let e = mi_per_pixel(mask, n as usize, &m, c.samples as usize, c.seed)?;
+            let pred = finite_n_per_pixel(n as usize, p_open, gamma, corr);
+            let pred_printed = finite_n_per_pixel(n as usize, p_open, gamma, printed);
+            let tol = e.half_width + c.relative_margin * corr;
+            if i + 1 == c.n.len() {
                 corrected_ok &= (e.mean - pred).abs() <= tol;
                 printed_ok &= (e.mean - pred_printed).abs() <= tol;
             }
-            ev.push(format!(
-                "(theta, W, J) = ({theta}, {w}, {j}), n = {n}: Monte Carlo {:.5} +- {:.5} ({samples} masks); corrected limit {pred:.5}; as printed {pred_printed:.5}",
-                e.mean, e.half_width
+            evidence.push(format!(
+                "(theta, W, J) = ({theta}, {w}, {j}), n = {n}: Monte Carlo {:.5} +- {:.5} ({} masks); corrected limit {pred:.5}; as printed {pred_printed:.5}",
+                e.mean, e.half_width, c.samples
             ));
         }
     }
-    Ok((corrected_ok, printed_ok, ev))
+    Ok(McComparison {
+        corrected_ok,
+        printed_ok,
+        evidence,
+    })
+}
+
+/// Parameters shared by the Monte Carlo limit checks.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct McCommon {
+    n: Vec<u64>,
+    samples: u64,
+    seed: u64,
+    conditions: Vec<[f64; 3]>,
+    relative_margin: f64,
+}
+
+fn verdict_from(cmp: McComparison, what: &str, correction: String) -> Outcome {
+    let o = if cmp.printed_ok {
+        Outcome::new(Verdict::Holds, format!("Monte Carlo matches the printed {what}"))
+    } else if cmp.corrected_ok {
+        Outcome::new(
+            Verdict::HoldsCorrected,
+            format!("Monte Carlo matches the corrected {what} and rules out the printed one"),
+        )
+        .with_correction(correction)
+    } else {
+        Outcome::new(
+            Verdict::Refuted,
+            format!("Monte Carlo matches neither form of the {what}"),
+        )
+    };
+    o.with_evidence(cmp.evidence)
 }
 
 /// `random-onoff-limit` (Prop 3.7.2).
-pub fn random_onoff_limit(p: &Params) -> Result<Outcome, ClaimError> {
-    let ns = p.u64_list("n")?;
-    let samples = p.u64("samples")? as usize;
-    let seed = p.u64_or("seed", 1)?;
-    let mut ev = Vec::new();
-    let (mut c_ok, mut p_ok) = (true, true);
-    for po in [0.5, 0.2] {
-        let (c, pr, e) = mc_compare(RandomMask::OnOff { p: po }, po, &ns, samples, seed, &|g| {
-            (onoff_per_pixel(po, g), onoff_per_pixel_as_printed(po, g))
-        })?;
-        c_ok &= c;
-        p_ok &= pr;
-        ev.push(format!("p = {po}:"));
-        ev.extend(e);
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RandomOnoffLimit {
+    #[serde(flatten)]
+    common: McCommon,
+    p: Vec<f64>,
+    normalisation: Normalisation,
+}
+
+impl Check for RandomOnoffLimit {
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        if self.normalisation != Normalisation::PerPixel {
+            return Err(crate::claims::params::out_of_range(
+                "normalisation",
+                "the random on-off limit is a per-pixel statement",
+            ));
+        }
+        let (mut c_ok, mut p_ok, mut ev) = (true, true, Vec::new());
+        for &po in &self.p {
+            let cmp = mc_compare(RandomMask::OnOff { p: po }, po, &self.common, &|g| {
+                (onoff_per_pixel(po, g), onoff_per_pixel_as_printed(po, g))
+            })?;
+            c_ok &= cmp.corrected_ok;
+            p_ok &= cmp.printed_ok;
+            ev.push(format!("p = {po}:"));
+            ev.extend(cmp.evidence);
+        }
+        let ratio = onoff_per_pixel(0.5, 1.0) / onoff_per_pixel_as_printed(0.5, 2.0);
+        let cmp = McComparison {
+            corrected_ok: c_ok,
+            printed_ok: p_ok,
+            evidence: ev,
+        };
+        Ok(verdict_from(
+            cmp,
+            "limit",
+            format!(
+                "the Monte Carlo mean follows E log2(1 + c X^2) with c = p(1-p) gamma_p, X of density |x| e^(-x^2): the printed alpha_p = p(1-p)/2 halves c (the printed form at 2 gamma equals the corrected one at gamma: ratio {ratio:.15})"
+            ),
+        ))
     }
-    ev.push("closed form E log2(1 + cE) = e^(1/c) E1(1/c) / ln 2, c = p(1-p) gamma_p, E ~ Exp(1); the density |x| e^(-x^2) has X^2 ~ Exp(1), so the printed alpha_p = p(1-p)/2 halves c".into());
-    Ok(verdict_from(
-        c_ok,
-        p_ok,
-        "alpha_p = p(1-p), not p(1-p)/2: E log2(1 + p(1-p) gamma_p X^2) with X of density |x| e^(-x^2)",
-        ev,
-    ))
 }
 
 /// `random-uniform-limit` (Prop 3.7.3, eqs 3.16-3.18).
-pub fn random_uniform_limit(p: &Params) -> Result<Outcome, ClaimError> {
-    let ns = p.u64_list("n")?;
-    let samples = p.u64("samples")? as usize;
-    let seed = p.u64_or("seed", 1)?;
-    let (c_ok, p_ok, mut ev) = mc_compare(RandomMask::Uniform, 0.5, &ns, samples, seed, &|g| {
-        (uniform_per_pixel(g), uniform_per_pixel_as_printed(g))
-    })?;
-    // (3.17): total normalisation.
-    let n = *ns.last().unwrap_or(&1024) as usize;
-    let mut worst = 0.0f64;
-    for (theta, w, j) in [(1.0, 1.0, 0.0), (10.0, 1.0, 1.0)] {
-        let e = mi_per_pixel(
-            RandomMask::Uniform,
-            n,
-            &iid(theta, w, j, Normalisation::Total)?,
-            samples,
-            seed,
-        )
-        .map_err(ce)?;
-        let g = theta / (w + 0.5 * j);
-        let total = e.mean * n as f64;
-        worst = worst.max(rel(total, uniform_total(g)));
-        ev.push(format!("(3.17), total normalisation, (theta, W, J) = ({theta}, {w}, {j}), n = {n}: Monte Carlo total MI {total:.5}; log2(1 + gamma/4) + gamma/(12 ln 2) = {:.5}", uniform_total(g)));
-    }
-    ev.push(format!(
-        "(3.17) matches the Monte Carlo total MI to {worst:.1e} relative (it carries the correct 1/12)"
-    ));
-    Ok(verdict_from(c_ok && worst < 0.05, p_ok, "the factor in (3.16) is 1/12 (the variance of U[0,1]), not 1/24; (3.17)-(3.18) hold in the total normalisation", ev))
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RandomUniformLimit {
+    #[serde(flatten)]
+    common: McCommon,
+    total_conditions: Vec<[f64; 3]>,
+    total_tolerance: f64,
 }
 
-fn verdict_from(corrected_ok: bool, printed_ok: bool, correction: &str, ev: Vec<String>) -> Outcome {
-    if printed_ok {
-        Outcome::new(Verdict::Holds, "Monte Carlo matches the printed limit").with_evidence(ev)
-    } else if corrected_ok {
-        Outcome::new(
-            Verdict::HoldsCorrected,
-            "Monte Carlo matches the corrected limit and rules out the printed one",
-        )
-        .with_correction(correction)
-        .with_evidence(ev)
-    } else {
-        Outcome::new(Verdict::Refuted, "Monte Carlo matches neither form").with_evidence(ev)
+impl Check for RandomUniformLimit {
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        let mut cmp = mc_compare(RandomMask::Uniform, 0.5, &self.common, &|g| {
+            (uniform_per_pixel(g), uniform_per_pixel_as_printed(g))
+        })?;
+        // (3.17): total normalisation, at the largest n.
+        let n = *self.common.n.last().unwrap_or(&1024) as usize;
+        let mut worst = 0.0f64;
+        for &[theta, w, j] in &self.total_conditions {
+            let e = mi_per_pixel(
+                RandomMask::Uniform,
+                n,
+                &model(theta, w, j, Prior::Iid, Normalisation::Total)?,
+                self.common.samples as usize,
+                self.common.seed,
+            )?;
+            let g = theta / (w + 0.5 * j);
+            let total = e.mean * n as f64;
+            worst = worst.max(rel(total, uniform_total(g)));
+            cmp.evidence.push(format!(
+                "(3.17), total normalisation, (theta, W, J) = ({theta}, {w}, {j}), n = {n}: Monte Carlo total MI {total:.5}; log2(1 + gamma/4) + gamma/(12 ln 2) = {:.5}",
+                uniform_total(g)
+            ));
+        }
+        cmp.evidence.push(format!(
+            "(3.17) matches the Monte Carlo total MI to {worst:.1e} relative (tolerance {})",
+            self.total_tolerance
+        ));
+        cmp.corrected_ok &= worst <= self.total_tolerance;
+        let var = 1.0 / 12.0;
+        Ok(verdict_from(
+            cmp,
+            "limit",
+            format!(
+                "the factor in (3.16) is the variance of U[0,1], {var:.6} = 1/{:.0}, not 1/24; (3.17)-(3.18) hold in the total normalisation (to {worst:.1e})",
+                1.0 / var
+            ),
+        ))
     }
 }
 
 /// `pstar` (Remark 1, eqs 3.14-3.15).
-pub fn pstar_claim(_p: &Params) -> Result<Outcome, ClaimError> {
-    // Reference values from conventions.md section 3 (the closed form evaluated by the spec authors).
-    let fixtures = [
-        ((1.0, 1.0), 0.414214),
-        ((1.0, 10.0), 0.231662),
-        ((0.001, 1.0), 0.030639),
-        ((1.0, 0.1), 0.488088),
-    ];
-    let mut ev = Vec::new();
-    let mut ok = true;
-    for ((w, j), want) in fixtures {
-        let got = pstar(w, j).map_err(ce)?;
-        // Independent check: maximise the limit MI over p by golden-section search.
-        let theta = 10.0;
-        let f = |p: f64| onoff_per_pixel(p, theta / (w + p * j));
-        let argmax = crate::stats::golden_max(|p| Ok::<f64, std::convert::Infallible>(f(p)), 1e-9, 1.0 - 1e-9, 200)
-            .unwrap_or(f64::NAN);
-        ok &= (got - want).abs() < 5e-7 && (argmax - got).abs() < 1e-6;
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Pstar {
+    /// `[W, J, p*]` reference values.
+    fixtures: Vec<[f64; 3]>,
+    fixture_tolerance: f64,
+    argmax_tolerance: f64,
+    argmax_theta: f64,
+    approx_large_w: [f64; 3],
+    approx_large_j: [f64; 3],
+}
+
+impl Check for Pstar {
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        let mut ev = Vec::new();
+        let mut ok = true;
+        let mut bad = Vec::new();
+        for &[w, j, want] in &self.fixtures {
+            let got = pstar(w, j)?;
+            let theta = self.argmax_theta;
+            let f = |p: f64| Ok::<f64, std::convert::Infallible>(onoff_per_pixel(p, theta / (w + p * j)));
+            let argmax = crate::stats::golden_max(f, 1e-9, 1.0 - 1e-9, 200).unwrap_or(f64::NAN);
+            let good = (got - want).abs() <= self.fixture_tolerance && (argmax - got).abs() <= self.argmax_tolerance;
+            ok &= good;
+            if !good {
+                bad.push(format!(
+                    "(W, J) = ({w}, {j}): p* = {got:.7}, reference {want}, argmax {argmax:.7}"
+                ));
+            }
+            ev.push(format!(
+                "(W, J) = ({w}, {j}): p* = {got:.6} (reference {want}); numerical argmax of the limit MI at theta = {theta}: {argmax:.6}"
+            ));
+        }
+        let (j0, w0) = (pstar(1.0, 0.0)?, pstar(0.0, 1.0)?);
+        let [w1, j1, tol1] = self.approx_large_w;
+        let [w2, j2, tol2] = self.approx_large_j;
+        let e1 = (pstar_approximations(w1, j1).0 - pstar(w1, j1)?).abs();
+        let e2 = rel(pstar_approximations(w2, j2).1, pstar(w2, j2)?);
+        ok &= e1 <= tol1 && e2 <= tol2;
+        if e1 > tol1 || e2 > tol2 {
+            bad.push(format!(
+                "approximation errors {e1:.1e} and {e2:.1e} against tolerances {tol1:.0e} and {tol2:.0e}"
+            ));
+        }
         ev.push(format!(
-            "(W, J) = ({w}, {j}): p* = {got:.6} (reference {want}); numerical argmax of the limit MI {argmax:.6}"
+            "J = 0 gives {j0}; W = 0 gives {w0}; 1/2 - J/(8W) off by {e1:.1e} at J/W = {:.0e} (tolerance {tol1:.0e}); sqrt(W/J) off by {e2:.1e} relative at W/J = {:.0e} (tolerance {tol2:.0e})",
+            j1 / w1,
+            w2 / j2
         ));
+        let (v, s) = if ok {
+            (
+                Verdict::Holds,
+                format!(
+                    "closed form within {:.0e} of {} references and of the numerical argmax; both approximations within their tolerances",
+                    self.fixture_tolerance,
+                    self.fixtures.len()
+                ),
+            )
+        } else {
+            (
+                Verdict::Refuted,
+                format!("beyond the declared tolerances: {}", bad.join("; ")),
+            )
+        };
+        Ok(Outcome::new(v, s).with_evidence(ev))
     }
-    ok &= pstar(1.0, 0.0).map_err(ce)? == 0.5 && pstar(0.0, 1.0).map_err(ce)? == 0.0;
-    let (a1, _) = pstar_approximations(1.0, 1e-3);
-    let (_, a2) = pstar_approximations(1e-6, 1.0);
-    let e1 = (a1 - pstar(1.0, 1e-3).map_err(ce)?).abs();
-    let e2 = rel(a2, pstar(1e-6, 1.0).map_err(ce)?);
-    ok &= e1 < 1e-6 && e2 < 2e-3;
-    ev.push(format!("J = 0 gives 1/2; W = 0 gives 0; W >> J: 1/2 - J/(8W) off by {e1:.1e} at J/W = 1e-3; J >> W: sqrt(W/J) off by {e2:.1e} relative at W/J = 1e-6"));
-    ev.push(
-        "p* = (W/J)(sqrt(1 + J/W) - 1) = 1/(1 + sqrt(1 + J/W)); the second form avoids cancellation as J/W -> 0".into(),
-    );
-    Ok(Outcome::new(
-        if ok { Verdict::Holds } else { Verdict::Refuted },
-        "closed form, both approximations and the numerical argmax agree",
-    )
-    .with_evidence(ev))
 }
 
 /// `uniform-vs-onoff` (eq 3.19 and the high-SNR gap).
-pub fn uniform_vs_onoff(_p: &Params) -> Result<Outcome, ClaimError> {
-    let mut ev = Vec::new();
-    for jw in [0.0, 1.0, 10.0] {
-        // On-off beats uniform iff p(1-p)/(1 + p J/W) > 1/(12 (1 + J/(2W))) (both limits increase with c).
-        let better = |p: f64| p * (1.0 - p) / (1.0 + p * jw) > 1.0 / (12.0 * (1.0 + 0.5 * jw));
-        let grid: Vec<f64> = (1..100_000).map(|i| i as f64 / 100_000.0).collect();
-        let inside: Vec<f64> = grid.iter().copied().filter(|&p| better(p)).collect();
-        let (lo, hi) = (
-            inside.first().copied().unwrap_or(f64::NAN),
-            inside.last().copied().unwrap_or(f64::NAN),
-        );
-        ev.push(format!(
-            "J/W = {jw}: random on-off beats random uniform for p in ({lo:.4}, {hi:.4}) (per pixel, every theta)"
-        ));
-    }
-    ev.push(format!(
-        "J = 0: the interval is exactly 1/2 -+ 1/sqrt(6) = ({:.4}, {:.4}), from p(1-p) > 1/12",
-        0.5 - 1.0 / 6f64.sqrt(),
-        0.5 + 1.0 / 6f64.sqrt()
-    ));
-    // The asymptote is approached like log(c)/c, so go far out.
-    let gamma = 1e12;
-    let gap = onoff_per_pixel(0.5, gamma) - uniform_per_pixel(gamma);
-    let gap2 = flat_per_pixel(0.5, gamma) - onoff_per_pixel(0.5, gamma);
-    ev.push(format!(
-        "high SNR (gamma = 1e12): on-off(1/2) - uniform = {gap:.6} bits; log2 3 = {:.6}, log2 6 = {:.6}",
-        gap_onoff_uniform(),
-        6f64.log2()
-    ));
-    ev.push(format!(
-        "high SNR (gamma = 1e12): flat - on-off(1/2) = {gap2:.6} bits; gamma_E / ln 2 = {:.6}",
-        gap_flat_onoff()
-    ));
-    let ok3 = (gap - gap_onoff_uniform()).abs() < 1e-6;
-    let ok6 = (gap - 6f64.log2()).abs() < 1e-6;
-    let o = if ok6 {
-        Outcome::new(Verdict::Holds, "the gap is log 6 as printed")
-    } else if ok3 {
-        Outcome::new(Verdict::HoldsCorrected, "on-off beats uniform on an interval around 1/2; the high-SNR gap is log2 3, not log 6")
-            .with_correction("the high-SNR gap between random on-off (p = 1/2) and random uniform masks is log2 3 = 1.585 bits per pixel, not log 6 (the ratio of AC powers is (1/4)/(1/12) = 3; the printed 1/8 and 1/24 give the same ratio)")
-    } else {
-        Outcome::new(Verdict::Refuted, "the gap is neither log 3 nor log 6")
-    };
-    Ok(o.with_evidence(ev))
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UniformVsOnoff {
+    j_over_w: Vec<f64>,
+    grid_points: u64,
+    high_gamma: f64,
+    printed_gap_ratio: f64,
+    gap_tolerance: f64,
 }
 
-fn decay(beta: f64) -> Result<Prior, ClaimError> {
-    Prior::exp_decay(beta, DecayExponent::TwoKOverN, DecayNormaliser::One).map_err(ce)
+impl Check for UniformVsOnoff {
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        let mut ev = Vec::new();
+        let mut intervals = Vec::new();
+        for &jw in &self.j_over_w {
+            // Per pixel both limits increase with their c, so on-off beats uniform exactly when
+            // p(1-p)/(1 + p J/W) > (1/12)/(1 + J/(2W)).
+            let better = |p: f64| onoff_per_pixel(p, 1.0 / (1.0 + p * jw)) > uniform_per_pixel(1.0 / (1.0 + 0.5 * jw));
+            let g = self.grid_points;
+            let inside: Vec<f64> = (1..g).map(|i| i as f64 / g as f64).filter(|&p| better(p)).collect();
+            let (lo, hi) = (
+                inside.first().copied().unwrap_or(f64::NAN),
+                inside.last().copied().unwrap_or(f64::NAN),
+            );
+            let contiguous = inside.len() as f64 >= ((hi - lo) * g as f64).round() - 0.5;
+            intervals.push((jw, lo, hi, contiguous));
+            ev.push(format!(
+                "J/W = {jw}: random on-off beats random uniform for p in ({lo:.4}, {hi:.4}) on a grid of {g} (one interval: {contiguous}); checked at gamma = 1"
+            ));
+        }
+        let gamma = self.high_gamma;
+        let gap = onoff_per_pixel(0.5, gamma) - uniform_per_pixel(gamma);
+        let gap2 = flat_per_pixel(0.5, gamma) - onoff_per_pixel(0.5, gamma);
+        let ratio = 2f64.powf(gap);
+        ev.push(format!(
+            "high SNR (gamma = {gamma:e}): on-off(1/2) - uniform = {gap:.6} bits, i.e. log2 of {ratio:.6}; the thesis prints log {}",
+            self.printed_gap_ratio
+        ));
+        ev.push(format!(
+            "high SNR (gamma = {gamma:e}): flat - on-off(1/2) = {gap2:.6} bits (gamma_E / ln 2 = {:.6})",
+            gap_flat_onoff()
+        ));
+        let printed_ok = (gap - self.printed_gap_ratio.log2()).abs() <= self.gap_tolerance;
+        let ac_ratio = (0.25f64 / (1.0 / 12.0)).log2();
+        let corrected_ok = (gap - ac_ratio).abs() <= self.gap_tolerance;
+        let inter = intervals
+            .iter()
+            .map(|(jw, lo, hi, _)| format!("J/W = {jw}: ({lo:.4}, {hi:.4})"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let one_interval = intervals.iter().all(|i| i.3);
+        let o = if printed_ok && one_interval {
+            Outcome::new(
+                Verdict::Holds,
+                format!(
+                    "on-off beats uniform for p in {inter}; the high-SNR gap is log {:.0} as printed",
+                    self.printed_gap_ratio
+                ),
+            )
+        } else if corrected_ok && one_interval {
+            Outcome::new(
+                Verdict::HoldsCorrected,
+                format!("on-off beats uniform for p in {inter}; the high-SNR gap is {gap:.4} bits = log2 {ratio:.3}, not log {}", self.printed_gap_ratio),
+            )
+            .with_correction(format!(
+                "the high-SNR gap between random on-off (p = 1/2) and random uniform masks is log2 {ratio:.4} = {gap:.4} bits per pixel, the log of the ratio of their AC powers (1/4)/(1/12), not log {}",
+                self.printed_gap_ratio
+            ))
+        } else {
+            Outcome::new(
+                Verdict::Refuted,
+                format!(
+                    "the gap {gap:.4} bits is neither log {} nor the AC power ratio",
+                    self.printed_gap_ratio
+                ),
+            )
+        };
+        Ok(o.with_evidence(ev))
+    }
 }
 
 /// `random-onoff-correlated` (Lemma 3.7.1, eqs 3.22-3.24, Prop 3.7.4, Figs 3-12/3-13).
-pub fn random_onoff_correlated(p: &Params) -> Result<Outcome, ClaimError> {
-    use crate::info::expectation::onoff_expected_per_pixel;
-    let ns = p.u64_list("n")?;
-    let masks = p.u64_list("masks")?;
-    let seed = p.u64_or("seed", 1)?;
-    // Figs 3-12/3-13: J/W = 0 dB, theta/W = 30 dB.
-    let (w, j, theta) = (1.0, 1.0, 1000.0);
-    let ps: Vec<f64> = (1..10).map(|i| i as f64 / 10.0).collect();
-    let (mut agree, mut total, mut worst_lim) = (0usize, 0usize, 0.0f64);
-    let mut ev = vec![
-        "per pixel, exponential-decay prior (u_k = 2k/n, Z = 1), J/W = 0 dB, theta/W = 30 dB; p = 0.1..0.9".to_string(),
-    ];
-    for (&n, &m) in ns.iter().zip(&masks) {
-        for beta in [0.1, 0.5, 0.9] {
-            let model = Model::new(
-                theta,
-                Noise::new(w, j).map_err(ce)?,
-                decay(beta)?,
-                Normalisation::PerPixel,
-            )
-            .map_err(ce)?;
-            let mut line = format!("n = {n}, {m} masks, beta = {beta}:");
-            for &pp in &ps {
-                let mc = mi_per_pixel(RandomMask::OnOff { p: pp }, n as usize, &model, m as usize, seed).map_err(ce)?;
-                let formula = onoff_expected_per_pixel(n as usize, pp, &model).map_err(ce)?;
-                let lim = onoff_correlated_per_pixel(pp * (1.0 - pp) * theta / (w + pp * j), beta)
-                    .map_err(ce)?
-                    .value;
-                total += 1;
-                if (mc.mean - formula).abs() <= 3.0 * mc.half_width + 2e-3 * formula {
-                    agree += 1;
-                }
-                worst_lim = worst_lim.max(rel(mc.mean, lim));
-                if (pp * 10.0).round() as i32 % 2 == 1 {
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RandomOnoffCorrelated {
+    n: Vec<u64>,
+    masks: Vec<u64>,
+    seed: u64,
+    betas: Vec<f64>,
+    p: Vec<f64>,
+    /// `[W, J, theta]`.
+    condition: [f64; 3],
+    exponent: DecayExponent,
+    z: DecayNormaliser,
+    half_widths: f64,
+    relative_margin: f64,
+    agreement_share: f64,
+}
+
+impl Check for RandomOnoffCorrelated {
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        let [w, j, theta] = self.condition;
+        let (mut agree, mut total, mut worst_lim) = (0usize, 0usize, 0.0f64);
+        let mut ev = vec![format!(
+            "per pixel, exponential-decay prior ({}, {}), W = {w}, J = {j}, theta = {theta}; p in {:?}",
+            self.exponent, self.z, self.p
+        )];
+        for (&n, &m) in self.n.iter().zip(&self.masks) {
+            for &beta in &self.betas {
+                let prior = Prior::exp_decay(beta, self.exponent, self.z)?;
+                let model = Model::new(theta, Noise::new(w, j)?, prior, Normalisation::PerPixel)?;
+                let mut line = format!("n = {n}, {m} masks, beta = {beta}:");
+                for &pp in &self.p {
+                    let mc = mi_per_pixel(RandomMask::OnOff { p: pp }, n as usize, &model, m as usize, self.seed)?;
+                    let formula = onoff_expected_per_pixel(n as usize, pp, &model)?;
+                    let c = pp * (1.0 - pp) * theta / (w + pp * j) / prior.z();
+                    let lim = onoff_correlated_per_pixel(c, beta)?.value;
+                    total += 1;
+                    if (mc.mean - formula).abs() <= self.half_widths * mc.half_width + self.relative_margin * formula {
+                        agree += 1;
+                    }
+                    worst_lim = worst_lim.max(rel(mc.mean, lim));
                     line.push_str(&format!(
-                        " p={pp:.1}: MC {:.4}+-{:.4}, (3.23) {formula:.4}, limit {lim:.4};",
+                        " p={pp}: MC {:.4}+-{:.4}, (3.23) {formula:.4}, limit {lim:.4};",
                         mc.mean, mc.half_width
                     ));
                 }
+                ev.push(line);
             }
-            ev.push(line);
         }
+        ev.push(format!(
+            "(3.23) (exact DC term, chi-squared AC law) within {} CI half-widths (+{}%) of the simulation at {agree} of {total} points",
+            self.half_widths,
+            100.0 * self.relative_margin
+        ));
+        ev.push(format!(
+            "largest relative gap between the simulation and the n -> infinity limit (3.24): {worst_lim:.3}"
+        ));
+        let v = if agree as f64 >= self.agreement_share * total as f64 {
+            Verdict::Supported
+        } else {
+            Verdict::Refuted
+        };
+        Ok(Outcome::new(
+            v,
+            format!("simulation matches (3.23) at {agree}/{total} (n, beta, p) points"),
+        )
+        .with_evidence(ev))
     }
-    ev.push(format!("(3.23) (exact DC term, chi-squared AC law) within 3 CI half-widths (+0.2%) of the simulation at {agree} of {total} points"));
-    ev.push(format!("largest relative gap between the simulation and the n -> infinity limit (3.24): {worst_lim:.3} (the DC term and the finite spectrum)"));
-    let v = if agree * 10 >= total * 9 {
-        Verdict::Supported
-    } else {
-        Verdict::Refuted
-    };
-    Ok(Outcome::new(
-        v,
-        format!("simulation matches (3.23) at {agree}/{total} (n, beta, p) points"),
-    )
-    .with_evidence(ev))
 }
 
 /// `beta-raises-pstar` (Remark 5).
-pub fn beta_raises_pstar(p: &Params) -> Result<Outcome, ClaimError> {
-    use crate::info::expectation::onoff_pstar_finite;
-    let ns = p.u64_list("n")?;
-    let (w, j, theta) = (1.0, 1.0, 1000.0);
-    let betas = [0.01, 0.1, 0.5, 0.9, 0.99];
-    let mut ev = Vec::new();
-    let mut monotone_everywhere = true;
-    let mut spreads = Vec::new();
-    for &n in &ns {
-        let mut ps = Vec::new();
-        for &b in &betas {
-            let model =
-                Model::new(theta, Noise::new(w, j).map_err(ce)?, decay(b)?, Normalisation::PerPixel).map_err(ce)?;
-            ps.push(onoff_pstar_finite(n as usize, &model).map_err(ce)?);
-        }
-        // p* is resolved to about sqrt(2 eps_f / |f''|) ~ 3e-8 on the flat maximum: smaller
-        // differences are ties, not reversals.
-        let tol = 1e-7;
-        let monotone = ps.windows(2).all(|x| x[0] >= x[1] - tol);
-        monotone_everywhere &= monotone;
-        spreads.push(ps[0] - ps[ps.len() - 1]);
-        ev.push(format!(
-            "n = {n}: p*(beta) for beta = {betas:?}: {:?} ({})",
-            ps.iter().map(|x| format!("{x:.4}")).collect::<Vec<_>>(),
-            if monotone {
-                "lower beta, higher p*"
-            } else {
-                "not monotone"
-            }
-        ));
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BetaRaisesPstar {
+    n: Vec<u64>,
+    betas: Vec<f64>,
+    /// `[W, J, theta]`.
+    condition: [f64; 3],
+    normalisation: Normalisation,
+    exponent: DecayExponent,
+    z: DecayNormaliser,
+    tie: f64,
+}
+
+impl BetaRaisesPstar {
+    /// The `n -> infinity` optimum under this reading: argmax over p of the reading's limit.
+    fn limit_pstar(&self, prior: &Prior) -> Result<f64, ClaimError> {
+        let [w, j, theta] = self.condition;
+        let noise = Noise::new(w, j)?;
+        let f = |p: f64| -> Result<f64, ClaimError> {
+            Ok(match self.normalisation {
+                Normalisation::Total => parseval_total(p, theta, &noise, prior),
+                Normalisation::PerPixel => {
+                    let beta = match *prior {
+                        Prior::ExpDecay { beta, .. } => beta,
+                        Prior::Iid => 1.0 - 1e-12,
+                    };
+                    onoff_correlated_per_pixel(p * (1.0 - p) * noise.gamma(theta, p) / prior.z(), beta)?.value
+                }
+            })
+        };
+        crate::stats::golden_max(f, 1e-6, 1.0 - 1e-6, 80)
     }
-    let limit = pstar(w, j).map_err(ce)?;
-    ev.push("prior convention u_k = 2k/n, Z = 1 (conventions.md 4), per pixel, J/W = 0 dB, theta/W = 30 dB; the size of the finite-n effect depends on how fast the prior decays".into());
-    ev.push(format!("n -> infinity: every AC term of the limit increases with c = p(1-p) gamma_p, so p* = (3.15) = {limit:.4} for every beta"));
-    ev.push(format!("the finite-n effect comes from the DC term, whose weight falls like log(n)/n: spread of p* over beta {:?} for n = {ns:?}", spreads.iter().map(|s| format!("{s:.4}")).collect::<Vec<_>>()));
-    let shrinking = spreads.windows(2).all(|x| x[1] <= x[0] + 1e-7) && spreads[0] > 1e-7;
-    let o = if monotone_everywhere && shrinking {
-        Outcome::new(Verdict::HoldsCorrected, "lower beta raises p* at finite n; the effect vanishes as n grows")
-            .with_correction(format!("true at finite n only: in the n -> infinity limit p* = (W/J)(sqrt(1 + J/W) - 1) = {limit:.4} for every beta"))
-    } else if monotone_everywhere {
-        Outcome::new(Verdict::Holds, "lower beta raises p* at every n checked")
-    } else {
-        Outcome::new(Verdict::Refuted, "p* is not monotone in beta").with_correction(ev.join("; "))
-    };
-    Ok(o.with_evidence(ev))
+}
+
+impl Check for BetaRaisesPstar {
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        let [w, j, theta] = self.condition;
+        let mut ev = vec![format!(
+            "{}, prior ({}, {}), W = {w}, J = {j}, theta = {theta}; finite-n p* maximises (3.23) (exact DC term); p* differences below {:.0e} are ties",
+            norm_name(self.normalisation),
+            self.exponent,
+            self.z,
+            self.tie
+        )];
+        let monotone = |ps: &[f64]| ps.windows(2).all(|x| x[0] >= x[1] - self.tie);
+        let mut monotone_finite = true;
+        let mut spreads = Vec::new();
+        for &n in &self.n {
+            let mut ps = Vec::new();
+            for &b in &self.betas {
+                let prior = Prior::exp_decay(b, self.exponent, self.z)?;
+                let m = Model::new(theta, Noise::new(w, j)?, prior, self.normalisation)?;
+                ps.push(onoff_pstar_finite(n as usize, &m)?);
+            }
+            let mono = monotone(&ps);
+            monotone_finite &= mono;
+            spreads.push(ps[0] - ps[ps.len() - 1]);
+            ev.push(format!(
+                "n = {n}: p* for beta = {:?}: {} (non-increasing in beta: {mono})",
+                self.betas,
+                fmt_vals(&ps, 4)
+            ));
+        }
+        let mut lim = Vec::new();
+        for &b in &self.betas {
+            lim.push(self.limit_pstar(&Prior::exp_decay(b, self.exponent, self.z)?)?);
+        }
+        let lim_spread = lim[0] - lim[lim.len() - 1];
+        let lim_mono = monotone(&lim);
+        ev.push(format!(
+            "n -> infinity: p* for beta = {:?}: {} (spread {lim_spread:.2e}; the finite-n spreads are {} for n = {:?})",
+            self.betas,
+            fmt_vals(&lim, 4),
+            fmt_vals(&spreads, 4),
+            self.n
+        ));
+        let limit_flat = lim_spread.abs() <= self.tie;
+        let o = if monotone_finite && lim_mono && !limit_flat {
+            Outcome::new(
+                Verdict::Holds,
+                format!(
+                    "lower beta raises p* at every n and in the limit: p* from {:.4} (beta = {}) to {:.4} (beta = {})",
+                    lim[0],
+                    self.betas[0],
+                    lim[lim.len() - 1],
+                    self.betas[self.betas.len() - 1]
+                ),
+            )
+        } else if monotone_finite && limit_flat {
+            Outcome::new(
+                Verdict::HoldsCorrected,
+                format!(
+                    "lower beta raises p* at finite n (spread {} for n = {:?}); in the limit p* = {:.4} for every beta",
+                    fmt_vals(&spreads, 4),
+                    self.n,
+                    lim[0]
+                ),
+            )
+            .with_correction(format!(
+                "true at finite n only: in the n -> infinity limit p* = {:.4} for every beta checked (spread {lim_spread:.1e})",
+                lim[0]
+            ))
+        } else {
+            Outcome::new(
+                Verdict::Refuted,
+                format!("p* is not non-increasing in beta (finite n: {monotone_finite}; limit: {lim_mono})"),
+            )
+            .with_correction(fmt_list(&ev))
+        };
+        Ok(o.with_evidence(ev))
+    }
 }

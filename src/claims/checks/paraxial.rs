@@ -1,105 +1,179 @@
-//! Claims of seed 1.3: `half-light` and `paraxial-16pct`, the two facts behind the paraxial
+//! Claims of thesis 1.3: `half-light` and `paraxial-16pct`, the two facts behind the paraxial
 //! approximation.
 
-use crate::claims::params::Params;
+use crate::claims::params::Check;
 use crate::claims::{ClaimError, Outcome, Verdict};
 use crate::info::quad::{integrate, integrate_to_infinity};
+use serde::Deserialize;
 use std::f64::consts::PI;
-
-fn ce(e: crate::info::InfoError) -> ClaimError {
-    ClaimError::Check(e.to_string())
-}
 
 /// `half-light`: `int_R y / (2 pi (x^2 + y^2)) dx = 1/2` for every height `y > 0` (flatland),
 /// and its 3D analogue `int_{R^2} z / (4 pi (r^2 + z^2)^{3/2}) = 1/2`, by quadrature.
-pub fn half_light(p: &Params) -> Result<Outcome, ClaimError> {
-    let tol = p.f64("tolerance")?;
-    let mut ev = vec![];
-    let mut worst = 0.0f64;
-    for y in [1e-3, 0.1, 1.0, 3.0, 1e2, 1e4] {
-        // Symmetric: twice the half line. Substitute x = y t so the peak stays at t ~ 1.
-        let h = integrate_to_infinity(|t| 1.0 / (2.0 * PI * (t * t + 1.0)), 0.0, 1e-13).map_err(ce)?;
-        let flat = 2.0 * h.value;
-        // Also without rescaling, to exercise the mapping at every scale.
-        let raw = 2.0
-            * integrate_to_infinity(|x| y / (2.0 * PI * (x * x + y * y)), 0.0, 1e-13)
-                .map_err(ce)?
-                .value;
-        let three = integrate_to_infinity(
-            |r| 2.0 * PI * r * y / (4.0 * PI * (r * r + y * y).powf(1.5)),
-            0.0,
-            1e-13,
-        )
-        .map_err(ce)?;
-        let e = (flat - 0.5).abs().max((raw - 0.5).abs()).max((three.value - 0.5).abs());
-        worst = worst.max(e);
-        ev.push(format!(
-            "y = {y:e}: flatland {raw:.15} (rescaled {flat:.15}), 3D {:.15} (two-rule error {:.1e})",
-            three.value, three.error
-        ));
-    }
-    // A finite surface of half-width L catches (1/pi) atan(L / y): the light that misses it.
-    for (l, y) in [(1.0, 3.0), (10.0, 1.0)] {
-        let part = integrate(|x| y / (2.0 * PI * (x * x + y * y)), -l, l, 1e-13)
-            .map_err(ce)?
-            .value;
-        ev.push(format!(
-            "finite surface |x| <= {l} at y = {y}: {part:.12} = atan(L/y)/pi = {:.12}",
-            (l / y).atan() / PI
-        ));
-    }
-    let v = if worst <= tol { Verdict::Holds } else { Verdict::Refuted };
-    Ok(Outcome::new(v, format!("every integral is 1/2 to {worst:.1e} (tolerance {tol:.0e})")).with_evidence(ev))
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HalfLight {
+    heights: Vec<f64>,
+    /// `[half-width L, height y]` of finite surfaces, compared with `atan(L/y)/pi`.
+    finite: Vec<[f64; 2]>,
+    tolerance: f64,
 }
 
-/// `paraxial-16pct`: a diffuse point source 3 m from the centre of a flat surface 2 m across;
-/// how much does the surface's brightness vary? 3D: `I(r) ~ z / (r^2 + z^2)^{3/2}`.
-pub fn paraxial_16pct(p: &Params) -> Result<Outcome, ClaimError> {
-    let (z, radius) = (p.f64("distance")?, p.f64("radius")?);
-    let printed = p.f64("printed_percent")?;
-    let i3 = |r: f64| z / (4.0 * PI * (r * r + z * z).powf(1.5));
-    let i2 = |x: f64| z / (2.0 * PI * (x * x + z * z));
-    // The brightest and dimmest points over the surface (scanned; the extremes are the centre
-    // and the rim since both laws decrease in r).
-    let pts: Vec<f64> = (0..=1000).map(|k| radius * k as f64 / 1000.0).collect();
-    let (max3, min3) = pts
-        .iter()
-        .map(|&r| i3(r))
-        .fold((0.0f64, f64::INFINITY), |a, v| (a.0.max(v), a.1.min(v)));
-    let (max2, min2) = pts
-        .iter()
-        .map(|&r| i2(r))
-        .fold((0.0f64, f64::INFINITY), |a, v| (a.0.max(v), a.1.min(v)));
-    let of_peak = 100.0 * (1.0 - min3 / max3);
-    let of_rim = 100.0 * (max3 / min3 - 1.0);
-    let flat = 100.0 * (1.0 - min2 / max2);
-    let ev = vec![
-        format!("3D: centre {max3:.6e}, rim {min3:.6e}: the rim is {of_peak:.2}% dimmer than the centre; the centre is {of_rim:.2}% brighter than the rim"),
-        format!("the seed's comparison 1/9^(3/2) against 1/10^(3/2): {:.2}%", 100.0 * (1.0 - (9.0f64 / 10.0).powf(1.5))),
-        format!("flatland (I = y/(2 pi (x^2 + y^2))): {flat:.2}% dimmer at the rim"),
-    ];
-    let closest = if (of_peak - printed).abs() < (of_rim - printed).abs() {
-        of_peak
-    } else {
-        of_rim
-    };
-    let (v, s) = if (closest - printed).abs() <= 0.5 {
-        (
-            Verdict::Holds,
-            format!("the variation is {closest:.2}%, about {printed}%"),
+impl Check for HalfLight {
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        let mut ev = vec![];
+        let mut worst = 0.0f64;
+        for &y in &self.heights {
+            // Symmetric: twice the half line. Rescaled (x = y t) and raw, to exercise the mapping.
+            let flat = 2.0 * integrate_to_infinity(|t| 1.0 / (2.0 * PI * (t * t + 1.0)), 0.0, 1e-13)?.value;
+            let raw = 2.0 * integrate_to_infinity(|x| y / (2.0 * PI * (x * x + y * y)), 0.0, 1e-13)?.value;
+            let three = integrate_to_infinity(
+                |r| 2.0 * PI * r * y / (4.0 * PI * (r * r + y * y).powf(1.5)),
+                0.0,
+                1e-13,
+            )?;
+            let e = (flat - 0.5).abs().max((raw - 0.5).abs()).max((three.value - 0.5).abs());
+            worst = worst.max(e);
+            ev.push(format!(
+                "y = {y:e}: flatland {raw:.15} (rescaled {flat:.15}), 3D {:.15} (two-rule error {:.1e})",
+                three.value, three.error
+            ));
+        }
+        let mut worst_finite = 0.0f64;
+        for &[l, y] in &self.finite {
+            let part = integrate(|x| y / (2.0 * PI * (x * x + y * y)), -l, l, 1e-13)?.value;
+            let exact = (l / y).atan() / PI;
+            worst_finite = worst_finite.max((part - exact).abs());
+            ev.push(format!(
+                "finite surface |x| <= {l} at y = {y}: {part:.12}; atan(L/y)/pi = {exact:.12}: the rest misses it"
+            ));
+        }
+        let worst_all = worst.max(worst_finite);
+        let v = if worst_all <= self.tolerance {
+            Verdict::Holds
+        } else {
+            Verdict::Refuted
+        };
+        Ok(Outcome::new(
+            v,
+            format!(
+                "every integral is 1/2 to {worst:.1e}, finite surfaces match atan(L/y)/pi to {worst_finite:.1e} (tolerance {:.0e})",
+                self.tolerance
+            ),
         )
-    } else {
-        (
-            Verdict::HoldsCorrected,
-            format!("the brightness varies by {of_peak:.1}% of the centre value ({of_rim:.1}% of the rim's), not {printed}%"),
-        )
-    };
-    let mut o = Outcome::new(v, s).with_evidence(ev);
-    if v == Verdict::HoldsCorrected {
-        o = o.with_correction(format!(
-            "read \"won't vary by more than about {:.0}%\": the rim is {of_peak:.1}% dimmer than the centre ({of_rim:.1}% measured from the rim); the bound of {printed}% holds but is not the value",
-            of_peak
-        ));
+        .with_evidence(ev))
     }
-    Ok(o)
 }
+
+/// Which value a percentage variation is a percentage of.
+#[derive(Debug, Clone, Copy, Deserialize, serde::Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum Reference {
+    /// Of the brightest value (the centre).
+    Centre,
+    /// Of the dimmest value (the rim).
+    Rim,
+    /// Of the mean of the two (the symmetric percent difference).
+    Mean,
+}
+
+impl Reference {
+    /// `100 (max - min) / reference`.
+    fn percent(self, max: f64, min: f64) -> f64 {
+        let r = match self {
+            Reference::Centre => max,
+            Reference::Rim => min,
+            Reference::Mean => 0.5 * (max + min),
+        };
+        100.0 * (max - min) / r
+    }
+}
+
+/// `paraxial-16pct`: a diffuse point source at distance `z` from the centre of a flat disc of
+/// `radius`; how much does the disc's brightness vary? 3D law `I(r) ~ z / (r^2 + z^2)^{3/2}`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Paraxial16pct {
+    distance: f64,
+    radius: f64,
+    printed_percent: f64,
+    about: f64,
+    reference: Reference,
+    scan_points: u64,
+}
+
+impl Check for Paraxial16pct {
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        let (z, radius) = (self.distance, self.radius);
+        let law = |r: f64, z: f64| z / (4.0 * PI * (r * r + z * z).powf(1.5));
+        // Scan the disc: both laws decrease in r, and the scan confirms the extremes.
+        let pts: Vec<f64> = (0..=self.scan_points)
+            .map(|k| radius * k as f64 / self.scan_points as f64)
+            .collect();
+        let extremes = |z: f64| {
+            pts.iter()
+                .map(|&r| law(r, z))
+                .fold((0.0f64, f64::INFINITY), |a, v| (a.0.max(v), a.1.min(v)))
+        };
+        let (max3, min3) = extremes(z);
+        let pct = self.reference.percent(max3, min3);
+        // The crossover: the source distance at which this reading's variation is the printed
+        // value (bisection; the variation falls as the source recedes).
+        let var_at = |zz: f64| {
+            let (a, b) = (law(0.0, zz), law(radius, zz));
+            self.reference.percent(a, b)
+        };
+        let (mut lo, mut hi) = (radius * 1e-3, radius * 1e3);
+        for _ in 0..200 {
+            let mid = (lo * hi).sqrt();
+            if var_at(mid) > self.printed_percent {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let z_star = (lo * hi).sqrt();
+        let ev = vec![
+            format!(
+                "3D: centre {max3:.6e}, rim {min3:.6e}; the variation is {:.2}% of the centre, {:.2}% of the rim, {:.2}% of their mean; this reading: {}",
+                Reference::Centre.percent(max3, min3),
+                Reference::Rim.percent(max3, min3),
+                Reference::Mean.percent(max3, min3),
+                self.reference
+            ),
+            format!(
+                "the variation measured against the {} equals {}% with the source at {z_star:.4} (here {z})",
+                self.reference, self.printed_percent
+            ),
+        ];
+        let (v, s) = if (pct - self.printed_percent).abs() <= self.about {
+            (
+                Verdict::Holds,
+                format!(
+                    "the variation is {pct:.2}% of the {} value: about {}% (within {} points)",
+                    self.reference, self.printed_percent, self.about
+                ),
+            )
+        } else {
+            (
+                Verdict::HoldsCorrected,
+                format!(
+                    "the variation is {pct:.2}% of the {} value, not about {}%",
+                    self.reference, self.printed_percent
+                ),
+            )
+        };
+        let mut o = Outcome::new(v, s).with_evidence(ev);
+        if v == Verdict::HoldsCorrected {
+            o = o.with_correction(format!(
+                "measured against the {} the brightness varies by {pct:.1}% ({:.1} points from {}%); it would be {}% with the source at {z_star:.3}",
+                self.reference,
+                (pct - self.printed_percent).abs(),
+                self.printed_percent,
+                self.printed_percent
+            ));
+        }
+        Ok(o)
+    }
+}
+
+super::display_by_name!(Reference);

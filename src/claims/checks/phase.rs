@@ -1,50 +1,88 @@
-//! Claim `phase-array-flat` (seed 3.22): the complex quadratic ("chirp") sequence
-//! has a flat spectrum, so its unimodular circulant attains `|det| = n^(n/2)`.
+//! Claim `phase-array-flat` (thesis 3.22): the complex quadratic ("chirp") sequence has a flat
+//! spectrum, so its unimodular circulant attains `|det| = n^(n/2)`. Decided exactly in
+//! `Z[zeta_2n]` for each reading of the printed branch condition.
 
-use crate::claims::params::Params;
+use crate::claims::params::Check;
 use crate::claims::{ClaimError, Outcome, Verdict};
 use crate::exact::phase::{phase_flatness, PhaseFlatness};
 use crate::families::chirp::{chirp_exponents, ChirpRule};
 use rayon::prelude::*;
+use serde::Deserialize;
 
-/// Checker for `phase-array-flat`: decides both readings of the seed's formula exactly.
-pub fn phase_array_flat(p: &Params) -> Result<Outcome, ClaimError> {
-    let max_n = p.u64("max_n")?;
-    let run = |rule: ChirpRule| -> Vec<(u64, PhaseFlatness)> {
-        (2..=max_n)
+/// Which parity selects the printed formula's branch.
+#[derive(Debug, Clone, Copy, Deserialize, serde::Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum Branch {
+    /// The parity of the index `k`, as printed.
+    Index,
+    /// The parity of the length `n` (the Zadoff-Chu rule).
+    Length,
+}
+
+/// Checker for `phase-array-flat`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PhaseArrayFlat {
+    max_n: u64,
+    branch: Branch,
+}
+
+impl Check for PhaseArrayFlat {
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        let rule = match self.branch {
+            Branch::Index => ChirpRule::ByIndexParity,
+            Branch::Length => ChirpRule::ByLengthParity,
+        };
+        let res: Vec<(u64, PhaseFlatness)> = (2..=self.max_n)
             .into_par_iter()
             .map(|n| (n, phase_flatness(&chirp_exponents(n, rule), 2 * n)))
-            .collect()
-    };
-    let by_n = run(ChirpRule::ByLengthParity);
-    let by_k = run(ChirpRule::ByIndexParity);
-    let fails = |v: &[(u64, PhaseFlatness)]| {
-        v.iter()
+            .collect();
+        let fails: Vec<u64> = res
+            .iter()
             .filter(|(_, f)| *f != PhaseFlatness::Flat)
             .map(|(n, _)| *n)
-            .collect::<Vec<_>>()
-    };
-    let (fn_, fk) = (fails(&by_n), fails(&by_k));
-    let ev = vec![
-        format!("exact test in Z[zeta_2n] (remainder modulo the cyclotomic polynomial) for n = 2..{max_n}"),
-        format!("branch chosen by parity of n (Zadoff-Chu): not flat at {fn_:?}"),
-        format!("branch chosen by parity of k (literal OCR reading): not flat at {} of {} lengths, first {:?}", fk.len(), max_n - 1, fk.iter().take(8).collect::<Vec<_>>()),
-        "flat means |d_hat_j|^2 = n for every j, hence |det circ(d)|^2 = n^n exactly: the bound for entries of modulus <= 1".into(),
-    ];
-    let outcome = if fk.is_empty() {
-        Outcome::new(
-            Verdict::Holds,
-            format!("the printed formula is flat for every n <= {max_n}"),
-        )
-    } else if fn_.is_empty() {
-        Outcome::new(Verdict::HoldsCorrected, format!("flat for every n <= {max_n} once the branch follows the parity of n"))
+            .collect();
+        let ev = vec![
+            format!(
+                "exact test in Z[zeta_2n] (remainder modulo the cyclotomic polynomial) for n = 2..{}, branch by the parity of the {}",
+                self.max_n, self.branch
+            ),
+            format!(
+                "not flat at {} of {} lengths{}",
+                fails.len(),
+                res.len(),
+                if fails.is_empty() {
+                    String::new()
+                } else {
+                    format!(", first {:?}", fails.iter().take(8).collect::<Vec<_>>())
+                }
+            ),
+        ];
+        let o = if fails.is_empty() {
+            Outcome::new(
+                Verdict::Holds,
+                format!(
+                    "flat (|d_hat_j|^2 = n for every j, so |det| = n^(n/2)) for every n <= {} with the branch by the parity of the {}",
+                    self.max_n, self.branch
+                ),
+            )
+        } else {
+            Outcome::new(
+                Verdict::Refuted,
+                format!(
+                    "with the branch by the parity of the {}, not flat at {} of {} lengths",
+                    self.branch,
+                    fails.len(),
+                    res.len()
+                ),
+            )
             .with_correction(format!(
-                "choose exp(2 pi i (k^2 - k)/(2n)) for odd n and exp(2 pi i (k-1)^2/(2n)) for even n; taking the branch by the parity of k fails, e.g. at n = {}",
-                fk[0]
+                "not flat at n = {:?}",
+                fails.iter().take(8).collect::<Vec<_>>()
             ))
-    } else {
-        Outcome::new(Verdict::Refuted, "neither reading is flat for every n")
-            .with_correction(format!("parity-of-n reading fails at {fn_:?}"))
-    };
-    Ok(outcome.with_evidence(ev))
+        };
+        Ok(o.with_evidence(ev))
+    }
 }
+
+super::display_by_name!(Branch);

@@ -1,12 +1,13 @@
-//! Claims of seed 3.18 and 3.19 on 2D occluders, checked in exact integer arithmetic:
+//! Claims of thesis 3.18 and 3.19 on 2D occluders, checked in exact integer arithmetic:
 //! `separable-rank1` and `equivalent-occluders`.
 
-use crate::claims::params::Params;
+use crate::claims::params::{out_of_range, Check};
 use crate::claims::{ClaimError, Outcome, Verdict};
 use crate::exact::rank::rank_i128;
 use crate::sim::plan::tensor_entry;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use serde::Deserialize;
 
 /// The transfer tensor of a 0/1 mask as an `n^2 x n^2` integer matrix.
 fn tensor(mask: &[i128], n: usize, repeat: bool) -> Vec<i128> {
@@ -58,12 +59,30 @@ fn classify(mask: &[i128], side: usize, n: usize, repeat: bool) -> Result<(bool,
 }
 
 /// Checker for `separable-rank1`.
-pub fn separable_rank1(p: &Params) -> Result<Outcome, ClaimError> {
-    let exhaustive: Vec<(usize, bool)> = vec![(2, false), (p.u64("repeat_n")? as usize, true)];
-    let sampled_n = p.u64("sampled_n")? as usize;
-    let samples = p.u64("samples")? as usize;
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SeparableRank1 {
+    repeat_n: u64,
+    sampled_n: u64,
+    samples: u64,
+    seed: u64,
+    edge_n: Vec<u64>,
+    cost_n: u64,
+}
+
+impl Check for SeparableRank1 {
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        separable_rank1(self)
+    }
+}
+
+fn separable_rank1(p: &SeparableRank1) -> Result<Outcome, ClaimError> {
+    let exhaustive: Vec<(usize, bool)> = vec![(2, false), (p.repeat_n as usize, true)];
+    let sampled_n = p.sampled_n as usize;
+    let samples = p.samples as usize;
     let mut ev = vec![];
     let mut bad: Option<String> = None;
+    let mut counted = 0usize;
     let mut run = |masks: &mut dyn Iterator<Item = Vec<i128>>,
                    side: usize,
                    n: usize,
@@ -80,6 +99,7 @@ pub fn separable_rank1(p: &Params) -> Result<Outcome, ClaimError> {
             rank1 += r1 as usize;
             sep += s as usize;
             kron += (r1 && k) as usize;
+            counted += 1;
             if (r1 != s || (r1 && !k)) && bad.is_none() {
                 bad = Some(format!(
                     "{label}: mask {m:?}: rank-1 {r1}, separable {s}, U X V^T exact {k}"
@@ -96,10 +116,10 @@ pub fn separable_rank1(p: &Params) -> Result<Outcome, ClaimError> {
         let side = if repeat { n } else { 2 * n - 1 };
         let cells = side * side;
         if cells > 20 {
-            return Err(ClaimError::Param {
-                key: "repeat_n".into(),
-                message: "exhaustive over 2^(side^2) masks: side^2 must be at most 20".into(),
-            });
+            return Err(out_of_range(
+                "repeat_n",
+                "exhaustive over 2^(side^2) masks: side^2 must be at most 20",
+            ));
         }
         let mut it = (0u64..1 << cells).map(|x| (0..cells).map(|b| ((x >> b) & 1) as i128).collect::<Vec<_>>());
         run(
@@ -115,7 +135,7 @@ pub fn separable_rank1(p: &Params) -> Result<Outcome, ClaimError> {
     }
     // Larger non-repeating masks: random ones and every rank-1 one.
     let side = 2 * sampled_n - 1;
-    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let mut rng = ChaCha8Rng::seed_from_u64(p.seed);
     let mut rand_masks = (0..samples).map(|_| {
         (0..side * side)
             .map(|_| (rng.random::<f64>() < 0.5) as i128)
@@ -149,7 +169,7 @@ pub fn separable_rank1(p: &Params) -> Result<Outcome, ClaimError> {
     // The edge occluder (3.18): its tensor in flatland is the integration matrix (lower
     // triangular ones) and the first difference is its exact inverse.
     let mut edge_ok = true;
-    for n in [2usize, 5, 17, 64] {
+    for n in p.edge_n.iter().map(|&n| n as usize) {
         let cells: Vec<i128> = (0..2 * n - 1).map(|c| (c < n) as i128).collect();
         let t = |i: usize, j: usize| cells[j + n - 1 - i];
         let d = |i: usize, j: usize| -> i128 { (i == j) as i128 - (j + 1 == i) as i128 };
@@ -160,18 +180,28 @@ pub fn separable_rank1(p: &Params) -> Result<Outcome, ClaimError> {
             }
         }
     }
-    ev.push(format!("edge occluder: the transfer matrix is integration (lower-triangular ones) and the first difference inverts it exactly, n = 2, 5, 17, 64: {edge_ok}"));
-    if !edge_ok && bad.is_none() {
-        bad = Some("the edge transfer matrix is not inverted by the first difference".into());
-    }
-    let n = 64f64;
     ev.push(format!(
-        "cost of one product at n = 64 per side: tensor n^4 = {:.2e} multiply-adds, separable 2 n^3 = {:.2e} (dense U, V) or O(n^2 log n) by FFT",
+        "edge occluder: the transfer matrix is integration (lower-triangular ones) and the first difference inverts it exactly, n = {:?}: {edge_ok}",
+        p.edge_n
+    ));
+    if !edge_ok && bad.is_none() {
+        bad = Some(format!(
+            "the edge transfer matrix is not inverted by the first difference at some n in {:?}",
+            p.edge_n
+        ));
+    }
+    let n = p.cost_n as f64;
+    ev.push(format!(
+        "cost of one product at n = {} per side: tensor n^4 = {:.2e} multiply-adds, separable 2 n^3 = {:.2e} (dense U, V)",
+        p.cost_n,
         n.powi(4),
         2.0 * n.powi(3)
     ));
     let (v, s) = match &bad {
-        None => (Verdict::Holds, "a mask's tensor is separable exactly when its 0/1 matrix has rank 1, and then A X = U X V^T with Toeplitz (circulant) U, V, in every case checked".to_string()),
+        None => (
+            Verdict::Holds,
+            format!("{} masks checked exactly: the tensor is separable exactly when the 0/1 matrix has rank 1, and then A X = U X V^T", counted),
+        ),
         Some(b) => (Verdict::Refuted, format!("counterexample: {b}")),
     };
     Ok(Outcome::new(v, s).with_evidence(ev))
@@ -180,9 +210,27 @@ pub fn separable_rank1(p: &Params) -> Result<Outcome, ClaimError> {
 /// Checker for `equivalent-occluders`: the anti-doorway (three quadrants open) and the
 /// doorway (one open) have equal mixed differences `d2/dxdy M`; reconstruct a scene seen
 /// through the anti-doorway with the doorway's inverse and compare, exactly.
-pub fn equivalent_occluders(p: &Params) -> Result<Outcome, ClaimError> {
-    let (lo, hi) = (p.u64("n_min")? as usize, p.u64("n_max")? as usize);
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EquivalentOccluders {
+    n_min: u64,
+    n_max: u64,
+    /// "Wrong by about the pixel count": the error over (pixel count x mean pixel) lies within
+    /// this factor of 1 either way.
+    about_factor: f64,
+}
+
+impl Check for EquivalentOccluders {
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        equivalent_occluders(self)
+    }
+}
+
+fn equivalent_occluders(p: &EquivalentOccluders) -> Result<Outcome, ClaimError> {
+    let (lo, hi) = (p.n_min as usize, p.n_max as usize);
     let mut ev = vec![];
+    let mut lines: Vec<&'static str> = vec![];
+    let mut interior_failures: Vec<String> = vec![];
     let mut interior_exact = true;
     let mut ratios = vec![];
     for n in lo..=hi {
@@ -222,6 +270,19 @@ pub fn equivalent_occluders(p: &Params) -> Result<Outcome, ClaimError> {
         }
         let edge = |&(r, c): &(usize, usize)| r == 0 || c == 0 || r == n - 1 || c == n - 1;
         let interior_ok = wrong.iter().all(edge);
+        if let Some(w) = wrong.iter().find(|w| !edge(w)) {
+            interior_failures.push(format!("n = {n}: pixel {w:?}"));
+        }
+        for (name, on) in [
+            ("first row", wrong.iter().any(|w| w.0 == 0)),
+            ("last row", wrong.iter().any(|w| w.0 == n - 1)),
+            ("first column", wrong.iter().any(|w| w.1 == 0)),
+            ("last column", wrong.iter().any(|w| w.1 == n - 1)),
+        ] {
+            if on && !lines.contains(&name) {
+                lines.push(name);
+            }
+        }
         interior_exact &= interior_ok && same_mixed && door_ok;
         let mean_x = x.iter().map(|v| v.abs()).sum::<i128>() as f64 / (n * n) as f64;
         let worst = (0..n * n).map(|q| (xh[q] - x[q]).abs()).max().unwrap_or(0) as f64;
@@ -235,25 +296,52 @@ pub fn equivalent_occluders(p: &Params) -> Result<Outcome, ClaimError> {
         ));
     }
     let r: Vec<f64> = ratios.iter().map(|r| r.1).collect();
-    let scale_ok = r.iter().all(|&v| v > 0.1 && v < 10.0);
+    let scale_ok = r.iter().all(|&v| v >= 1.0 / p.about_factor && v <= p.about_factor);
+    let (rmin, rmax) = (
+        r.iter().cloned().fold(f64::INFINITY, f64::min),
+        r.iter().cloned().fold(0.0, f64::max),
+    );
+    let pts: Vec<(f64, f64)> = ratios
+        .iter()
+        .map(|&(n, q)| ((n * n) as f64, q * (n * n) as f64))
+        .collect();
+    let growth = super::Rate::fit(&pts);
+    ev.push(format!(
+        "largest error / mean |pixel| grows like (pixel count)^e: e = {}; wrong pixels only on the {}",
+        growth.describe().replacen("n^", "", 1),
+        lines.join(", ")
+    ));
     let (v, s) = if interior_exact && scale_ok {
         (
             Verdict::Holds,
             format!(
-                "n = {lo}..{hi}: every interior pixel of A_door^-1 A_anti X equals X exactly; the wrong pixels lie on the border (one border row here) and are off by {:.2} to {:.2} times the pixel count times the mean pixel",
-                r.iter().cloned().fold(f64::INFINITY, f64::min),
-                r.iter().cloned().fold(0.0, f64::max)
+                "n = {lo}..{hi}: every interior pixel of A_door^-1 A_anti X equals X exactly; the wrong pixels lie on the {} and are off by {rmin:.2} to {rmax:.2} times the pixel count times the mean pixel",
+                lines.join(", ")
             ),
         )
     } else if interior_exact {
         (
             Verdict::HoldsCorrected,
             format!(
-                "interior pixels are exact, but the border error does not scale like the pixel count: ratios {r:?}"
+                "interior pixels are exact, but the border error is {rmin:.2} to {rmax:.2} times the pixel count times the mean pixel, outside a factor {} of it",
+                p.about_factor
             ),
         )
     } else {
-        (Verdict::Refuted, "an interior pixel differs from the scene".into())
+        (
+            Verdict::Refuted,
+            format!(
+                "interior pixels differ from the scene: {}",
+                interior_failures.join(", ")
+            ),
+        )
     };
-    Ok(Outcome::new(v, s).with_evidence(ev))
+    let mut o = Outcome::new(v, s).with_evidence(ev);
+    if v == Verdict::HoldsCorrected {
+        o = o.with_correction(format!(
+            "the border pixels are wrong by {rmin:.2} to {rmax:.2} times the pixel count times the mean pixel (exponent {})",
+            growth.describe()
+        ));
+    }
+    Ok(o)
 }

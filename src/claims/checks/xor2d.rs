@@ -1,74 +1,156 @@
-//! Claim `xor-2d-flat` (seed 3.17.2): the XOR outer product of two flat sequences
-//! of lengths `n`, `m` (weights `(n+1)/2`, `(m+1)/2`) is 2D spectrally flat with
-//! `|C_00| = (mn+1)` as printed, `|C_0j| = sqrt(m+1)/2`, `|C_i0| = sqrt(n+1)/2` and
-//! `|C_ij| = sqrt((m+1)(n+1))/2`. Checked on squared magnitudes, exactly.
+//! Claim `xor-2d-flat` (thesis 3.17.2): the XOR outer product of two flat sequences of lengths
+//! `n`, `m` (weights `(n+1)/2`, `(m+1)/2`) is 2D spectrally flat, with the magnitudes the thesis
+//! prints. Checked on squared magnitudes, exactly, for every pair.
 
-use crate::claims::params::Params;
+use crate::claims::params::Check;
 use crate::claims::{ClaimError, Outcome, Verdict};
 use crate::exact::diffset::spectrum_2d;
 use crate::families::xor2d::xor_outer;
 use crate::families::Family;
+use num_rational::Ratio;
 use rayon::prelude::*;
+use serde::Deserialize;
+
+/// `s mn + o` written as `(a mn + b)/d` over a common denominator.
+fn affine(s: Ratio<i64>, o: Ratio<i64>) -> String {
+    let d = num_integer::lcm(*s.denom(), *o.denom());
+    let (a, b) = (s.numer() * (d / s.denom()), o.numer() * (d / o.denom()));
+    let a = if a == 1 { String::new() } else { format!("{a} ") };
+    let body = if b < 0 {
+        format!("{a}mn - {}", -b)
+    } else {
+        format!("{a}mn + {b}")
+    };
+    if d == 1 {
+        body
+    } else {
+        format!("({body})/{d}")
+    }
+}
 
 /// Checker for `xor-2d-flat`.
-pub fn xor_2d_flat(p: &Params) -> Result<Outcome, ClaimError> {
-    let max_len = p.u64("max_len")?;
-    let mut seqs: Vec<(u64, Vec<u8>)> = Vec::new();
-    for f in [Family::PaleyZero, Family::Singer, Family::TwinPrimeComplement] {
-        for n in f.admissible_below(max_len + 1) {
-            if !seqs.iter().any(|(m, _)| *m == n) {
-                seqs.push((n, f.construct(n).map_err(|e| ClaimError::Check(e.to_string()))?.seq));
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Xor2dFlat {
+    max_len: u64,
+    /// The printed `|C_00| = a m n + b`, as `[a, b]`.
+    printed_dc: [i64; 2],
+    /// The printed AC squared magnitudes have denominator 4: `(n+1)(m+1)/4`, `(m+1)/4`, `(n+1)/4`.
+    printed_ac_denominator: i64,
+}
+
+/// One pair's exact results.
+struct Pair {
+    n: u64,
+    m: u64,
+    ac_ok: bool,
+    weight: u64,
+}
+
+impl Check for Xor2dFlat {
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        let mut seqs: Vec<(u64, Vec<u8>)> = Vec::new();
+        for f in [Family::PaleyZero, Family::Singer, Family::TwinPrimeComplement] {
+            for n in f.admissible_below(self.max_len + 1) {
+                if !seqs.iter().any(|(m, _)| *m == n) {
+                    seqs.push((n, f.construct(n)?.seq));
+                }
             }
         }
+        let pairs: Vec<(usize, usize)> = (0..seqs.len())
+            .flat_map(|i| (i..seqs.len()).map(move |j| (i, j)))
+            .collect();
+        let q = self.printed_ac_denominator;
+        let results: Vec<Pair> = pairs
+            .par_iter()
+            .map(|&(i, j)| {
+                let (n, a) = (seqs[i].0, &seqs[i].1);
+                let (m, b) = (seqs[j].0, &seqs[j].1);
+                let s = spectrum_2d(&xor_outer(a, b), n as usize, m as usize);
+                let ac_ok = s.four_level
+                    && s.ac_ac.map(|v| q * v) == Some(((n + 1) * (m + 1)) as i64)
+                    && s.dc_ac.map(|v| q * v) == Some((m + 1) as i64)
+                    && s.ac_dc.map(|v| q * v) == Some((n + 1) as i64);
+                Pair {
+                    n,
+                    m,
+                    ac_ok,
+                    weight: s.weight,
+                }
+            })
+            .collect();
+        let lengths: Vec<u64> = seqs.iter().map(|(n, _)| *n).collect();
+        let ac_fail: Vec<(u64, u64)> = results.iter().filter(|r| !r.ac_ok).map(|r| (r.n, r.m)).collect();
+        let [pa, pb] = self.printed_dc;
+        let dc_printed = results.iter().all(|r| r.weight as i64 == pa * (r.n * r.m) as i64 + pb);
+        // The DC magnitude as an exact affine function of mn, fitted on two pairs with different
+        // mn and verified on every pair.
+        let fit = results.iter().find_map(|r1| {
+            results.iter().find(|r2| r2.n * r2.m != r1.n * r1.m).map(|r2| {
+                let (x1, x2) = ((r1.n * r1.m) as i64, (r2.n * r2.m) as i64);
+                let slope = Ratio::new(r2.weight as i64 - r1.weight as i64, x2 - x1);
+                let offset = Ratio::from_integer(r1.weight as i64) - slope * x1;
+                (slope, offset)
+            })
+        });
+        let fit_holds = fit.is_some_and(|(s, o)| {
+            results
+                .iter()
+                .all(|r| s * Ratio::from_integer((r.n * r.m) as i64) + o == Ratio::from_integer(r.weight as i64))
+        });
+        let ev = vec![
+            format!("all {} pairs of flat sequences with lengths in {lengths:?}", results.len()),
+            format!(
+                "AC-AC, DC-AC and AC-DC squared magnitudes equal (n+1)(m+1)/{q}, (m+1)/{q}, (n+1)/{q} exactly: {}",
+                if ac_fail.is_empty() {
+                    "every pair".to_string()
+                } else {
+                    format!("fails for {ac_fail:?}")
+                }
+            ),
+            format!(
+                "DC term |C_00| (the number of ones): equals the printed {pa} mn + {pb} for every pair: {dc_printed}; exact fit over all pairs: {}",
+                match fit {
+                    Some((s, o)) if fit_holds => format!("|C_00| = {}", affine(s, o)),
+                    _ => "no affine law in mn".to_string(),
+                }
+            ),
+        ];
+        let outcome = if !ac_fail.is_empty() {
+            Outcome::new(
+                Verdict::Refuted,
+                format!("a stated AC magnitude is wrong for {} pairs", ac_fail.len()),
+            )
+            .with_correction(format!("pairs {ac_fail:?}"))
+        } else if dc_printed {
+            Outcome::new(
+                Verdict::Holds,
+                format!("every stated magnitude exact for all {} pairs", results.len()),
+            )
+        } else if let (Some((s, o)), true) = (fit, fit_holds) {
+            Outcome::new(
+                Verdict::HoldsCorrected,
+                format!(
+                    "AC magnitudes exact as stated for all {} pairs; the DC magnitude is {}",
+                    results.len(),
+                    affine(s, o)
+                ),
+            )
+            .with_correction(format!(
+                "the DC-DC term is |C_00| = {} (the number of ones) for every pair, not {} as printed",
+                affine(s, o),
+                affine(Ratio::from_integer(pa), Ratio::from_integer(pb))
+            ))
+        } else {
+            Outcome::new(
+                Verdict::Refuted,
+                format!(
+                    "the DC magnitude of the {} pairs follows neither the printed {} nor an affine law in mn",
+                    results.len(),
+                    affine(Ratio::from_integer(pa), Ratio::from_integer(pb))
+                ),
+            )
+        };
+        Ok(outcome.with_evidence(ev))
     }
-    let pairs: Vec<(usize, usize)> = (0..seqs.len())
-        .flat_map(|i| (i..seqs.len()).map(move |j| (i, j)))
-        .collect();
-    let results: Vec<(u64, u64, bool, bool)> = pairs
-        .par_iter()
-        .map(|&(i, j)| {
-            let (n, a) = (&seqs[i].0, &seqs[i].1);
-            let (m, b) = (&seqs[j].0, &seqs[j].1);
-            let s = spectrum_2d(&xor_outer(a, b), *n as usize, *m as usize);
-            // Squared magnitudes times 4, to stay in integers.
-            let ac_ok = s.four_level
-                && s.ac_ac.map(|v| 4 * v) == Some(((n + 1) * (m + 1)) as i64)
-                && s.dc_ac.map(|v| 4 * v) == Some((m + 1) as i64)
-                && s.ac_dc.map(|v| 4 * v) == Some((n + 1) as i64);
-            let dc_true = s.weight * 2 == n * m - 1;
-            (*n, *m, ac_ok, dc_true && s.weight != n * m + 1)
-        })
-        .collect();
-    let lengths: Vec<u64> = seqs.iter().map(|(n, _)| *n).collect();
-    let ac_fail: Vec<(u64, u64)> = results.iter().filter(|r| !r.2).map(|r| (r.0, r.1)).collect();
-    let dc_as_computed = results.iter().all(|r| r.3);
-    let ev = vec![
-        format!(
-            "all {} pairs of flat sequences with lengths in {lengths:?}",
-            results.len()
-        ),
-        format!(
-            "AC-AC, DC-AC and AC-DC squared magnitudes equal (n+1)(m+1)/4, (m+1)/4, (n+1)/4 exactly: {}",
-            if ac_fail.is_empty() {
-                "every pair".to_string()
-            } else {
-                format!("fails for {ac_fail:?}")
-            }
-        ),
-        format!("DC term |C_00| = weight = (nm - 1)/2 for every pair: {dc_as_computed}"),
-    ];
-    let outcome = if !ac_fail.is_empty() {
-        Outcome::new(Verdict::Refuted, "a stated AC magnitude is wrong").with_correction(format!("pairs {ac_fail:?}"))
-    } else if dc_as_computed {
-        Outcome::new(
-            Verdict::HoldsCorrected,
-            "AC magnitudes exact as stated; the DC magnitude is (mn - 1)/2",
-        )
-        .with_correction(
-            "the DC-DC term is |C_00| = (mn - 1)/2 (the number of ones), not (mn + 1) as printed".to_string(),
-        )
-    } else {
-        Outcome::new(Verdict::Holds, "every stated magnitude exact")
-    };
-    Ok(outcome.with_evidence(ev))
 }

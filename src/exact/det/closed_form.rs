@@ -1,4 +1,4 @@
-//! Closed-form determinant of a difference-set circulant (seed 3.2.2).
+//! Closed-form determinant of a difference-set circulant (thesis 3.2.2).
 //!
 //! If the ones of the 0/1 row `a` form a cyclic `(v, k, lambda)` difference set,
 //! then `a(1) = k` and `|a(w^j)|^2 = k - lambda` for `j != 0`. For odd `v` the

@@ -9,7 +9,7 @@
 //!   primes `p = 1 mod lcm(2n, L)` by a Bluestein number-theoretic transform, then
 //!   combined by the Chinese remainder theorem against a bound checked in integers.
 //! - [`ClosedForm`]: `det = k (k - lambda)^((v-1)/2)` from an exact difference-set
-//!   certificate (seed 3.2.2).
+//!   certificate (thesis 3.2.2).
 //!
 //! Convention: `circ(a)` has first row `a` and row `i` equal to `a` rotated right
 //! by `i`, i.e. `C[i][j] = a[(j - i) mod n]`.

@@ -1,0 +1,273 @@
+//! Claim files: their schema, loading, validation, and the expansion of a claim into the
+//! readings its checker runs under (`docs/conventions.md`, "Claim files").
+
+use super::{ClaimError, Kind, Verdict};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// The largest claim file accepted, in bytes (the largest today is under 4 KiB).
+pub const MAX_CLAIM_FILE_BYTES: u64 = 1 << 20;
+
+/// One claim file of `theorems/`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Claim {
+    /// Identifier; equals the file stem.
+    pub id: String,
+    /// Thesis section (e.g. `3.2.2`).
+    pub section: String,
+    /// A short title.
+    pub title: String,
+    /// The claim, in the project's words.
+    pub statement: String,
+    /// How it is checked.
+    pub kind: Kind,
+    /// The checker's registered name (see [`super::registry`]).
+    pub checker: String,
+    /// How the checker decides, in prose: the method and the derivations it relies on.
+    /// Findings never live here; they are computed.
+    #[serde(default)]
+    pub method: String,
+    /// The verdict the project expects; a different computed verdict is a regression.
+    pub expected: Option<Expected>,
+    /// The thesis' constants and the thresholds that decide the verdict, each with its reason.
+    #[serde(default)]
+    pub params: BTreeMap<String, Declared>,
+    /// The modelling choices the thesis leaves open.
+    #[serde(default)]
+    pub readings: Vec<ReadingAxis>,
+    /// Ranges per tier (`quick`, `full`), passed to the checker.
+    pub tiers: BTreeMap<String, toml::Table>,
+}
+
+/// The expected verdict: one for the claim, or one per reading (by reading name).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(untagged)]
+pub enum Expected {
+    /// The combined verdict.
+    All(Verdict),
+    /// The verdict of each reading.
+    PerReading(BTreeMap<String, Verdict>),
+}
+
+/// A declared constant or threshold: its value and why it has that value.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Declared {
+    /// The value handed to the checker.
+    pub value: toml::Value,
+    /// One line: where the value comes from (a thesis section, a standard, a measurement).
+    pub why: String,
+}
+
+/// One open modelling choice and its options.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReadingAxis {
+    /// Short name of the choice (e.g. `shot noise`).
+    pub axis: String,
+    /// The question the thesis leaves open.
+    pub question: String,
+    /// The options; exactly one is primary.
+    pub options: Vec<ReadingOption>,
+}
+
+/// One option of a reading axis.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReadingOption {
+    /// Name shown in the report (e.g. `J = 0`).
+    pub name: String,
+    /// Whether this is the thesis' own stated setting.
+    #[serde(default)]
+    pub primary: bool,
+    /// Why this option is a fair reading of the text.
+    pub why: String,
+    /// The checker parameters this option sets.
+    pub set: toml::Table,
+}
+
+/// One combination of reading options, with the parameters it sets.
+#[derive(Debug, Clone, Serialize)]
+pub struct Reading {
+    /// The option names joined (`J = 0; total`), or `as stated` for a claim with no readings.
+    pub name: String,
+    /// Whether every option is the primary one.
+    pub primary: bool,
+    /// The parameters the options set.
+    #[serde(skip)]
+    pub set: toml::Table,
+}
+
+/// The name of the single reading of a claim that declares none.
+pub const AS_STATED: &str = "as stated";
+
+impl Claim {
+    /// Every combination of reading options, the primary one first.
+    pub fn readings(&self) -> Vec<Reading> {
+        let mut out = vec![Reading {
+            name: String::new(),
+            primary: true,
+            set: toml::Table::new(),
+        }];
+        for axis in &self.readings {
+            let mut next = Vec::new();
+            // Primary option first so that the all-primary combination stays first.
+            let mut opts: Vec<&ReadingOption> = axis.options.iter().collect();
+            opts.sort_by_key(|o| !o.primary);
+            for r in &out {
+                for o in &opts {
+                    let mut set = r.set.clone();
+                    set.extend(o.set.clone());
+                    let name = if r.name.is_empty() {
+                        o.name.clone()
+                    } else {
+                        format!("{}; {}", r.name, o.name)
+                    };
+                    next.push(Reading {
+                        name,
+                        primary: r.primary && o.primary,
+                        set,
+                    });
+                }
+            }
+            out = next;
+        }
+        if self.readings.is_empty() {
+            out[0].name = AS_STATED.into();
+        }
+        out
+    }
+
+    /// The parameter table a checker receives under `reading` on `tier`: the declared values,
+    /// then the tier's ranges, then the reading's settings. A key may be given only once.
+    pub fn parameters(&self, tier: &str, reading: &Reading) -> Result<toml::Table, ClaimError> {
+        let tier_table = self
+            .tiers
+            .get(tier)
+            .ok_or_else(|| self.bad(format!("has no [tiers.{tier}] table (tiers are quick and full)")))?;
+        let mut t: toml::Table = self.params.iter().map(|(k, d)| (k.clone(), d.value.clone())).collect();
+        for (k, v) in tier_table.iter().chain(reading.set.iter()) {
+            if t.insert(k.clone(), v.clone()).is_some() {
+                return Err(self.bad(format!(
+                    "parameter {k:?} is given twice (in [params], [tiers.{tier}] or a reading): give it in one place"
+                )));
+            }
+        }
+        Ok(t)
+    }
+
+    fn bad(&self, message: String) -> ClaimError {
+        ClaimError::Parse {
+            file: format!("{}.toml", self.id),
+            message,
+        }
+    }
+
+    /// Structural checks that serde cannot express: one primary option per axis, the same keys
+    /// set by every option of an axis, distinct names, and an expected table naming readings
+    /// that exist.
+    pub fn validate(&self) -> Result<(), ClaimError> {
+        for d in self.params.values() {
+            if d.why.trim().is_empty() {
+                return Err(self.bad("every [params] entry needs a non-empty why".into()));
+            }
+        }
+        for axis in &self.readings {
+            let primaries = axis.options.iter().filter(|o| o.primary).count();
+            if primaries != 1 {
+                return Err(self.bad(format!(
+                    "reading {:?} has {primaries} primary options: mark exactly one (the thesis' own setting) with primary = true",
+                    axis.axis
+                )));
+            }
+            if axis.options.len() < 2 {
+                return Err(self.bad(format!(
+                    "reading {:?} needs at least two options (a choice with one option is a [params] entry)",
+                    axis.axis
+                )));
+            }
+            let keys: Vec<Vec<&String>> = axis.options.iter().map(|o| o.set.keys().collect()).collect();
+            if keys.iter().any(|k| *k != keys[0]) || keys[0].is_empty() {
+                return Err(self.bad(format!(
+                    "every option of reading {:?} must set the same non-empty list of keys",
+                    axis.axis
+                )));
+            }
+            let mut names: Vec<&str> = axis.options.iter().map(|o| o.name.as_str()).collect();
+            names.sort_unstable();
+            if names.windows(2).any(|w| w[0] == w[1]) {
+                return Err(self.bad(format!("reading {:?} repeats an option name", axis.axis)));
+            }
+        }
+        if let Some(Expected::PerReading(map)) = &self.expected {
+            let names: Vec<String> = self.readings().into_iter().map(|r| r.name).collect();
+            for k in map.keys() {
+                if !names.contains(k) {
+                    return Err(self.bad(format!("expected names reading {k:?}, which is not one of {names:?}")));
+                }
+            }
+            for n in &names {
+                if !map.contains_key(n) {
+                    return Err(self.bad(format!("expected gives no verdict for reading {n:?}")));
+                }
+            }
+        }
+        for tier in ["quick", "full"] {
+            if !self.tiers.contains_key(tier) {
+                return Err(self.bad(format!("needs a [tiers.{tier}] table")));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The catalogue directory a run uses when none is given: `theorems/` in the current directory.
+pub fn default_catalog_dir() -> PathBuf {
+    PathBuf::from("theorems")
+}
+
+/// Load every `*.toml` claim in `dir`, validated, sorted by id. An empty directory is an error.
+pub fn load_catalog(dir: &Path) -> Result<Vec<Claim>, ClaimError> {
+    let entries = std::fs::read_dir(dir).map_err(|e| {
+        ClaimError::Io(format!(
+            "cannot read the catalogue {}: {e} (run from the repository root or pass --catalog DIR)",
+            dir.display()
+        ))
+    })?;
+    let mut claims = Vec::new();
+    for entry in entries {
+        let path = entry.map_err(|e| ClaimError::Io(e.to_string()))?.path();
+        if path.extension().and_then(|s| s.to_str()) != Some("toml") {
+            continue;
+        }
+        let file = path.display().to_string();
+        let bytes = crate::io::read_limited(&path, MAX_CLAIM_FILE_BYTES).map_err(|e| ClaimError::Parse {
+            file: file.clone(),
+            message: e.to_string(),
+        })?;
+        let text = String::from_utf8(bytes).map_err(|_| ClaimError::Parse {
+            file: file.clone(),
+            message: "is not UTF-8 text".into(),
+        })?;
+        let claim: Claim = toml::from_str(&text).map_err(|e| ClaimError::Parse {
+            file: file.clone(),
+            message: e.to_string(),
+        })?;
+        let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
+        if claim.id != stem {
+            return Err(ClaimError::Parse {
+                file,
+                message: format!("id {:?} must equal the file name", claim.id),
+            });
+        }
+        claim.validate()?;
+        claims.push(claim);
+    }
+    if claims.is_empty() {
+        return Err(ClaimError::Empty(dir.display().to_string()));
+    }
+    claims.sort_by(|a, b| a.id.cmp(&b.id));
+    Ok(claims)
+}
