@@ -13,13 +13,15 @@
 //! - [`fft`]: cached complex FFTs (1D and 2D) shared by the spectra and the simulator.
 //! - [`sim`]: scene files, effect-driven transfer operators, end-to-end reconstruction (1.3, 3.11-3.21).
 //! - [`claims`]: the catalog runner and one checker per claim of the thesis.
-//! - [`accuracy`], [`plot`], [`stats`], [`io`]: error against time, charts, fits, atomic writes.
+//! - [`accuracy`], [`plot`], [`stats`], [`io`], [`display`]: error against time, charts, fits,
+//!   guarded file input and output, numbers in messages.
 
 #![warn(missing_docs)]
 
 pub mod accuracy;
 pub mod claims;
 pub mod design;
+pub mod display;
 pub mod exact;
 pub mod families;
 pub mod fft;

@@ -423,7 +423,8 @@ fn glass_frames_and_image_scenes_run() {
     let x = &out.traces.scene;
     let m = x.iter().sum::<f64>() / x.len() as f64;
     assert!((m - 2.0).abs() < 1e-9, "mean {m}");
-    assert_eq!(out.report.samples, 1, "an image scene is one sample");
+    // One fixed scene: every sample observes it with its own noise draw.
+    assert_eq!(out.report.samples, s.run.samples, "every sample of an image scene runs");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -494,7 +495,10 @@ fn hard_ends_stay_finite_and_never_worse_than_the_prior() {
     for text in &cases {
         let out = umbra::sim::run::run(&scene(text)).unwrap();
         let r = &out.report;
-        assert!(r.mse_per_pixel.0.is_finite() && r.psnr_db.is_finite(), "{text}: {r:?}");
+        assert!(
+            r.mse_per_pixel.0.is_finite() && r.psnr_db.is_none_or(f64::is_finite),
+            "{text}: {r:?}"
+        );
         let e = r.expected_mse_per_pixel.unwrap();
         assert!(
             e.is_finite() && e >= 0.0 && e <= r.prior_variance_per_pixel * (1.0 + 1e-9),

@@ -1,6 +1,7 @@
 //! `umbra design`: rank the candidate apertures under given conditions.
 
 use super::info::Conditions;
+use super::outln;
 use super::{fail, print_json};
 use std::path::PathBuf;
 use umbra::design::rank::{rank, Options};
@@ -39,6 +40,13 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> i32 {
+    for (flag, p) in [("--out", &a.out), ("--svg", &a.svg)] {
+        if let Some(p) = p {
+            if let Err(e) = umbra::io::check_writable(p) {
+                return fail(format!("{flag} {}: cannot be written: {e}", p.display()));
+            }
+        }
+    }
     let model = match a.cond.model() {
         Ok(m) => m,
         Err(e) => return fail(e),
@@ -52,10 +60,20 @@ pub fn run(a: Args) -> i32 {
     let n = match (a.n, a.sensor_width, a.pixel_pitch) {
         (Some(n), _, _) => n,
         (None, Some(w), Some(pp)) if w.is_finite() && pp.is_finite() && w > 0.0 && pp > 0.0 => {
-            let n = (w / pp).floor();
+            // The pixel count: a ratio within 1e-9 (relative) of an integer is that integer, so
+            // 0.3 / 0.1 = 2.9999999999999996 is 3 pixels.
+            let x = w / pp;
+            let n = if (x - x.round()).abs() <= 1e-9 * x.max(1.0) {
+                x.round()
+            } else {
+                x.floor()
+            };
             if n > 65536.0 {
                 return fail(format!(
-                    "--sensor-width {w} / --pixel-pitch {pp} = {n} pixels: at most 65536"
+                    "--sensor-width {} / --pixel-pitch {} = {} pixels: at most 65536",
+                    umbra::display::num(w),
+                    umbra::display::num(pp),
+                    umbra::display::num(n)
                 ));
             }
             eprintln!(
@@ -66,7 +84,9 @@ pub fn run(a: Args) -> i32 {
         }
         (None, w, pp) => {
             return fail(format!(
-                "--sensor-width {w:?} and --pixel-pitch {pp:?}: both must be positive and finite"
+                "--sensor-width {} and --pixel-pitch {}: both must be positive and finite",
+                w.map_or("(missing)".to_string(), |v| v.to_string()),
+                pp.map_or("(missing)".to_string(), |v| v.to_string())
             ))
         }
     };
@@ -110,12 +130,17 @@ pub fn run(a: Args) -> i32 {
     if a.json {
         return print_json(&r);
     }
-    println!(
+    outln!(
         "{:<48} {:>6} {:>12} {:>12} {:>12} {:>6}",
-        "candidate", "p", "MI bits", "bits/pixel", "MSE", "freqs"
+        "candidate",
+        "p",
+        "MI bits",
+        "bits/pixel",
+        "MSE",
+        "freqs"
     );
     for (i, c) in r.candidates.iter().enumerate() {
-        println!(
+        outln!(
             "{:<48} {:>6.3} {:>12.4} {:>12.6} {:>12.5e} {:>6}{}",
             c.name,
             c.p,
@@ -126,9 +151,11 @@ pub fn run(a: Args) -> i32 {
             if i == r.recommended { "  <- recommended" } else { "" }
         );
     }
-    println!(
+    outln!(
         "effective pixels (best menu scale): {}; recommended: {} ({})",
-        r.effective_pixels, best.name, best.note
+        r.effective_pixels,
+        best.name,
+        best.note
     );
     0
 }

@@ -1,5 +1,6 @@
 //! `umbra det`: exact determinant of a circulant by a chosen or automatic method.
 
+use super::outln;
 use super::{fail, print_json};
 use std::time::Instant;
 use umbra::exact::det::{det_circulant, Bareiss, CirculantDet, ClosedForm, Multimodular};
@@ -88,7 +89,7 @@ pub fn run(a: Args) -> i32 {
                     s.digits
                 )
             });
-            println!("det = {shown}\nmethod {} , n = {}, {secs:.3} s", m.name(), row.len());
+            outln!("det = {shown}\nmethod {} , n = {}, {secs:.3} s", m.name(), row.len());
             0
         }
         Err(e) => fail(e),

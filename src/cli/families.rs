@@ -1,5 +1,6 @@
 //! `umbra families` and `umbra construct`.
 
+use super::outln;
 use super::{fail, print_json};
 use std::path::PathBuf;
 use umbra::families::{Family, ALL_FAMILIES};
@@ -49,7 +50,7 @@ pub fn run(a: Args) -> i32 {
         return print_json(&m);
     }
     for (f, ns) in &listing {
-        println!("{:<22} {:>5} below {}: {:?}", f.name(), ns.len(), a.below, ns);
+        outln!("{:<22} {:>5} below {}: {:?}", f.name(), ns.len(), a.below, ns);
     }
     0
 }
@@ -72,6 +73,11 @@ pub struct ConstructArgs {
 const MAX_CONSTRUCT: u64 = 1 << 26;
 
 pub fn construct(a: ConstructArgs) -> i32 {
+    if let Some(p) = &a.out {
+        if let Err(e) = umbra::io::check_writable(p) {
+            return fail(format!("--out {}: cannot be written: {e}", p.display()));
+        }
+    }
     let f = match parse_family(&a.family) {
         Ok(f) => f,
         Err(e) => return fail(e),
@@ -102,7 +108,7 @@ pub fn construct(a: ConstructArgs) -> i32 {
     if a.json {
         return print_json(&c);
     }
-    println!(
+    outln!(
         "{}",
         c.seq
             .iter()

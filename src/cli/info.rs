@@ -1,5 +1,6 @@
 //! `umbra mi`, `umbra limit`, `umbra pstar`.
 
+use super::outln;
 use super::{fail, print_json};
 use std::path::PathBuf;
 use umbra::info::limits;
@@ -149,18 +150,25 @@ pub fn mi(a: MiArgs) -> i32 {
         (Ok(v), Ok(m)) => (v, m),
         (Err(e), _) | (_, Err(e)) => return fail(e),
     };
+    if !(v.mi_bits.is_finite() && mse.is_finite()) {
+        return fail(format!(
+            "the MI ({}) or MSE ({mse}) is not finite at theta = {:e}, W = {:e}, J = {:e}: these leave double precision",
+            v.mi_bits, model.theta, model.noise.w, model.noise.j
+        ));
+    }
     if a.json {
         return print_json(
             &serde_json::json!({"model": model, "mi": v, "mse": mse, "t": a.t, "mi_seconds": mi_seconds}),
         );
     }
-    println!("n = {}, p = {:.6}, {:?} normalisation", v.n, v.p, model.normalisation);
-    println!(
+    outln!("n = {}, p = {:.6}, {} normalisation", v.n, v.p, model.normalisation);
+    outln!(
         "MI (thesis convention, log2 det)  {:.10} bits  ({:.10} per pixel)",
-        v.mi_bits, v.mi_bits_per_pixel
+        v.mi_bits,
+        v.mi_bits_per_pixel
     );
-    println!("MI (Shannon, half of it)        {:.10} bits", v.shannon_bits);
-    println!("LMMSE error (t = {})             {:.10}", a.t, mse);
+    outln!("MI (Shannon, half of it)        {:.10} bits", v.shannon_bits);
+    outln!("LMMSE error (t = {})             {:.10}", a.t, mse);
     0
 }
 
@@ -194,7 +202,11 @@ pub fn limit(a: LimitArgs) -> i32 {
         None if a.aperture == "onoff" => limits::pstar(w, j).unwrap_or(0.5),
         None => 0.5,
     };
+    if a.aperture == "pinhole" && a.n == 0 {
+        return fail("--n 0: the pinhole's MI needs n >= 1 pixels");
+    }
     let gp = model.noise.gamma(theta, p);
+    let c_onoff = limits::onoff_c(p, theta, &model.noise);
     let z = model.prior.z();
     let beta = match model.prior {
         Prior::ExpDecay { beta, .. } => Some(beta),
@@ -205,8 +217,8 @@ pub fn limit(a: LimitArgs) -> i32 {
         ("flat", None, false) => (limits::flat_per_pixel(p, gp), "lim I/n = log2(1 + p(1-p) gamma_p)"),
         ("flat", None, true) => (limits::flat_total(p, gp), "lim I = log2(1 + p^2 gamma_p) + p(1-p) gamma_p / ln 2"),
         ("flat", Some(b), false) => (limits::flat_correlated_per_pixel(p * (1.0 - p) * gp / z, b), "lim I/n = [Li2(-c beta) - Li2(-c)]/(ln(1/beta) ln 2)"),
-        ("onoff", None, false) => (limits::onoff_per_pixel(p, gp), "lim I/n = e^(1/c) E1(1/c)/ln 2, c = p(1-p) gamma_p"),
-        ("onoff", Some(b), false) => match limits::onoff_correlated_per_pixel(p * (1.0 - p) * gp / z, b) {
+        ("onoff", None, false) => (limits::onoff_per_pixel_c(c_onoff), "lim I/n = e^(1/c) E1(1/c)/ln 2, c = p(1-p) gamma_p"),
+        ("onoff", Some(b), false) => match limits::onoff_correlated_per_pixel(c_onoff / z, b) {
             Ok(r) => (r.value, "lim I/n = int_0^1 E log2(1 + c beta^u E) du (quadrature)"),
             Err(e) => return fail(e),
         },
@@ -222,15 +234,27 @@ pub fn limit(a: LimitArgs) -> i32 {
             ))
         }
     };
+    if !value.is_finite() {
+        return fail(format!(
+            "the {} limit is not a finite number at theta = {theta:e}, W = {w:e}, J = {j:e}, p = {p}: theta/(W + pJ) = {gp:e} leaves double precision",
+            a.aperture
+        ));
+    }
+    let note = (a.aperture == "onoff" && w == 0.0 && a.p.is_none()).then(|| {
+        "W = 0: p* = 0 is a supremum, approached as p -> 0; the value is the limit there (c = theta/J)".to_string()
+    });
     if a.json {
         return print_json(
-            &serde_json::json!({"aperture": a.aperture, "p": p, "gamma_p": gp, "bits": value, "form": form}),
+            &serde_json::json!({"aperture": a.aperture, "p": p, "gamma_p": gp, "c": c_onoff, "bits": value, "form": form, "note": note}),
         );
     }
-    println!(
+    outln!(
         "{} (p = {p:.6}, gamma_p = {gp:.6e}): {value:.12} bits\n  {form}",
         a.aperture
     );
+    if let Some(n) = note {
+        outln!("  note: {n}");
+    }
     0
 }
 
@@ -250,21 +274,48 @@ pub struct PstarArgs {
 pub fn pstar(a: PstarArgs) -> i32 {
     match limits::pstar(a.w, a.j) {
         Ok(p) => {
+            // Each approximation is shown only at its own end (J <= W/10, W <= J/10).
             let (lo, hi) = limits::pstar_approximations(a.w, a.j);
+            let lo = (a.j <= a.w / 10.0).then_some(lo);
+            let hi = (a.w <= a.j / 10.0).then_some(hi);
             if a.json {
                 return print_json(
-                    &serde_json::json!({"W": a.w, "J": a.j, "pstar": p, "approx_w_dominant": lo, "approx_j_dominant": hi}),
+                    &serde_json::json!({"w": a.w, "j": a.j, "pstar": p, "approx_w_dominant": lo, "approx_j_dominant": hi}),
                 );
             }
-            println!("p* = {p:.9}   (W >> J: 1/2 - J/(8W) = {lo:.9}; J >> W: sqrt(W/J) = {hi:.9})");
+            let show =
+                |v: Option<f64>, end: &str| v.map_or(format!("not applicable unless {end}"), |x| format!("{x:.9}"));
+            outln!(
+                "p* = {p:.9}   (W >> J: 1/2 - J/(8W) = {}; J >> W: sqrt(W/J) = {})",
+                show(lo, "J <= W/10"),
+                show(hi, "W <= J/10")
+            );
             0
         }
         Err(e) => fail(e),
     }
 }
 
+/// Check, before any long work, that the files a command writes into `dir` can be written.
+fn check_dir(dir: &std::path::Path, files: &[&str]) -> Result<(), i32> {
+    for f in files {
+        let p = dir.join(f);
+        if let Err(e) = umbra::io::check_writable(&p) {
+            return Err(fail(format!(
+                "--dir {}: cannot write {}: {e}",
+                dir.display(),
+                p.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
 pub fn accuracy(dir: &std::path::Path) -> i32 {
     use umbra::plot::{log_line_chart, Series};
+    if let Err(c) = check_dir(dir, &["accuracy.md", "accuracy.svg"]) {
+        return c;
+    }
     let tables = match umbra::accuracy::measure() {
         Ok(t) => t,
         Err(e) => return fail(e),
@@ -305,6 +356,19 @@ pub fn accuracy(dir: &std::path::Path) -> i32 {
 
 pub fn figures(dir: &std::path::Path) -> i32 {
     use std::fmt::Write;
+    if let Err(c) = check_dir(
+        dir,
+        &[
+            "figures.md",
+            "fig3-12.svg",
+            "fig3-13.svg",
+            "fig3-6.svg",
+            "fig3-14.png",
+            "fig3-15.png",
+        ],
+    ) {
+        return c;
+    }
     use umbra::info::figures::onoff_correlated_figure;
     use umbra::plot::{log_line_chart, Series};
     let betas = [0.1, 0.5, 0.9];

@@ -1,8 +1,9 @@
 //! `umbra mask check`: exact report of a 0/1 mask.
 
+use super::outln;
 use super::{fail, print_json};
 use std::path::PathBuf;
-use umbra::mask::{check_mask, npy::parse_npy, parse_seq, parse_text, report::CheckOptions, Mask, MaskError};
+use umbra::mask::{check_mask, parse_seq, report::CheckOptions, Mask, MaskError};
 
 #[derive(clap::Subcommand)]
 pub enum MaskCommand {
@@ -22,20 +23,25 @@ pub enum MaskCommand {
     },
 }
 
-/// Read a mask from an inline sequence or a file (.npy by extension or magic bytes).
+/// A histogram of values in words: every value with its count when there are few, otherwise
+/// the range (the JSON output keeps them all).
+fn spread<K: std::fmt::Display + Copy, V: std::fmt::Display>(h: &std::collections::BTreeMap<K, V>) -> String {
+    if h.len() <= 8 {
+        let items: Vec<String> = h.iter().map(|(k, v)| format!("{k} (x{v})")).collect();
+        format!(": {}", items.join(", "))
+    } else {
+        match (h.keys().next(), h.keys().next_back()) {
+            (Some(a), Some(b)) => format!(" from {a} to {b}"),
+            _ => String::new(),
+        }
+    }
+}
+
+/// Read a mask from an inline sequence or a file (.npy by its magic bytes, otherwise text).
 pub fn read_mask(seq: Option<String>, file: Option<PathBuf>) -> Result<Mask, MaskError> {
     match (seq, file) {
         (Some(s), _) => parse_seq(&s),
-        (None, Some(path)) => {
-            let bytes = std::fs::read(&path).map_err(|e| MaskError::Io(format!("{}: {e}", path.display())))?;
-            if bytes.starts_with(b"\x93NUMPY") || path.extension().is_some_and(|e| e == "npy") {
-                parse_npy(&bytes)
-            } else {
-                let text = String::from_utf8(bytes)
-                    .map_err(|_| MaskError::Io(format!("{} is neither text nor a .npy file", path.display())))?;
-                parse_text(&text)
-            }
-        }
+        (None, Some(path)) => umbra::mask::read_mask_file(&path),
         (None, None) => Err(MaskError::Io("give a mask with --seq 1110100 or a file path".into())),
     }
 }
@@ -50,7 +56,14 @@ pub fn write_mask_file(path: &std::path::Path, seq: &[u8]) -> Result<(), String>
         s.push('\n');
         s.into_bytes()
     };
-    umbra::io::atomic_write(path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))
+    umbra::io::atomic_write(path, &bytes).map_err(|e| {
+        // The work is not lost: the mask goes to standard output as a line of 0/1.
+        super::out(&format!(
+            "{}\n",
+            seq.iter().map(|&b| if b == 1 { '1' } else { '0' }).collect::<String>()
+        ));
+        format!("cannot write {} (the mask is printed above): {e}", path.display())
+    })
 }
 
 pub fn run(cmd: MaskCommand) -> i32 {
@@ -68,31 +81,37 @@ pub fn run(cmd: MaskCommand) -> i32 {
     if json {
         return print_json(&r);
     }
-    println!("shape          {} x {}", r.shape.0, r.shape.1);
-    println!(
+    outln!("shape          {} x {}", r.shape.0, r.shape.1);
+    outln!(
         "weight         {} (transmissivity {} = {:.6})",
-        r.weight, r.transmissivity, r.transmissivity_decimal
+        r.weight,
+        r.transmissivity,
+        r.transmissivity_decimal
     );
     if let Some(f) = &r.flatness {
+        if let Some(d) = f.degenerate {
+            outln!("degenerate     {d}");
+        }
         match f.difference_set {
-            Some((v, k, l)) => println!(
+            None if f.degenerate.is_some() => outln!("flat           not applicable (degenerate mask)"),
+            Some((v, k, l)) => outln!(
                 "flat           yes: ({v}, {k}, {l}) difference set; |a_hat_j|^2 = {} for j != 0, |a_hat_0|^2 = {}",
                 k - l,
                 k * k
             ),
             None => {
-                println!(
-                    "flat           no: off-peak autocorrelation takes {} values {:?}",
+                outln!(
+                    "flat           no: off-peak autocorrelation takes {} values{}",
                     f.sidelobe_values.len(),
-                    f.sidelobe_values
+                    spread(&f.sidelobe_values)
                 );
-                println!("               offending shifts (u, R(u)): {:?}", f.offending_shifts);
+                outln!("               offending shifts (u, R(u)): {:?}", f.offending_shifts);
             }
         }
     }
     if let Some(s) = &r.spectrum_2d {
         if s.four_level {
-            println!(
+            outln!(
                 "2D spectrum    four-level: |C00|^2 = {}, |C0j|^2 = {:?}, |Ci0|^2 = {:?}, |Cij|^2 = {:?}; fully flat: {}",
                 s.dc_dc,
                 s.dc_ac.unwrap_or(0),
@@ -101,7 +120,7 @@ pub fn run(cmd: MaskCommand) -> i32 {
                 s.fully_flat
             );
         } else {
-            println!("2D spectrum    not flat (autocorrelation is not of the four-level form)");
+            outln!("2D spectrum    not flat (autocorrelation is not of the four-level form)");
         }
     }
     if let Some(d) = &r.determinant {
@@ -113,26 +132,30 @@ pub fn run(cmd: MaskCommand) -> i32 {
                 d.digits
             )
         });
-        println!("det circ(a)    {shown}  [{}]", d.method.name());
+        outln!("det circ(a)    {shown}  [{}]", d.method.name());
     }
     if let Some(note) = &r.determinant_note {
-        println!("det circ(a)    {note}");
+        outln!("det circ(a)    {note}");
     }
     if let Some(h) = &r.hadamard {
-        println!("Hadamard (3.8) {} (|det| / bound = {:.6})", h.comparison, h.ratio);
+        outln!("Hadamard (3.8) {} (|det| / bound = {:.6})", h.comparison, h.ratio);
     }
     for d in &r.decoding {
         if d.perfect {
-            println!(
-                "decoding {:<5} perfect: peak {}, every sidelobe {:?}",
+            outln!(
+                "decoding {:<5} perfect: peak {}, every sidelobe {}",
                 d.decoder,
                 d.peak,
-                d.sidelobes.keys().next()
+                d.sidelobes.keys().next().copied().unwrap_or(0)
             );
         } else {
-            println!(
-                "decoding {:<5} NOT perfect: peak {}, sidelobe values {:?}; offending ((u, v), value): {:?}",
-                d.decoder, d.peak, d.sidelobes, d.offending
+            outln!(
+                "decoding {:<5} NOT perfect: peak {}, sidelobes take {} values{}; offending ((u, v), value): {:?}",
+                d.decoder,
+                d.peak,
+                d.sidelobes.len(),
+                spread(&d.sidelobes),
+                d.offending
             );
         }
     }

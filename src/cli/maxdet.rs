@@ -1,5 +1,6 @@
 //! `umbra maxdet`: exhaustive search (sharded, checkpointed), merging, and greedy runs.
 
+use super::outln;
 use super::{fail, print_json};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -11,7 +12,7 @@ use umbra::maxdet::{search, SearchOptions, SearchResult};
 pub enum MaxdetCommand {
     /// Exhaustive maximal |det| of n x n {0,1} and {+-1} circulants.
     Search {
-        /// Order n (2..=48).
+        /// Order n (2..=48; memory stays a few hundred MB, time grows like 2^n / n).
         #[arg(long)]
         n: usize,
         /// Run one piece of the work: K/N (e.g. 3/16); merge the outputs with `maxdet merge`.
@@ -78,7 +79,7 @@ fn parse_shard(s: &str) -> Result<(usize, usize), String> {
 }
 
 fn show(r: &SearchResult) {
-    println!(
+    outln!(
         "n = {}  shard {}/{}  chunks {}/{}  words {}  exact checks {}  {:.2} s  ({:.3e} words/s)",
         r.n,
         r.shard.0,
@@ -92,18 +93,18 @@ fn show(r: &SearchResult) {
     );
     for (name, b) in [("{0,1}", &r.best01), ("{+-1}", &r.best_pm)] {
         match b {
-            Some(b) => println!(
+            Some(b) => outln!(
                 "{name:6} max |det| = {}  classes {}  weights {:?}  row {}",
                 b.value,
                 b.classes,
                 b.weights,
                 b.row.iter().map(|x| x.to_string()).collect::<String>()
             ),
-            None => println!("{name:6} every circulant in range is singular"),
+            None => outln!("{name:6} every circulant in range is singular"),
         }
     }
     if !r.complete {
-        println!("INCOMPLETE: resume with the same --checkpoint");
+        outln!("INCOMPLETE: resume with the same --checkpoint");
     }
 }
 
@@ -120,6 +121,14 @@ pub fn run(cmd: MaxdetCommand) -> i32 {
                 Ok(s) => s,
                 Err(e) => return fail(e),
             };
+            // Output paths are checked before the search, not found wanting after it.
+            for (flag, p) in [("--out", &out), ("--checkpoint", &checkpoint)] {
+                if let Some(p) = p {
+                    if let Err(e) = umbra::io::check_writable(p) {
+                        return fail(format!("{flag} {}: cannot be written: {e}", p.display()));
+                    }
+                }
+            }
             let opts = SearchOptions {
                 n,
                 shard,
@@ -148,9 +157,17 @@ pub fn run(cmd: MaxdetCommand) -> i32 {
                 b.finish_and_clear();
             }
             if let Some(path) = out {
-                let text = serde_json::to_string_pretty(&r).unwrap_or_default();
+                let text = match serde_json::to_string_pretty(&r) {
+                    Ok(t) => t,
+                    Err(e) => return fail(format!("cannot serialise the result: {e}")),
+                };
                 if let Err(e) = umbra::io::atomic_write(&path, text.as_bytes()) {
-                    return fail(format!("cannot write {}: {e}", path.display()));
+                    // The search is not lost: the result goes to standard output.
+                    super::out(&format!("{text}\n"));
+                    return fail(format!(
+                        "cannot write {} (the result is printed above): {e}",
+                        path.display()
+                    ));
                 }
             }
             if json {
@@ -170,18 +187,12 @@ pub fn run(cmd: MaxdetCommand) -> i32 {
         MaxdetCommand::Merge { files, json } => {
             let mut parts = Vec::new();
             for f in &files {
-                let text = match std::fs::read_to_string(f) {
-                    Ok(t) => t,
-                    Err(e) => return fail(format!("cannot read {}: {e}", f.display())),
-                };
-                match serde_json::from_str::<SearchResult>(&text) {
+                match umbra::maxdet::checkpoint::read_json::<SearchResult>(
+                    f,
+                    "shard output (umbra maxdet search --out)",
+                ) {
                     Ok(r) => parts.push(r),
-                    Err(e) => {
-                        return fail(format!(
-                            "{} is not a shard output of `umbra maxdet search --out`: {e}",
-                            f.display()
-                        ))
-                    }
+                    Err(e) => return fail(e),
                 }
             }
             match merge(&parts) {
@@ -201,8 +212,22 @@ fn table(to: usize, greedy_to: usize, restarts: usize, random: usize, sat_to: us
     use umbra::maxdet::gap::gap_rows;
     use umbra::maxdet::satellites::{count_local_optima, fit_growth, SatelliteRow};
     use umbra::plot::{log_line_chart, Series};
-    if !(2..=umbra::maxdet::exhaustive::MAX_N).contains(&to) || greedy_to < 4 || !(6..=26).contains(&sat_to) {
-        return fail("--to must be in 2..=48, --greedy-to at least 4, --satellites-to in 6..=26");
+    // Every fit needs at least three points: Fig 3-4 from n = 4, Fig 3-5 from n = 6.
+    if !(2..=umbra::maxdet::exhaustive::MAX_N).contains(&to) || greedy_to < 6 || !(8..=26).contains(&sat_to) {
+        return fail(format!(
+            "--to {to}, --greedy-to {greedy_to}, --satellites-to {sat_to}: --to must be in 2..={}, --greedy-to at least 6 and --satellites-to in 8..=26 (a fit needs three points)",
+            umbra::maxdet::exhaustive::MAX_N
+        ));
+    }
+    for f in ["maxdet.md", "maxdet.json", "fig3-4.svg", "fig3-5.svg"] {
+        if let Err(e) = umbra::io::check_writable(&dir.join(f)) {
+            return fail(format!("--dir {}: cannot write {f}: {e}", dir.display()));
+        }
+    }
+    if restarts == 0 || random == 0 {
+        return fail(format!(
+            "--restarts {restarts}, --random {random}: each must be at least 1 (a mean of no runs is undefined)"
+        ));
     }
     let command = format!(
         "umbra maxdet table --to {to} --greedy-to {greedy_to} --restarts {restarts} --random {random} --satellites-to {sat_to}"
@@ -264,7 +289,12 @@ fn table(to: usize, greedy_to: usize, restarts: usize, random: usize, sat_to: us
     for s in &sats {
         let _ = writeln!(md, "| {} | {:.3} |", s.n, s.satellites);
     }
-    let _ = writeln!(md, "\nFit: satellites ~ g^n with g = {g:.4} (95% CI [{lo:.4}, {hi:.4}]); restarted greedy costs about (2/g)^n = {:.3}^n.", 2.0 / g);
+    if !(g.is_finite() && lo.is_finite() && hi.is_finite()) {
+        return fail(format!(
+            "the satellite fit over n = 6..={sat_to} is not finite (g = {g})"
+        ));
+    }
+    let _ = writeln!(md, "\nFit: satellites ~ g^n with g = {g:.4} (95% CI [{lo:.4}, {hi:.4}]). The cost of restarted greedy search is measured directly (runs until the exact optimum) by the catalogue's `satellites` claim: `docs/verdicts.md`.");
     let fig34 = log_line_chart(
         "Fig 3-4: |det| / Hadamard bound",
         "n",

@@ -70,17 +70,33 @@ pub fn fail(msg: impl std::fmt::Display) -> i32 {
     2
 }
 
-/// Write `text` to standard output. A closed pipe (`| head`) ends the command quietly with
-/// status 0; any other write error (a full device) is reported with status 2.
+/// Write `text` to standard output. A closed pipe (`| head`) ends the process quietly with
+/// status 0; any other write error (a full device) ends it with a message and status 2. Output
+/// files are written atomically and checkpoints saved before any printing, so ending here loses
+/// nothing.
 pub fn out(text: &str) -> i32 {
     use std::io::Write;
     let mut o = std::io::stdout().lock();
     match o.write_all(text.as_bytes()).and_then(|_| o.flush()) {
         Ok(()) => 0,
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => 0,
-        Err(e) => fail(format!("cannot write to standard output: {e}")),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
+        Err(e) => {
+            eprintln!("error: cannot write to standard output: {e}");
+            std::process::exit(2)
+        }
     }
 }
+
+/// `println!` through [`out`]: never panics on a closed pipe or a full device.
+macro_rules! outln {
+    () => {{
+        $crate::cli::out("\n");
+    }};
+    ($($t:tt)*) => {{
+        $crate::cli::out(&format!("{}\n", format_args!($($t)*)));
+    }};
+}
+pub(crate) use outln;
 
 /// Print a value as pretty JSON (through [`out`]).
 pub fn print_json<T: serde::Serialize>(v: &T) -> i32 {

@@ -1,5 +1,6 @@
 //! `umbra simulate`: run a scene file end to end.
 
+use super::outln;
 use super::{fail, print_json};
 use std::path::PathBuf;
 use umbra::sim::scene::SceneFile;
@@ -27,14 +28,28 @@ pub fn run(a: Args) -> i32 {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
+    for (flag, p) in [("--png", &a.png), ("--checkpoint", &a.checkpoint)] {
+        if let Some(p) = p {
+            if let Err(e) = umbra::io::check_writable(p) {
+                return fail(format!("{flag} {}: cannot be written: {e}", p.display()));
+            }
+        }
+    }
     let cp = match &a.checkpoint {
-        Some(path) => match std::fs::read_to_string(&a.scene) {
-            Ok(text) => Some(umbra::sim::run::Checkpointing {
+        Some(path) => {
+            // The fingerprint covers the scene file, every file it names, and umbra's version.
+            let mut text = format!("{}\n", env!("CARGO_PKG_VERSION"));
+            for f in std::iter::once(a.scene.clone()).chain(s.input_files()) {
+                match umbra::io::read_limited(&f, 512 << 20) {
+                    Ok(b) => text.push_str(&format!("{}:{}\n", f.display(), umbra::io::fingerprint_bytes(&b))),
+                    Err(e) => return fail(format!("cannot read {}: {e}", f.display())),
+                }
+            }
+            Some(umbra::sim::run::Checkpointing {
                 path,
-                fingerprint: umbra::maxdet::checkpoint::fingerprint(&format!("{}\n{text}", env!("CARGO_PKG_VERSION"))),
-            }),
-            Err(e) => return fail(format!("cannot read {}: {e}", a.scene.display())),
-        },
+                fingerprint: umbra::io::fingerprint(&text),
+            })
+        }
         None => None,
     };
     let out = match umbra::sim::run::run_checkpointed(&s, cp.as_ref()) {
@@ -42,12 +57,12 @@ pub fn run(a: Args) -> i32 {
         Err(e) => return fail(e),
     };
     if a.explain {
-        println!("effects:");
+        outln!("effects:");
         for e in &out.plan.effects {
-            println!("  [{}] {}: {}", if e.present { "x" } else { " " }, e.name, e.reason);
+            outln!("  [{}] {}: {}", if e.present { "x" } else { " " }, e.name, e.reason);
         }
-        println!("operator: {} ({})", out.plan.operator.kind(), out.plan.representation);
-        println!("reconstruction: {}", out.report.route);
+        outln!("operator: {} ({})", out.plan.operator.kind(), out.plan.representation);
+        outln!("reconstruction: {}", out.report.route);
     }
     if let Some(p) = &a.png {
         if let Err(e) = umbra::sim::picture::write(p, s.run.n, s.geometry.dimension == 2, &out.traces) {
@@ -67,12 +82,14 @@ pub fn run(a: Args) -> i32 {
         });
     }
     let r = &out.report;
-    println!(
+    outln!(
         "operator        {} ({} scene x {} observation pixels)",
-        r.operator, r.pixels.0, r.pixels.1
+        r.operator,
+        r.pixels.0,
+        r.pixels.1
     );
-    println!("reconstruction  {}", r.route);
-    println!(
+    outln!("reconstruction  {}", r.route);
+    outln!(
         "MSE per pixel   {:.6e}{} over {} sample(s); prior variance {:.6e}",
         r.mse_per_pixel.0,
         if r.mse_per_pixel.1.is_finite() {
@@ -84,12 +101,17 @@ pub fn run(a: Args) -> i32 {
         r.prior_variance_per_pixel
     );
     if let Some(e) = r.expected_mse_per_pixel {
-        println!("expected MSE    {e:.6e} per pixel (posterior trace)");
+        outln!("expected MSE    {e:.6e} per pixel (posterior trace)");
     }
-    println!("PSNR            {:.2} dB (first sample)", r.psnr_db);
+    match r.psnr_db {
+        Some(p) => outln!("PSNR            {p:.2} dB (first sample)"),
+        None => {
+            outln!("PSNR            undefined (the first scene sample has one value, or its reconstruction is exact)")
+        }
+    }
     match r.mi_bits {
-        Some(m) => println!("MI              {m:.4} bits (thesis convention)"),
-        None => println!("MI              not computed on the conjugate-gradient route"),
+        Some(m) => outln!("MI              {m:.4} bits (thesis convention)"),
+        None => outln!("MI              not computed on the conjugate-gradient route"),
     }
     0
 }

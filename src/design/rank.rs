@@ -243,7 +243,9 @@ pub fn rank(n: usize, model: &Model, opt: &Options) -> Result<Ranking, InfoError
             mse: edge_mse(n, model, t)?,
             frequencies_above_noise: None,
             note: "non-repeating half-plane, dense path".into(),
-            mask: Some((0..2 * n).map(|j| if j < n { 1.0 } else { 0.0 }).collect()),
+            // What the simulator reads for a non-repeating occluder: 2n - 1 cells, the first n open
+            // (A_ij = cells[j + n - 1 - i] / n is 1/n exactly for j <= i).
+            mask: Some((0..2 * n - 1).map(|j| if j < n { 1.0 } else { 0.0 }).collect()),
         });
     } else {
         notes.push(format!("edge camera skipped: dense path only for n <= {MAX_EDGE_N}"));

@@ -25,6 +25,10 @@ pub struct Flatness1D {
     pub sidelobe_values: BTreeMap<u64, u64>,
     /// Up to 10 shifts `u` whose `R(u)` differs from the most common off-peak value.
     pub offending_shifts: Vec<(u64, u64)>,
+    /// A degenerate row, named: all closed (no light), all open (every AC frequency is zero, the
+    /// circulant is singular), one open cell (a pinhole: trivially flat) or one closed cell.
+    /// All-closed and all-open rows are never reported as difference sets.
+    pub degenerate: Option<&'static str>,
 }
 
 /// Decide exactly whether a 0/1 row is a cyclic difference set (equivalently,
@@ -43,6 +47,18 @@ pub fn flatness_1d(a: &[u8]) -> Flatness1D {
         _ => (None, None),
     };
     let offending_shifts = offenders(&r[1.min(r.len())..], &sidelobes, 1);
+    let degenerate = match weight {
+        0 => Some("all cells closed: no light reaches the sensor"),
+        w if w == n => Some("all cells open: every AC frequency is zero and the circulant is singular"),
+        1 => Some("a single open cell: a pinhole, trivially flat (|a_hat_j|^2 = 1)"),
+        w if w + 1 == n => Some("a single closed cell: trivially flat (|a_hat_j|^2 = 1), almost no modulation"),
+        _ => None,
+    };
+    let (difference_set, flat_level) = if weight == 0 || weight == n {
+        (None, None)
+    } else {
+        (difference_set, flat_level)
+    };
     Flatness1D {
         n,
         weight,
@@ -50,6 +66,7 @@ pub fn flatness_1d(a: &[u8]) -> Flatness1D {
         flat_level,
         sidelobe_values: sidelobes,
         offending_shifts,
+        degenerate,
     }
 }
 

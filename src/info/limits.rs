@@ -37,7 +37,12 @@ pub fn flat_total(p: f64, gamma_p: f64) -> f64 {
 /// Random on-off mask, Bernoulli(`p`), IID scene, per pixel: `E log2(1 + c E)`,
 /// `c = p(1-p) gamma_p`, `E ~ Exp(1)` (the limit law of `|a_hat_k|^2 / (n p(1-p))`).
 pub fn onoff_per_pixel(p: f64, gamma_p: f64) -> f64 {
-    expected_ln1p_exp(p * (1.0 - p) * gamma_p) / LN_2
+    onoff_per_pixel_c(p * (1.0 - p) * gamma_p)
+}
+
+/// [`onoff_per_pixel`] from `c` itself (see [`onoff_c`]).
+pub fn onoff_per_pixel_c(c: f64) -> f64 {
+    expected_ln1p_exp(c) / LN_2
 }
 
 /// The thesis' printed Prop 3.7.2: `E log2(1 + alpha_p gamma_p X^2)` with
@@ -98,9 +103,20 @@ pub fn pstar(w: f64, j: f64) -> Result<f64, InfoError> {
     Ok(s / (s + s.hypot(1.0)))
 }
 
-/// The two approximations of (3.15): `1/2 - J/(8W)` (W >> J) and `sqrt(W/J)` (J >> W).
+/// The two approximations of (3.15): `1/2 - J/(8W)` (W >> J) and `sqrt(W/J)` (J >> W). Each
+/// is accurate only at its end: the first to `O((J/W)^2)`, the second to `O(W/J)` relative.
 pub fn pstar_approximations(w: f64, j: f64) -> (f64, f64) {
-    (0.5 - j / (8.0 * w), (w / j).sqrt())
+    (0.5 - j / w / 8.0, (w / j).sqrt())
+}
+
+/// `c = p(1-p) gamma_p = p(1-p) theta / (W + pJ)`, the effective SNR of a random on-off mask,
+/// written `(1-p) theta / (W/p + J)` so that it stays finite as `p -> 0` with `W = 0` (its
+/// limit there is `theta / J`, the supremum of the MI when shot noise is the only noise).
+pub fn onoff_c(p: f64, theta: f64, noise: &super::model::Noise) -> f64 {
+    if p == 0.0 {
+        return if noise.w == 0.0 { theta / noise.j } else { 0.0 };
+    }
+    (1.0 - p) * theta / (noise.w / p + noise.j)
 }
 
 /// Correlated scene, flat mask, per pixel: `int_0^1 log2(1 + c beta^u) du

@@ -143,6 +143,25 @@ pub fn resolved_modes(a: &[f64], model: &Model, threshold: f64) -> Result<usize,
     Ok(frequency_snrs(a, model)?.iter().filter(|&&s| s >= threshold).count())
 }
 
+/// `ln(1 + a b / c)` for `a, b >= 0`, `c > 0`, without overflow: when `a b / c` is not a
+/// finite double (a huge SNR, or a subnormal noise power), the logarithm is assembled from
+/// `ln a + ln b - ln c`, exact to rounding. Accuracy: a few ulps wherever the result is finite.
+pub fn ln1p_ratio(a: f64, b: f64, c: f64) -> f64 {
+    let x = a * b / c;
+    if x.is_finite() {
+        return x.ln_1p();
+    }
+    if a == 0.0 || b == 0.0 {
+        return 0.0;
+    }
+    let l = a.ln() + b.ln() - c.ln();
+    if l > 0.0 {
+        l + (-l).exp().ln_1p()
+    } else {
+        l.exp().ln_1p()
+    }
+}
+
 /// Thesis-convention MI in bits from a half power spectrum `|a_hat_k|^2`, `k = 0..=n/2`, of a
 /// length-`n` mask: `sum_k log2(1 + d_k |a_hat_k|^2 / (n (W + pJ)))`, each `0 < k < n/2` counted
 /// twice (the spectrum and the prior are symmetric). `noise_power` is `W + pJ`. Compensated sum.
@@ -151,7 +170,7 @@ pub fn mi_half(half: &[f64], n: usize, d: impl Fn(usize) -> f64, noise_power: f6
     let denom = n as f64 * noise_power;
     let term = |k: usize| {
         let mult = if k == 0 || 2 * k == n { 1.0 } else { 2.0 };
-        mult * (d(k) * half[k] / denom).ln_1p()
+        mult * ln1p_ratio(d(k), half[k], denom)
     };
     super::accurate_sum((0..half.len()).map(term)) / std::f64::consts::LN_2
 }

@@ -42,7 +42,11 @@ impl std::fmt::Display for InfoError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Self::Domain { name, value, accepted } => {
-                write!(f, "{name} = {value} is not accepted: {name} must be {accepted}")
+                write!(
+                    f,
+                    "{name} = {} is not accepted: {name} must be {accepted}",
+                    crate::display::num(*value)
+                )
             }
             Self::Size(s) | Self::Accuracy(s) => write!(f, "{s}"),
         }

@@ -13,6 +13,29 @@ pub use report::{check_mask, MaskReport};
 /// exact correlation would not finish in reasonable time.
 pub const MAX_CELLS: usize = 1 << 24;
 
+/// The largest mask file read, in bytes: a `.npy` of [`MAX_CELLS`] float64 cells, or a text
+/// file of that many cells written by `numpy.savetxt` in `%.18e` format, fits.
+pub const MAX_MASK_FILE_BYTES: u64 = 512 << 20;
+
+/// Read a mask file: a NumPy `.npy` file (recognised by its magic bytes, whatever its name) or
+/// text (one row per line; a byte-order mark and CR or CRLF line ends are accepted). Only
+/// regular files of at most [`MAX_MASK_FILE_BYTES`] are read.
+pub fn read_mask_file(path: &std::path::Path) -> Result<Mask, MaskError> {
+    let bytes = crate::io::read_limited(path, MAX_MASK_FILE_BYTES)
+        .map_err(|e| MaskError::Io(format!("{}: {e}", path.display())))?;
+    if bytes.starts_with(b"\x93NUMPY") {
+        return npy::parse_npy(&bytes);
+    }
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&bytes);
+    let text = std::str::from_utf8(bytes).map_err(|_| {
+        MaskError::Io(format!(
+            "{} is neither text nor a .npy file (no NumPy magic bytes)",
+            path.display()
+        ))
+    })?;
+    parse_text(&text.replace("\r\n", "\n").replace('\r', "\n"))
+}
+
 /// A 0/1 mask, row-major; a 1D mask has one row.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Mask {

@@ -154,10 +154,15 @@ pub fn decoding(mask: &Mask, mura: bool) -> Decoding {
             .collect(),
         _ => Vec::new(),
     };
+    // Perfect: every sidelobe equal and the peak standing above them (a delta-like response).
+    // A degenerate mask (all closed, all open) has no peak and is never perfect.
+    let peak = vals[0];
+    let level = sidelobes.keys().next().copied().unwrap_or(0);
+    let degenerate = k == 0 || k == mask.cells.len() as i64;
     Decoding {
         decoder: if mura { "mura".into() } else { "ura".into() },
-        peak: vals[0],
-        perfect: sidelobes.len() <= 1,
+        peak,
+        perfect: sidelobes.len() <= 1 && peak > level && !degenerate,
         sidelobes,
         offending,
     }

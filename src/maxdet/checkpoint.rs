@@ -26,25 +26,30 @@ pub struct Checkpoint {
     pub partial: SearchResult,
 }
 
-/// FNV-1a hash of a string, hex.
-pub fn fingerprint(s: &str) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in s.bytes() {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    format!("{h:016x}")
+/// The largest checkpoint or shard file read, in bytes (a checkpoint holds the finished chunk
+/// indices: under 100 MB for any n the search accepts).
+pub const MAX_FILE_BYTES: u64 = 256 << 20;
+
+/// The most shards a search may be split into (far more than its chunks at small n; the search
+/// itself refuses a shard count above its chunk count).
+pub const MAX_SHARDS: usize = 1 << 20;
+
+/// Read a checkpoint or shard file: a regular file of bounded size holding JSON.
+pub fn read_json<T: serde::de::DeserializeOwned>(path: &Path, what: &str) -> Result<T, SearchError> {
+    let bytes = crate::io::read_limited(path, MAX_FILE_BYTES)
+        .map_err(|e| SearchError::Checkpoint(format!("cannot read {} {}: {e}", what, path.display())))?;
+    serde_json::from_slice(&bytes)
+        .map_err(|e| SearchError::Checkpoint(format!("{} is not an umbra maxdet {what}: {e}", path.display())))
 }
 
 /// Load a checkpoint, if the file exists, and check that it belongs to this search.
 pub fn load(path: &Path, fp: &str, n: usize, shard: (usize, usize)) -> Result<Option<Checkpoint>, SearchError> {
-    if !path.exists() {
-        return Ok(None);
+    match std::fs::symlink_metadata(path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(SearchError::Checkpoint(format!("cannot read {}: {e}", path.display()))),
+        Ok(_) => {}
     }
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| SearchError::Checkpoint(format!("cannot read {}: {e}", path.display())))?;
-    let c: Checkpoint = serde_json::from_str(&text)
-        .map_err(|e| SearchError::Checkpoint(format!("{} is not an umbra maxdet checkpoint: {e}", path.display())))?;
+    let c: Checkpoint = read_json(path, "checkpoint")?;
     if c.format != FORMAT || c.fingerprint != fp || c.n != n || c.shard != shard {
         return Err(SearchError::Checkpoint(format!(
             "{} belongs to another search (n = {}, shard {}/{}, fingerprint {}); this one is n = {n}, shard {}/{}, fingerprint {fp}. Delete it or choose another --checkpoint path",
@@ -67,12 +72,58 @@ pub fn save(path: &Path, c: &Checkpoint) -> Result<(), SearchError> {
         .map_err(|e| SearchError::Io(format!("cannot write {}: {e}", path.display())))
 }
 
-/// Merge shard outputs of one search: they must share a fingerprint, cover every
-/// shard `1..=N` exactly once and each be complete.
+/// Check one shard output before it is trusted: its shard numbers, its counts, and every value
+/// against an exact determinant of the row that certifies it.
+pub fn validate_part(p: &SearchResult) -> Result<(), SearchError> {
+    use crate::exact::det::{CirculantDet, Multimodular};
+    use num_bigint::BigInt;
+    let bad = |m: String| SearchError::Merge(format!("shard {}/{}: {m}", p.shard.0, p.shard.1));
+    let (k, total) = p.shard;
+    if total == 0 || total > MAX_SHARDS || k == 0 || k > total {
+        return Err(bad(format!("shard numbers must satisfy 1 <= K <= N <= {MAX_SHARDS}")));
+    }
+    if !(2..=super::exhaustive::MAX_N).contains(&p.n) {
+        return Err(bad(format!("n = {} is outside 2..={}", p.n, super::exhaustive::MAX_N)));
+    }
+    if p.chunks_done > p.chunks {
+        return Err(bad(format!("{} of {} chunks done", p.chunks_done, p.chunks)));
+    }
+    let check = |b: &Option<Best>, pm: bool| -> Result<(), SearchError> {
+        let Some(b) = b else { return Ok(()) };
+        let v: BigInt = b
+            .value
+            .parse()
+            .map_err(|_| bad(format!("value {:?} is not an exact integer", b.value)))?;
+        if b.row.len() != p.n || b.row.iter().any(|&x| x > 1) {
+            return Err(bad(format!("the certifying row is not a 0/1 row of length {}", p.n)));
+        }
+        let row: Vec<i64> = b
+            .row
+            .iter()
+            .map(|&x| if pm { 1 - 2 * x as i64 } else { x as i64 })
+            .collect();
+        let d = Multimodular.det(&row).map_err(|e| bad(e.to_string()))?;
+        let d = if d < BigInt::from(0) { -d } else { d };
+        if d != v {
+            return Err(bad(format!(
+                "value {v} does not match the exact determinant {d} of its certifying row"
+            )));
+        }
+        Ok(())
+    };
+    check(&p.best01, false)?;
+    check(&p.best_pm, true)
+}
+
+/// Merge shard outputs of one search: each must validate ([`validate_part`]), share a
+/// fingerprint, be complete, and together they must cover every shard `1..=N` exactly once.
 pub fn merge(parts: &[SearchResult]) -> Result<SearchResult, SearchError> {
     let first = parts
         .first()
         .ok_or_else(|| SearchError::Merge("no shard outputs given".into()))?;
+    for p in parts {
+        validate_part(p)?;
+    }
     let total = first.shard.1;
     let mut seen = vec![false; total + 1];
     for p in parts {

@@ -272,17 +272,23 @@ fn weight_classes(n: usize, lb01: &BigInt, lbpm: &BigInt) -> Vec<usize> {
     ks
 }
 
+/// Prefix length of the chunks: about `2^20` words per chunk up to `n = 42`; beyond, the depth
+/// stays at 22 so that the chunk list (held in memory by every shard) stays bounded (a few hundred
+/// MB at `n = 48`) and chunks grow instead.
+pub const MAX_CHUNK_DEPTH: usize = 22;
+
 fn chunk_depth(n: usize) -> usize {
     if n <= 16 {
         n / 2
     } else {
-        n.saturating_sub(20).max(8)
+        n.saturating_sub(20).clamp(8, MAX_CHUNK_DEPTH)
     }
 }
 
 /// Estimated seconds for an exhaustive search of order `n` at [`NOMINAL_RATE`].
+/// Infinite when the estimate exceeds the range of `f64`.
 pub fn estimate_seconds(n: usize) -> f64 {
-    2f64.powi(n as i32 - 1) / n as f64 / NOMINAL_RATE
+    (n as f64 - 1.0).exp2() / n as f64 / NOMINAL_RATE
 }
 
 /// Run (or resume) an exhaustive search. `progress(done, total)` is called after each chunk.
@@ -291,11 +297,13 @@ pub fn search(opts: &SearchOptions, progress: &(dyn Fn(usize, usize) + Sync)) ->
     if !(2..=MAX_N).contains(&n) {
         return Err(SearchError::BadN(format!(
             "n = {n} is outside 2..={MAX_N} for the exhaustive search{}",
-            if n > MAX_N {
+            if n > MAX_N && estimate_seconds(n).is_finite() {
                 format!(
                     " (it would take about {:.1e} hours at {NOMINAL_RATE:.0e} words/s)",
                     estimate_seconds(n) / 3600.0
                 )
+            } else if n > MAX_N {
+                " (it would take longer than any number of hours a float can hold)".to_string()
             } else {
                 String::new()
             }
@@ -311,7 +319,7 @@ pub fn search(opts: &SearchOptions, progress: &(dyn Fn(usize, usize) + Sync)) ->
     let ks = weight_classes(n, &lb01, &lbpm);
     let depth = chunk_depth(n);
     let all: Vec<Chunk> = ks.iter().flat_map(|&k| chunks(n, k, depth)).collect();
-    let fp = checkpoint::fingerprint(&format!(
+    let fp = crate::io::fingerprint(&format!(
         "n={n};depth={depth};seed={};weights={ks:?};chunks={}",
         opts.seed,
         all.len()

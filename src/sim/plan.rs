@@ -79,14 +79,7 @@ pub fn mask_1d(s: &SceneFile) -> Result<Vec<f64>, SceneError> {
             let m = if o.kind == "seq" {
                 crate::mask::parse_seq(o.seq.as_deref().unwrap_or(""))
             } else {
-                let p = o.file.clone().unwrap_or_default();
-                let bytes =
-                    std::fs::read(&p).map_err(|e| err(format!("occluder.file: cannot read {}: {e}", p.display())))?;
-                if p.extension().is_some_and(|e| e == "npy") {
-                    crate::mask::npy::parse_npy(&bytes)
-                } else {
-                    crate::mask::parse_text(&String::from_utf8_lossy(&bytes))
-                }
+                crate::mask::read_mask_file(&o.file.clone().unwrap_or_default())
             }
             .map_err(|e| err(format!("occluder.{}: {e}", o.kind)))?;
             if s.geometry.dimension == 1 && !m.is_1d() {
@@ -175,15 +168,8 @@ fn mask_2d(s: &SceneFile) -> Result<Vec<f64>, SceneError> {
                 .collect()
         }
         "file" => {
-            let p = o.file.clone().unwrap_or_default();
-            let bytes =
-                std::fs::read(&p).map_err(|e| err(format!("occluder.file: cannot read {}: {e}", p.display())))?;
-            let m = if p.extension().is_some_and(|e| e == "npy") {
-                crate::mask::npy::parse_npy(&bytes)
-            } else {
-                crate::mask::parse_text(&String::from_utf8_lossy(&bytes))
-            }
-            .map_err(|e| err(format!("occluder.file: {e}")))?;
+            let m = crate::mask::read_mask_file(&o.file.clone().unwrap_or_default())
+                .map_err(|e| err(format!("occluder.file: {e}")))?;
             if m.rows != side || m.cols != side {
                 return Err(err(format!(
                     "occluder.file: a {} x {} mask, but this scene needs {side} x {side}",

@@ -26,8 +26,9 @@ pub struct RunReport {
     pub expected_mse_per_pixel: Option<f64>,
     /// The prior variance per pixel (LMMSE never does worse on average).
     pub prior_variance_per_pixel: f64,
-    /// PSNR in dB of the first sample: `10 log10(range^2 / MSE)`, range = max - min of the scene.
-    pub psnr_db: f64,
+    /// PSNR in dB of the first sample: `10 log10(range^2 / MSE)`, range = max - min of the scene;
+    /// `None` when undefined (a one-valued scene sample, or an exact reconstruction).
+    pub psnr_db: Option<f64>,
     /// Thesis-convention MI of the operator (bits), when computable.
     pub mi_bits: Option<f64>,
     /// Noise variance per observation pixel.
@@ -55,10 +56,18 @@ pub struct Outcome {
     pub traces: Traces,
 }
 
+/// The largest scene image read, in bytes.
+pub const MAX_IMAGE_FILE_BYTES: u64 = 256 << 20;
+
+/// The largest checkpoint read, in bytes (one float per sample: far below this).
+pub const MAX_CHECKPOINT_BYTES: u64 = 64 << 20;
+
 /// Load an image as the scene: luminance, the middle row in 1D, resized by nearest pixel to
 /// `n` (per side), rescaled to the prior's mean and variance.
 fn image_scene(path: &std::path::Path, n: usize, two_d: bool, prior: &ScenePrior) -> Result<Vec<f64>, SceneError> {
-    let img = image::open(path)
+    let bytes = crate::io::read_limited(path, MAX_IMAGE_FILE_BYTES)
+        .map_err(|e| SceneError(format!("scene.image: cannot read {}: {e}", path.display())))?;
+    let img = image::load_from_memory(&bytes)
         .map_err(|e| SceneError(format!("scene.image: cannot read {} as an image: {e}", path.display())))?
         .to_luma32f();
     let (w, h) = (img.width() as usize, img.height() as usize);
@@ -72,9 +81,13 @@ fn image_scene(path: &std::path::Path, n: usize, two_d: bool, prior: &ScenePrior
         (0..n).map(|c| at(n / 2, c)).collect()
     };
     let m = raw.iter().sum::<f64>() / raw.len() as f64;
-    let sd = (raw.iter().map(|v| (v - m).powi(2)).sum::<f64>() / raw.len() as f64)
-        .sqrt()
-        .max(1e-12);
+    let sd = (raw.iter().map(|v| (v - m).powi(2)).sum::<f64>() / raw.len() as f64).sqrt();
+    if sd == 0.0 {
+        return Err(SceneError(format!(
+            "scene.image: {} is constant where it is sampled: a constant scene carries nothing to reconstruct",
+            path.display()
+        )));
+    }
     Ok(raw
         .iter()
         .map(|v| prior.mean + (v - m) / sd * prior.variance.sqrt())
@@ -85,7 +98,7 @@ fn image_scene(path: &std::path::Path, n: usize, two_d: bool, prior: &ScenePrior
 /// stopped: the per-sample errors so far, and a fingerprint of the scene they belong to.
 #[derive(Debug, Clone, Serialize, serde::Deserialize)]
 pub struct Checkpoint {
-    /// Fingerprint of the scene-file text (and umbra's version).
+    /// Fingerprint of the scene-file text, the files it names, and umbra's version.
     pub fingerprint: String,
     /// MSE of each finished sample, in order.
     pub errors: Vec<f64>,
@@ -95,14 +108,24 @@ pub struct Checkpoint {
 pub struct Checkpointing<'a> {
     /// The checkpoint file (read if present, rewritten atomically).
     pub path: &'a std::path::Path,
-    /// Fingerprint of the scene (see [`crate::maxdet::checkpoint::fingerprint`]).
+    /// Fingerprint of the scene (see [`crate::io::fingerprint`]).
     pub fingerprint: String,
 }
 
 fn load_checkpoint(c: &Checkpointing) -> Result<Vec<f64>, SceneError> {
-    let Ok(text) = std::fs::read_to_string(c.path) else {
-        return Ok(vec![]);
-    };
+    match std::fs::symlink_metadata(c.path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(vec![]),
+        Err(e) => return Err(SceneError(format!("checkpoint {}: {e}", c.path.display()))),
+        Ok(_) => {}
+    }
+    // An existing file that is not a checkpoint (garbage, truncated, binary) is refused, never
+    // silently overwritten.
+    let text = crate::io::read_text_limited(c.path, MAX_CHECKPOINT_BYTES).map_err(|e| {
+        SceneError(format!(
+            "checkpoint {}: {e}; delete it to start afresh",
+            c.path.display()
+        ))
+    })?;
     let cp: Checkpoint = serde_json::from_str(&text).map_err(|e| {
         SceneError(format!(
             "checkpoint {}: not a simulate checkpoint ({e}); delete it to start afresh",
@@ -111,7 +134,7 @@ fn load_checkpoint(c: &Checkpointing) -> Result<Vec<f64>, SceneError> {
     })?;
     if cp.fingerprint != c.fingerprint {
         return Err(SceneError(format!(
-            "checkpoint {} belongs to a different scene file (fingerprint {} against {}); delete it or use another path",
+            "checkpoint {} belongs to a different scene (the scene file or a file it names changed, or another umbra version wrote it; fingerprint {} against {}); delete it or use another path",
             c.path.display(),
             cp.fingerprint,
             c.fingerprint
@@ -163,6 +186,10 @@ pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Out
         Some(c) => load_checkpoint(c)?,
         None => vec![],
     };
+    let image = match &s.scene.image {
+        Some(p) => Some(image_scene(p, n, two_d, &prior)?),
+        None => None,
+    };
     let mut errs: Vec<f64> = done.clone();
     let mut first: Option<Traces> = None;
     let mut last_save = std::time::Instant::now();
@@ -170,10 +197,10 @@ pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Out
         if k > 0 && k < done.len() {
             continue;
         }
-        let x = match &s.scene.image {
-            Some(p) if k == 0 => image_scene(p, n, two_d, &prior)?,
-            Some(_) => break,
-            None => prior.sample(pl.n_scene, pl.planes, two_d, s.run.seed, 2 * k as u64 + 1),
+        // An image is one fixed scene: every sample observes it with its own noise draw.
+        let x = match (&s.scene.image, &image) {
+            (Some(_), Some(img)) => img.clone(),
+            _ => prior.sample(pl.n_scene, pl.planes, two_d, s.run.seed, 2 * k as u64 + 1),
         };
         let ax = pl.operator.apply(&x);
         let z = noise(ax.len(), sigma2, s.run.seed, 2 * k as u64 + 2);
@@ -188,7 +215,7 @@ pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Out
         if k < done.len() {
             if mse.to_bits() != done[k].to_bits() {
                 return Err(SceneError(format!(
-                    "the checkpoint's sample {k} does not reproduce ({} saved, {mse} now): it was written by another build; delete it",
+                    "the checkpoint's sample {k} does not reproduce ({} saved, {mse} now): the scene, a file it names or umbra's build changed since it was written; delete it",
                     done[k]
                 )));
             }
@@ -242,7 +269,7 @@ pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Out
         } else {
             prior.spectrum(pl.n_scene).iter().sum::<f64>() / pl.n_scene as f64
         },
-        psnr_db: 10.0 * (range * range / mse0).log10(),
+        psnr_db: (range > 0.0 && mse0 > 0.0).then(|| 10.0 * (range * range / mse0).log10()),
         mi_bits: figs.mi_bits,
         sigma2,
     };

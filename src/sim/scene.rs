@@ -202,6 +202,9 @@ fn one_us() -> usize {
     1
 }
 
+/// The largest scene file read, in bytes.
+pub const MAX_SCENE_FILE_BYTES: u64 = 1 << 20;
+
 /// A scene-file error: where and what.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneError(pub String);
@@ -215,7 +218,13 @@ impl std::fmt::Display for SceneError {
 impl std::error::Error for SceneError {}
 
 fn bad(key: &str, value: impl std::fmt::Display, accepted: &str) -> SceneError {
-    SceneError(format!("{key} = {value} is not accepted: {accepted}"))
+    // A float that would print as a long run of digits (1e300) is shown compactly.
+    let v = value.to_string();
+    let v = match v.parse::<f64>() {
+        Ok(x) if v.len() > 12 => crate::display::num(x),
+        _ => v,
+    };
+    SceneError(format!("{key} = {v} is not accepted: {accepted}"))
 }
 
 impl SceneFile {
@@ -233,9 +242,20 @@ impl SceneFile {
 
     /// Read, parse and validate a scene file.
     pub fn load(path: &Path) -> Result<SceneFile, SceneError> {
-        let text =
-            std::fs::read_to_string(path).map_err(|e| SceneError(format!("cannot read {}: {e}", path.display())))?;
+        let text = crate::io::read_text_limited(path, MAX_SCENE_FILE_BYTES)
+            .map_err(|e| SceneError(format!("cannot read {}: {e}", path.display())))?;
         Self::parse(&text, path.parent().unwrap_or(Path::new(".")))
+    }
+
+    /// Every file the scene names (the occluder file, the scene image): with the scene file's
+    /// text they decide its outcome, so a checkpoint's fingerprint covers them.
+    pub fn input_files(&self) -> Vec<PathBuf> {
+        self.occluder
+            .file
+            .iter()
+            .chain(self.scene.image.iter())
+            .cloned()
+            .collect()
     }
 
     /// `theta` from `theta` or `snr_db`.
@@ -400,6 +420,12 @@ impl SceneFile {
                 ))
             }
             _ => {}
+        }
+        let theta = self.theta();
+        if !(theta.is_normal() && theta > 0.0) {
+            return Err(SceneError(format!(
+                "theta = {theta:e} (from noise.theta or noise.snr_db and noise.w) is not a positive normal number: the SNR underflows or overflows; keep theta between 1e-300 and 1e300"
+            )));
         }
         let r = &self.run;
         if r.n < 2 || r.n > 1 << 22 {
