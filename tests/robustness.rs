@@ -279,7 +279,7 @@ fn limit_onoff_with_no_ambient_noise_is_the_shot_noise_limit() {
     );
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let bits = v["bits"].as_f64().unwrap();
+    let bits = v["mi_bits"].as_f64().unwrap();
     // e^(1/10) E1(1/10) / ln 2, with E1(0.1) = 1.8229239584193906 (Abramowitz and Stegun 5.1).
     let want = (0.1f64).exp() * 1.822_923_958_419_390_6 / 2f64.ln();
     assert!((bits - want).abs() < 1e-12, "{bits} vs {want}");

@@ -213,20 +213,25 @@ pub fn limit(a: LimitArgs) -> i32 {
         Prior::Iid => None,
     };
     let total = model.normalisation == Normalisation::Total;
-    let (value, form) = match (a.aperture.as_str(), beta, total) {
-        ("flat", None, false) => (limits::flat_per_pixel(p, gp), "lim I/n = log2(1 + p(1-p) gamma_p)"),
-        ("flat", None, true) => (limits::flat_total(p, gp), "lim I = log2(1 + p^2 gamma_p) + p(1-p) gamma_p / ln 2"),
-        ("flat", Some(b), false) => (limits::flat_correlated_per_pixel(p * (1.0 - p) * gp / z, b), "lim I/n = [Li2(-c beta) - Li2(-c)]/(ln(1/beta) ln 2)"),
-        ("onoff", None, false) => (limits::onoff_per_pixel_c(c_onoff), "lim I/n = e^(1/c) E1(1/c)/ln 2, c = p(1-p) gamma_p"),
+    // (value, form, quadrature error estimate).
+    let (value, form, error) = match (a.aperture.as_str(), beta, total) {
+        ("flat", None, false) => (limits::flat_per_pixel(p, gp), "lim I/n = log2(1 + p(1-p) gamma_p)", None),
+        ("flat", None, true) => (limits::flat_total(p, gp), "lim I = log2(1 + p^2 gamma_p) + p(1-p) gamma_p / ln 2", None),
+        ("flat", Some(b), false) => (
+            limits::flat_correlated_per_pixel(p * (1.0 - p) * gp / z, b),
+            "lim I/n = [Li2(-c beta) - Li2(-c)]/(ln(1/beta) ln 2)",
+            None,
+        ),
+        ("onoff", None, false) => (limits::onoff_per_pixel_c(c_onoff), "lim I/n = e^(1/c) E1(1/c)/ln 2, c = p(1-p) gamma_p", None),
         ("onoff", Some(b), false) => match limits::onoff_correlated_per_pixel(c_onoff / z, b) {
-            Ok(r) => (r.value, "lim I/n = int_0^1 E log2(1 + c beta^u E) du (quadrature)"),
+            Ok(r) => (r.value, "lim I/n = int_0^1 E log2(1 + c beta^u E) du (quadrature)", Some(r.error)),
             Err(e) => return fail(e),
         },
-        ("onoff", None, true) => (limits::flat_total(p, gp), "lim I = log2(1 + p^2 gamma_p) + p(1-p) gamma_p / ln 2"),
-        ("uniform", None, false) => (limits::uniform_per_pixel(model.noise.gamma(theta, 0.5)), "lim I/n = E log2(1 + gamma E / 12)"),
-        ("uniform", None, true) => (limits::uniform_total(model.noise.gamma(theta, 0.5)), "lim I = log2(1 + gamma/4) + gamma/(12 ln 2)"),
-        ("pinhole", None, true) => (limits::pinhole_total(a.n, theta, w, j), "I = n log2(1 + theta/(n(nW + J))) (exact)"),
-        ("lens", None, true) => (limits::lens_total_per_pixel(theta, w, j), "I/n = log2(1 + theta/(W + J))"),
+        ("onoff", None, true) => (limits::flat_total(p, gp), "lim I = log2(1 + p^2 gamma_p) + p(1-p) gamma_p / ln 2", None),
+        ("uniform", None, false) => (limits::uniform_per_pixel(model.noise.gamma(theta, 0.5)), "lim I/n = E log2(1 + gamma E / 12)", None),
+        ("uniform", None, true) => (limits::uniform_total(model.noise.gamma(theta, 0.5)), "lim I = log2(1 + gamma/4) + gamma/(12 ln 2)", None),
+        ("pinhole", None, true) => (limits::pinhole_total(a.n, theta, w, j), "I = n log2(1 + theta/(n(nW + J))) (exact)", None),
+        ("lens", None, true) => (limits::lens_total_per_pixel(theta, w, j), "I/n = log2(1 + theta/(W + J))", None),
         _ => {
             return fail(format!(
                 "no closed form for {} with this prior and normalisation (pinhole and lens: --normalisation total, IID; correlated forms: per-pixel)",
@@ -236,22 +241,45 @@ pub fn limit(a: LimitArgs) -> i32 {
     };
     if !value.is_finite() {
         return fail(format!(
-            "the {} limit is not a finite number at theta = {theta:e}, W = {w:e}, J = {j:e}, p = {p}: theta/(W + pJ) = {gp:e} leaves double precision",
-            a.aperture
+            "the {} limit is not a finite number at theta = {}, W = {}, J = {}, p = {p}: theta/(W + pJ) = {} leaves double precision",
+            a.aperture,
+            umbra::display::num(theta),
+            umbra::display::num(w),
+            umbra::display::num(j),
+            umbra::display::num(gp)
         ));
     }
+    // p and gamma_p are shown only for the apertures whose formulas use them.
+    let uses_p = matches!(a.aperture.as_str(), "flat" | "onoff");
+    let gamma_shown = match a.aperture.as_str() {
+        "flat" | "onoff" => Some(gp),
+        "uniform" => Some(model.noise.gamma(theta, 0.5)),
+        _ => None,
+    };
     let note = (a.aperture == "onoff" && w == 0.0 && a.p.is_none()).then(|| {
         "W = 0: p* = 0 is a supremum, approached as p -> 0; the value is the limit there (c = theta/J)".to_string()
     });
     if a.json {
-        return print_json(
-            &serde_json::json!({"aperture": a.aperture, "p": p, "gamma_p": gp, "c": c_onoff, "bits": value, "form": form, "note": note}),
-        );
+        return print_json(&serde_json::json!({
+            "aperture": a.aperture,
+            "p": uses_p.then_some(p),
+            "gamma_p": gamma_shown,
+            "c": (a.aperture == "onoff").then_some(c_onoff),
+            "mi_bits": value,
+            "error_estimate": error,
+            "form": form,
+            "note": note
+        }));
     }
-    outln!(
-        "{} (p = {p:.6}, gamma_p = {gp:.6e}): {value:.12} bits\n  {form}",
-        a.aperture
-    );
+    let params = match (uses_p, gamma_shown) {
+        (true, Some(g)) => format!(" (p = {p:.6}, gamma_p = {})", umbra::display::num(g)),
+        (false, Some(g)) => format!(" (gamma = {})", umbra::display::num(g)),
+        _ => String::new(),
+    };
+    outln!("{}{params}: {value:.12e} bits\n  {form}", a.aperture);
+    if let Some(e) = error {
+        outln!("  quadrature error estimate {e:.1e} bits");
+    }
     if let Some(n) = note {
         outln!("  note: {n}");
     }
@@ -316,6 +344,9 @@ pub fn accuracy(dir: &std::path::Path) -> i32 {
     if let Err(c) = check_dir(dir, &["accuracy.md", "accuracy.svg"]) {
         return c;
     }
+    eprintln!("measuring every approximating function against the 320-bit reference ...");
+    let functions = umbra::accuracy::functions::tables(false);
+    eprintln!("measuring the cost of accuracy per method ...");
     let tables = match umbra::accuracy::measure() {
         Ok(t) => t,
         Err(e) => return fail(e),
@@ -342,7 +373,10 @@ pub fn accuracy(dir: &std::path::Path) -> i32 {
         Err(e) => return fail(e),
     };
     for (name, bytes) in [
-        ("accuracy.md", umbra::accuracy::markdown(&tables).into_bytes()),
+        (
+            "accuracy.md",
+            umbra::accuracy::markdown(&functions, &tables).into_bytes(),
+        ),
         ("accuracy.svg", svg.into_bytes()),
     ] {
         let path = dir.join(name);

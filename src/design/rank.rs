@@ -123,7 +123,7 @@ fn circulant(
 
 /// Evaluate and rank every candidate aperture of resolution `n >= 2` under `model`.
 ///
-/// All values are exact finite-n evaluations (FFT, relative error about `1e-13`) except: the
+/// All values are exact finite-n evaluations (FFT, within `3e-15` relative: `docs/accuracy.md`) except: the
 /// random candidate's MI is the finite-n expectation of eq 3.23 and its MSE a mean over
 /// `random_samples` seeded masks; the edge camera is evaluated on the dense path (only for
 /// `n <= 4096`).

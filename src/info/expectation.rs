@@ -5,7 +5,8 @@
 //! freedom over 2). The AC law is exact for Gaussian entries and conjectured (the thesis'
 //! universality conjecture) for Bernoulli ones; Monte Carlo tests it.
 //!
-//! Accuracy: the Binomial sum and `e^x E1(x)` are accurate to about `1e-14` relative.
+//! Accuracy (measured against a 320-bit reference, `docs/accuracy.md`): within `3e-14` relative
+//! for `n` up to 4001, limited by statrs' Binomial probabilities; both sums are compensated.
 
 use super::limits::expected_ln1p_exp;
 use super::model::Model;
@@ -25,18 +26,12 @@ pub fn onoff_expected_per_pixel(n: usize, p: f64, model: &Model) -> Result<f64, 
     let d = model.scene_spectrum(n)?;
     let noise = model.noise.power(p);
     let bin = Binomial::new(p, n as u64).map_err(|e| InfoError::Accuracy(e.to_string()))?;
-    let dc: f64 = (0..=n as u64)
-        .map(|k| {
-            let s = d[0] * (k * k) as f64 / (n as f64 * noise);
-            bin.pmf(k) * s.ln_1p()
-        })
-        .sum::<f64>()
-        / LN_2;
-    let ac: f64 = d[1..]
-        .iter()
-        .map(|dk| expected_ln1p_exp(dk * p * (1.0 - p) / noise))
-        .sum::<f64>()
-        / LN_2;
+    // Both sums compensated: n terms of similar size would lose log2(n) ulps.
+    let dc = super::accurate_sum((0..=n as u64).map(|k| {
+        let s = d[0] * (k * k) as f64 / (n as f64 * noise);
+        bin.pmf(k) * s.ln_1p()
+    })) / LN_2;
+    let ac = super::accurate_sum(d[1..].iter().map(|dk| expected_ln1p_exp(dk * p * (1.0 - p) / noise))) / LN_2;
     Ok((dc + ac) / n as f64)
 }
 

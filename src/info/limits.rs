@@ -2,11 +2,15 @@
 //! thesis convention (no factor 1/2). "Per pixel" means `lim I/n` with `d_i = theta`;
 //! "total" means `lim I` with `d_i = theta / n`.
 //!
-//! Accuracy: every function here is accurate to about `1e-14` relative or better
-//! for SNR terms from `1e-8` to `1e8` (the tests probe both ends), except the
-//! quadrature-based [`onoff_correlated_per_pixel`], which returns its error.
+//! Accuracy, measured against a 320-bit reference over grids that include the hard ends
+//! (`umbra accuracy`, `docs/accuracy.md`; the property tests in `tests/accuracy.rs` sample the
+//! same domains at random): the closed forms are within `2e-15` relative (a few ulps) for `p` in
+//! `[1e-6, 1 - 1e-6]` and SNR terms from `1e-12` to `1e12`; [`pstar`] within `1e-15` for every
+//! ratio `J/W`; [`flat_correlated_per_pixel`] within `2e-15`; the quadrature-based
+//! [`onoff_correlated_per_pixel`] (composite Gauss-Legendre) within `1e-15`, with an error
+//! estimate.
 
-use super::quad::{integrate, Integral};
+use super::quad::Integral;
 use super::special::{exp_e1, li2};
 use super::InfoError;
 use std::f64::consts::LN_2;
@@ -122,26 +126,55 @@ pub fn onoff_c(p: f64, theta: f64, noise: &super::model::Noise) -> f64 {
 /// Correlated scene, flat mask, per pixel: `int_0^1 log2(1 + c beta^u) du
 /// = [Li2(-c beta) - Li2(-c)] / (ln(1/beta) ln 2)`, with `c = p(1-p) gamma_p / Z`.
 ///
-/// The difference quotient loses about `1e-16 / l` relative (`l = ln(1/beta)`), so for
-/// `l < 1e-3` the integral is expanded instead: with `x = c`,
-/// `f(x) - (l/2) h1 + (l^2/6) h2 - (l^3/24) h3`, where `h1 = x/(1+x)`, `h2 = x/(1+x)^2`,
-/// `h3 = x(1-x)/(1+x)^3` (all over `ln 2`), error `O(l^4)` relative. As `beta -> 1` this is
-/// the IID value `log2(1 + c)`.
+/// Evaluated without cancellation or overflow for every `c > 0`, `0 < beta < 1`, with
+/// `l = ln(1/beta)`:
+/// - `l < 1`: the integral itself by 24-point Gauss-Legendre (the integrand is analytic within
+///   `|Im u| < pi/l` of `[0, 1]`, so the rule is exact to rounding); the difference quotient of
+///   dilogarithms would lose `1e-16 / l`;
+/// - `l >= 1`, `c > 1`: the inversion `Li2(-x) = -pi^2/6 - ln^2(x)/2 - Li2(-1/x)` turns the
+///   quotient into `ln c - l/2 - [Li2(-1/(c beta)) - Li2(-1/c)] / l`, free of the `ln^2 c`
+///   cancellation;
+/// - `l >= 1`, `c <= 1`: the quotient as written.
+///
+/// As `beta -> 1` this is the IID value `log2(1 + c)`. Accuracy (measured, `docs/accuracy.md`):
+/// within `2e-15` relative over `c` in `[1e-12, 1e300]`, `beta` in `[1e-9, 1 - 1e-9]`.
 pub fn flat_correlated_per_pixel(c: f64, beta: f64) -> f64 {
-    let l = (1.0 / beta).ln();
-    if l < 1e-3 {
-        let x = c;
-        let (h1, h2, h3) = (x / (1.0 + x), x / (1.0 + x).powi(2), x * (1.0 - x) / (1.0 + x).powi(3));
-        return (x.ln_1p() - l * h1 / 2.0 + l * l * h2 / 6.0 - l * l * l * h3 / 24.0) / LN_2;
+    let l = -beta.ln();
+    if l < 1.0 {
+        return super::quad::gauss_legendre(|u| (c * (-l * u).exp()).ln_1p(), 0.0, 1.0, 1) / LN_2;
+    }
+    if c > 1.0 {
+        let q = (li2(-1.0 / (c * beta)) - li2(-1.0 / c)) / l;
+        return (c.ln() - 0.5 * l - q) / LN_2;
     }
     (li2(-c * beta) - li2(-c)) / (l * LN_2)
 }
 
-/// Correlated scene, random on-off mask, per pixel: `int_0^1 E log2(1 + c beta^u E) du`
-/// by quadrature (with its error), `c = p(1-p) gamma_p / Z`.
+/// Correlated scene, random on-off mask, per pixel: `int_0^1 E log2(1 + c beta^u E) du`,
+/// `c = p(1-p) gamma_p / Z`, with an error estimate. The integrand `g(c e^(-l u))`,
+/// `l = ln(1/beta)`, is analytic within `pi/l` of the real `u` axis (its branch cut lies where
+/// `c e^(-l u)` is negative), so composite 24-point Gauss-Legendre with pieces of half-length at
+/// most `pi/(2l)` converges beyond double precision; the estimate is the difference between that
+/// and twice as many pieces. Accuracy (measured, `docs/accuracy.md`): within `1e-15` relative over
+/// `c` in `[1e-12, 1e12]`, `beta` in `[1e-9, 0.999]`.
 pub fn onoff_correlated_per_pixel(c: f64, beta: f64) -> Result<Integral, InfoError> {
-    let r = integrate(|u| expected_ln1p_exp(c * beta.powf(u)) / LN_2, 0.0, 1.0, 1e-13)?;
-    Ok(r)
+    if !(c.is_finite() && c >= 0.0 && beta > 0.0 && beta < 1.0) {
+        return Err(InfoError::Domain {
+            name: "c or beta",
+            value: if c.is_finite() && c >= 0.0 { beta } else { c },
+            accepted: "c finite and >= 0, beta strictly between 0 and 1",
+        });
+    }
+    let l = -beta.ln();
+    let pieces = (l / std::f64::consts::PI).ceil().max(1.0) as usize;
+    let f = |u: f64| expected_ln1p_exp(c * (-l * u).exp()) / LN_2;
+    let coarse = super::quad::gauss_legendre(f, 0.0, 1.0, pieces);
+    let fine = super::quad::gauss_legendre(f, 0.0, 1.0, 2 * pieces);
+    Ok(Integral {
+        value: fine,
+        error: (fine - coarse).abs(),
+        evaluations: (3 * 24 * pieces) as u32,
+    })
 }
 
 /// High-SNR gap between random on-off (p = 1/2) and random uniform masks, per pixel:

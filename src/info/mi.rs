@@ -6,9 +6,12 @@
 //! - LMMSE error with exposure `t` (noise `sigma^2 / t`) `= sum_k [1/d_k + t |a_hat_k|^2 / (n (W + pJ))]^-1`.
 //!
 //! Terms use `ln_1p` and are added by compensated summation, so nothing overflows or
-//! cancels at huge `n` or tiny SNR. Accuracy: each `|a_hat_k|^2` carries the FFT's absolute
-//! error, about `1e-16 |a|_1 log2 n`; the sum adds about `2e-16` relative whatever `n`. A frequency with `a_hat_k = 0`
-//! contributes exactly 0 bits (no NaN).
+//! cancels at huge `n` or tiny SNR, and a term whose SNR leaves double precision is assembled
+//! from logarithms ([`ln1p_ratio`]). Accuracy: each `|a_hat_k|^2` carries the FFT's absolute
+//! error, about `1e-16 |a|_1 log2 n`; the sums add about `2e-16` relative whatever `n`. Measured
+//! against a 320-bit reference (`docs/accuracy.md`): MI and MSE within `3e-15` relative for `n`
+//! up to `2^22` and SNR from `1e-10` to `1e10`. A frequency with `a_hat_k = 0` contributes
+//! exactly 0 bits (no NaN).
 
 use super::model::{Convention, Model};
 use super::spectrum::dft;
@@ -143,23 +146,39 @@ pub fn resolved_modes(a: &[f64], model: &Model, threshold: f64) -> Result<usize,
     Ok(frequency_snrs(a, model)?.iter().filter(|&&s| s >= threshold).count())
 }
 
-/// `ln(1 + a b / c)` for `a, b >= 0`, `c > 0`, without overflow: when `a b / c` is not a
-/// finite double (a huge SNR, or a subnormal noise power), the logarithm is assembled from
-/// `ln a + ln b - ln c`, exact to rounding. Accuracy: a few ulps wherever the result is finite.
+/// `ln(1 + a b / c)` for `a, b >= 0`, `c > 0`, without overflow or loss in subnormal
+/// intermediates: the three factors are split into mantissas and binary exponents
+/// (`a = m_a 2^e_a`, ...), so that `a b / c = m 2^e` with `m = m_a m_b / m_c` a normal number; the
+/// result is `ln1p(m 2^e)` while that is a normal double, `ln m + e ln 2` beyond (a huge SNR),
+/// and `m 2^e` below (where `ln(1 + x) = x` to rounding). Accuracy (measured,
+/// `docs/accuracy.md`): within `1e-15` relative wherever the result is a normal number.
 pub fn ln1p_ratio(a: f64, b: f64, c: f64) -> f64 {
-    let x = a * b / c;
-    if x.is_finite() {
-        return x.ln_1p();
-    }
     if a == 0.0 || b == 0.0 {
         return 0.0;
     }
-    let l = a.ln() + b.ln() - c.ln();
-    if l > 0.0 {
-        l + (-l).exp().ln_1p()
-    } else {
-        l.exp().ln_1p()
+    let ((ma, ea), (mb, eb), (mc, ec)) = (frexp(a), frexp(b), frexp(c));
+    let m = ma * mb / mc;
+    let e = ea + eb - ec;
+    if e > 1000 {
+        return m.ln() + e as f64 * std::f64::consts::LN_2;
     }
+    if e < -1000 {
+        // Far below every term that matters: ln(1 + x) = x, possibly 0 after underflow.
+        return m * 2f64.powi(-1000) * 2f64.powi(e + 1000);
+    }
+    (m * 2f64.powi(e)).ln_1p()
+}
+
+/// `x = m 2^e` with `m` in `[1/2, 1)` for finite `x > 0` (subnormal `x` included).
+fn frexp(x: f64) -> (f64, i32) {
+    if x < f64::MIN_POSITIVE {
+        let (m, e) = frexp(x * 2f64.powi(64));
+        return (m, e - 64);
+    }
+    let bits = x.to_bits();
+    let e = ((bits >> 52) & 0x7ff) as i32 - 1022;
+    let m = f64::from_bits((bits & !(0x7ffu64 << 52)) | (1022u64 << 52));
+    (m, e)
 }
 
 /// Thesis-convention MI in bits from a half power spectrum `|a_hat_k|^2`, `k = 0..=n/2`, of a
@@ -182,11 +201,13 @@ pub fn mse_circulant(a: &[f64], model: &Model, t: f64) -> Result<f64, InfoError>
     let n = a.len();
     let d = model.scene_spectrum(n)?;
     let denom = n as f64 * model.noise.power(p);
-    Ok(power_spectrum(a)
-        .iter()
-        .zip(&d)
-        .map(|(s, dk)| 1.0 / (1.0 / dk + t * s / denom))
-        .sum())
+    // Compensated, like the MI: n terms of similar size lose log2(n) ulps in a plain sum.
+    Ok(super::accurate_sum(
+        power_spectrum(a)
+            .iter()
+            .zip(&d)
+            .map(|(s, dk)| 1.0 / (1.0 / dk + t * s / denom)),
+    ))
 }
 
 /// `ln |det C(a)|` of the circulant with first row `a` (`A = C(a)/n` has `ln|det A| = this - n ln n`).

@@ -123,7 +123,7 @@ impl Prior {
                 beta,
                 normaliser: DecayNormaliser::UnitMean,
                 ..
-            } => (1.0 - beta) / (1.0 / beta).ln(),
+            } => (1.0 - beta) / -beta.ln(), // -ln(beta), not ln(1/beta): 1/beta rounds, costing 1e-16/(1 - beta)
         }
     }
 

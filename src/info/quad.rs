@@ -21,6 +21,24 @@ pub struct Integral {
 }
 
 fn both(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> Result<Integral, InfoError> {
+    let first = both_absolute(f, a, b, tol)?;
+    // The crate's tolerance is absolute: for an integral below 1 in magnitude, integrate again
+    // scaled to unit size, so that `tol` is relative to the integral (a 1e-14 MI keeps its
+    // digits).
+    let m = first.value.abs();
+    if !(1e-300..1.0).contains(&m) {
+        return Ok(first);
+    }
+    let g = |x: f64| f(x) / m;
+    let second = both_absolute(&g, a, b, tol)?;
+    Ok(Integral {
+        value: second.value * m,
+        error: second.error * m,
+        evaluations: first.evaluations + second.evaluations,
+    })
+}
+
+fn both_absolute(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> Result<Integral, InfoError> {
     let bad = Cell::new(None::<f64>);
     let g = |x: f64| {
         let y = f(x);
@@ -43,7 +61,8 @@ fn both(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> Result<Integral, In
     })
 }
 
-/// `int_a^b f` for finite `a < b`.
+/// `int_a^b f` for finite `a < b`, to a tolerance `tol` relative to the integral's magnitude
+/// (absolute for integrals of magnitude at least 1).
 pub fn integrate(f: impl Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> Result<Integral, InfoError> {
     if !(a.is_finite() && b.is_finite()) {
         return Err(InfoError::Domain {
@@ -72,6 +91,55 @@ pub fn integrate_to_infinity(f: impl Fn(f64) -> f64, a: f64, tol: f64) -> Result
     both(&g, 0.0, 1.0, tol)
 }
 
+/// Nodes and weights of the 24-point Gauss-Legendre rule on `[-1, 1]`, by Newton's method on
+/// the Legendre recurrence (computed once; accurate to a few ulps).
+pub fn gauss_legendre_24() -> (&'static [f64; 24], &'static [f64; 24]) {
+    static RULE: std::sync::OnceLock<([f64; 24], [f64; 24])> = std::sync::OnceLock::new();
+    let r = RULE.get_or_init(|| {
+        const M: usize = 24;
+        let (mut x, mut w) = ([0.0; M], [0.0; M]);
+        for i in 0..M {
+            let mut z = (std::f64::consts::PI * (i as f64 + 0.75) / (M as f64 + 0.5)).cos();
+            let mut dp = 1.0;
+            for _ in 0..100 {
+                let (mut p0, mut p1) = (1.0, z);
+                for k in 2..=M {
+                    let kf = k as f64;
+                    let p2 = ((2.0 * kf - 1.0) * z * p1 - (kf - 1.0) * p0) / kf;
+                    p0 = p1;
+                    p1 = p2;
+                }
+                dp = M as f64 * (z * p1 - p0) / (z * z - 1.0);
+                let dz = p1 / dp;
+                z -= dz;
+                if dz.abs() <= 1e-17 {
+                    break;
+                }
+            }
+            x[i] = z;
+            w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
+        }
+        (x, w)
+    });
+    (&r.0, &r.1)
+}
+
+/// `int_a^b f` by composite 24-point Gauss-Legendre over `pieces` equal pieces. Exact for
+/// polynomials of degree 47 on each piece; for a function analytic in an ellipse around each
+/// piece the error falls like `rho^-48` (rho the ellipse's parameter), so it is the method for
+/// smooth integrands whose nearest singularity is known.
+pub fn gauss_legendre(f: impl Fn(f64) -> f64, a: f64, b: f64, pieces: usize) -> f64 {
+    let (x, w) = gauss_legendre_24();
+    let h = (b - a) / pieces as f64;
+    let mut total = 0.0;
+    for k in 0..pieces {
+        let mid = a + h * (k as f64 + 0.5);
+        let s: f64 = x.iter().zip(w).map(|(xi, wi)| wi * f(mid + 0.5 * h * xi)).sum();
+        total += 0.5 * h * s;
+    }
+    total
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -83,5 +151,15 @@ mod tests {
         let r = integrate(|x| x.sin(), 0.0, std::f64::consts::PI, 1e-12).unwrap();
         assert!((r.value - 2.0).abs() < 1e-12);
         assert!(integrate(|x| (x - 0.5).ln(), 0.0, 1.0, 1e-10).is_err());
+    }
+
+    #[test]
+    fn gauss_legendre_is_exact_for_degree_47_and_converges_for_analytic_functions() {
+        let v = gauss_legendre(|x| x.powi(47) * 48.0, 0.0, 1.0, 1);
+        assert!((v - 1.0).abs() < 1e-14, "{v}");
+        let e = gauss_legendre(f64::exp, 0.0, 3.0, 2);
+        assert!((e - (3f64.exp() - 1.0)).abs() < 1e-14 * e, "{e}");
+        let (x, w) = gauss_legendre_24();
+        assert!((w.iter().sum::<f64>() - 2.0).abs() < 1e-14 && x.iter().all(|v| v.abs() < 1.0));
     }
 }

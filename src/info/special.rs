@@ -5,10 +5,14 @@ use std::f64::consts::PI;
 /// `e^x E1(x)` for `x > 0`, without overflow at large `x`.
 ///
 /// - `x <= 1`: `E1` from statrs (`function::exponential::integral(x, 1)`), times `e^x`;
-/// - `x > 1`: the continued fraction `1/(x + 1/(1 + 1/(x + 2/(1 + 2/(x + ...)))))`
-///   by the modified Lentz method, to `1e-16` relative.
+/// - `1 < x < 40`: the continued fraction `1/(x + 1 - 1/(x + 3 - 4/(x + 5 - ...)))`, evaluated
+///   backwards from depth `ceil(150/x) + 40` (converged to the last bit at every such x);
+/// - `x >= 40`: the asymptotic series `sum_k (-1)^k k! / x^(k+1)`, summed until its terms fall
+///   below `2^-54` of the sum (at `x >= 40` they do long before they start to grow: the smallest
+///   term is about `e^-x sqrt(2 pi x) / x < 1e-18`).
 ///
-/// Accuracy: about `2e-15` relative over `x in (0, 1e300)` (tests compare with quadrature).
+/// Accuracy (measured against a 320-bit reference by `umbra accuracy`, `docs/accuracy.md`, and
+/// sampled at random by `tests/accuracy.rs`): within `1e-15` relative over `x` in `[1e-300, 1e300]`.
 pub fn exp_e1(x: f64) -> f64 {
     if x.is_nan() || x <= 0.0 {
         return f64::NAN;
@@ -16,31 +20,36 @@ pub fn exp_e1(x: f64) -> f64 {
     if x <= 1.0 {
         return statrs::function::exponential::integral(x, 1).map_or(f64::NAN, |e| e * x.exp());
     }
-    // Continued fraction for E1 (in the even form), Lentz's algorithm.
-    let tiny = 1e-300;
-    let mut b = x + 1.0;
-    let mut c = 1.0 / tiny;
-    let mut d = 1.0 / b;
-    let mut h = d;
-    for i in 1..10_000 {
-        let an = -((i * i) as f64);
-        b += 2.0;
-        d = 1.0 / (an * d + b);
-        c = b + an / c;
-        let del = c * d;
-        h *= del;
-        if (del - 1.0).abs() < 1e-16 {
-            break;
+    if x >= 40.0 {
+        let inv = 1.0 / x;
+        let (mut term, mut sum) = (inv, inv);
+        for k in 1..60 {
+            term *= -(k as f64) * inv;
+            sum += term;
+            if term.abs() <= f64::EPSILON * 0.5 * sum.abs() {
+                break;
+            }
         }
+        return sum;
     }
-    h
+    // The continued fraction evaluated backwards from a depth that converges at this x (the
+    // backward recurrence is stable: measured within one ulp, where forward Lentz evaluation
+    // accumulated 3e-15 near x = 1).
+    let depth = (150.0 / x).ceil() as usize + 40;
+    let mut t = 0.0;
+    for i in (1..=depth).rev() {
+        let i = i as f64;
+        t = i * i / (x + 2.0 * i + 1.0 - t);
+    }
+    1.0 / (x + 1.0 - t)
 }
 
 /// Real dilogarithm `Li2(x) = -int_0^x ln(1 - t)/t dt` for `x <= 1`.
 ///
 /// Reduces to `|y| <= 1/2` with the reflection `x -> 1/x` (x < -1), Landen's identity
 /// `Li2(x) = -Li2(x/(x-1)) - ln^2(1-x)/2` (x < -1/2) and Euler's reflection (x > 1/2),
-/// then sums the power series. Accuracy: about `1e-15` absolute.
+/// then sums the power series. Accuracy (measured, `docs/accuracy.md`): within `1e-15` relative
+/// over `x` in `[-1e300, 1]`.
 pub fn li2(x: f64) -> f64 {
     if x.is_nan() || x > 1.0 {
         return f64::NAN;
