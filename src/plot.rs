@@ -1,31 +1,73 @@
 //! SVG line charts (plotters' SVG backend, which needs no font files), written atomically.
 
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
-/// One named series of `(x, y)` points.
+/// One named series of `(x, y)` points, with its style.
+#[derive(Debug, Clone, Default)]
 pub struct Series {
     /// Legend label.
     pub name: String,
     /// Points.
     pub points: Vec<(f64, f64)>,
+    /// Palette index; series with the same index share a colour (a simulation and its formula).
+    /// `None`: the series' own position.
+    pub colour: Option<usize>,
+    /// Drawn dashed (a formula or limit, against a solid simulation).
+    pub dashed: bool,
+    /// Half-widths of error bars, one per point (in y units).
+    pub error: Option<Vec<f64>>,
 }
 
+impl Series {
+    /// A solid series in the colour of its position.
+    pub fn new(name: impl Into<String>, points: Vec<(f64, f64)>) -> Series {
+        Series {
+            name: name.into(),
+            points,
+            ..Series::default()
+        }
+    }
+}
+
+/// Ten colours that stay distinct in print and for the common colour-vision deficiencies
+/// (the Tableau 10 palette).
+pub const PALETTE: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
 /// Render a line chart to SVG text; a y range wider than a factor 100 is drawn on a
-/// logarithmic scale. Later series are drawn on top.
+/// logarithmic scale. Later series are drawn on top. The legend sits in its own column right of
+/// the plot, so it never covers a curve; error bars are drawn where a series has them.
 pub fn log_line_chart(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> Result<String, String> {
-    let pts = series
-        .iter()
-        .flat_map(|s| s.points.iter())
-        .filter(|p| p.1 > 0.0 && p.1.is_finite());
+    let bars = |s: &Series, i: usize| s.error.as_ref().and_then(|e| e.get(i)).copied().unwrap_or(0.0);
     let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
-    for &(x, y) in pts {
-        x0 = x0.min(x);
-        x1 = x1.max(x);
-        y0 = y0.min(y);
-        y1 = y1.max(y);
+    for s in series {
+        for (i, &(x, y)) in s.points.iter().enumerate() {
+            if !(y > 0.0 && y.is_finite() && x.is_finite()) {
+                continue;
+            }
+            let e = bars(s, i);
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            y0 = y0.min(if y - e > 0.0 { y - e } else { y });
+            y1 = y1.max(y + e);
+        }
     }
     if !x0.is_finite() || !y0.is_finite() {
         return Err("no positive finite points to plot".into());
+    }
+    if x1 == x0 {
+        x1 = x0 + 1.0;
     }
     // Narrow ranges (p in [0, 1], MI in bits) get decimal labels on a linear axis; wide
     // ranges are drawn as log10(y) with labels 1eK, so every chart has readable labels.
@@ -34,14 +76,18 @@ pub fn log_line_chart(title: &str, x_label: &str, y_label: &str, series: &[Serie
     let ty = |y: f64| if log_y { y.log10() } else { y };
     let (ylo, yhi) = if log_y {
         (y0.log10() - 0.1, y1.log10() + 0.1)
-    } else {
+    } else if y1 > y0 {
         (y0 - 0.05 * (y1 - y0), y1 + 0.05 * (y1 - y0))
+    } else {
+        (y0 * 0.9, y1 * 1.1)
     };
+    let legend_width = 16 + 7 * series.iter().map(|s| s.name.len()).max().unwrap_or(0).min(48) as u32 + 40;
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (800, 500)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (760 + legend_width, 500)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let mut chart = ChartBuilder::on(&root)
+        let (plot_area, legend_area) = root.split_horizontally(760);
+        let mut chart = ChartBuilder::on(&plot_area)
             .caption(title, ("sans-serif", 20))
             .margin(15)
             .x_label_area_size(40)
@@ -56,39 +102,80 @@ pub fn log_line_chart(title: &str, x_label: &str, y_label: &str, series: &[Serie
             .x_label_formatter(&|x| if narrow_x { format!("{x:.2}") } else { format!("{x:.0}") })
             .draw()
             .map_err(|e| e.to_string())?;
-        let colors = [BLUE, RED, GREEN, BLACK, MAGENTA, CYAN];
         for (i, s) in series.iter().enumerate() {
-            let c = colors[i % colors.len()];
-            let p: Vec<(f64, f64)> = s
+            let c = PALETTE[s.colour.unwrap_or(i) % PALETTE.len()];
+            let kept: Vec<(usize, (f64, f64))> = s
                 .points
                 .iter()
                 .copied()
-                .filter(|p| p.1 > 0.0 && p.1.is_finite())
-                .map(|(x, y)| (x, ty(y)))
+                .enumerate()
+                .filter(|(_, p)| p.1 > 0.0 && p.1.is_finite())
                 .collect();
-            chart
-                .draw_series(LineSeries::new(p.clone(), c.stroke_width(2)))
-                .map_err(|e| e.to_string())?
-                .label(s.name.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
-            chart
-                .draw_series(p.iter().map(|&q| Circle::new(q, 3, c.filled())))
+            let p: Vec<(f64, f64)> = kept.iter().map(|&(_, (x, y))| (x, ty(y))).collect();
+            if s.dashed {
+                chart
+                    .draw_series(DashedLineSeries::new(p.clone(), 8, 5, c.stroke_width(2)))
+                    .map_err(|e| e.to_string())?;
+            } else {
+                chart
+                    .draw_series(LineSeries::new(p.clone(), c.stroke_width(2)))
+                    .map_err(|e| e.to_string())?;
+                chart
+                    .draw_series(p.iter().map(|&q| Circle::new(q, 3, c.filled())))
+                    .map_err(|e| e.to_string())?;
+            }
+            if s.error.is_some() {
+                let cap = (x1 - x0) * 0.006;
+                for &(k, (x, y)) in &kept {
+                    let e = bars(s, k);
+                    if e <= 0.0 {
+                        continue;
+                    }
+                    let (lo, hi) = (ty((y - e).max(y * 1e-3)), ty(y + e));
+                    for seg in [
+                        vec![(x, lo), (x, hi)],
+                        vec![(x - cap, lo), (x + cap, lo)],
+                        vec![(x - cap, hi), (x + cap, hi)],
+                    ] {
+                        chart
+                            .draw_series(std::iter::once(PathElement::new(seg, c.stroke_width(1))))
+                            .map_err(|e| e.to_string())?;
+                    }
+                }
+            }
+        }
+        // The legend, in its own column.
+        for (i, s) in series.iter().enumerate() {
+            let c = PALETTE[s.colour.unwrap_or(i) % PALETTE.len()];
+            let y = 60 + 22 * i as i32;
+            let line: Vec<(i32, i32)> = vec![(8, y), (36, y)];
+            if s.dashed {
+                legend_area
+                    .draw(&DashedPathElement::new(line, 6, 4, c.stroke_width(2)))
+                    .map_err(|e| e.to_string())?;
+            } else {
+                legend_area
+                    .draw(&PathElement::new(line, c.stroke_width(2)))
+                    .map_err(|e| e.to_string())?;
+            }
+            legend_area
+                .draw(&Text::new(s.name.clone(), (44, y - 7), ("sans-serif", 13)))
                 .map_err(|e| e.to_string())?;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| e.to_string())?;
         root.present().map_err(|e| e.to_string())?;
     }
     Ok(svg)
 }
 
 /// Render a horizontal bar chart to SVG text: one bar per `(label, value)`, top to bottom in
-/// the order given, each labelled with its name and value. Values must be finite and `>= 0`.
-pub fn bar_chart(title: &str, x_label: &str, bars: &[(String, f64)]) -> Result<String, String> {
+/// the order given, each labelled with its name and value; bar `highlight` (if any) is drawn in a
+/// strong colour with a heavy outline. Values must be finite and `>= 0`.
+pub fn bar_chart(
+    title: &str,
+    x_label: &str,
+    bars: &[(String, f64)],
+    highlight: Option<usize>,
+) -> Result<String, String> {
     if bars.is_empty() || bars.iter().any(|b| !(b.1.is_finite() && b.1 >= 0.0)) {
         return Err("a bar chart needs at least one bar, each finite and >= 0".into());
     }
@@ -115,12 +202,25 @@ pub fn bar_chart(title: &str, x_label: &str, bars: &[(String, f64)]) -> Result<S
             .map_err(|e| e.to_string())?;
         for (i, (name, v)) in bars.iter().enumerate() {
             let y = k - i as f64;
+            let style = if highlight == Some(i) {
+                RGBColor(230, 120, 20).mix(0.8).filled()
+            } else {
+                BLUE.mix(0.35).filled()
+            };
             chart
                 .draw_series(std::iter::once(Rectangle::new(
                     [(0.0, y - 0.85), (*v, y - 0.15)],
-                    BLUE.mix(0.35).filled(),
+                    style,
                 )))
                 .map_err(|e| e.to_string())?;
+            if highlight == Some(i) {
+                chart
+                    .draw_series(std::iter::once(Rectangle::new(
+                        [(0.0, y - 0.85), (*v, y - 0.15)],
+                        BLACK.stroke_width(2),
+                    )))
+                    .map_err(|e| e.to_string())?;
+            }
             chart
                 .draw_series(std::iter::once(Text::new(
                     format!("{name}: {v:.4}"),

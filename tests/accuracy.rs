@@ -62,7 +62,7 @@ fn z_unit_mean_keeps_its_accuracy_as_beta_goes_to_one() {
         "--json",
     ]);
     assert!(
-        rel(v["mi"]["mi_bits"].as_f64().unwrap(), 3.891_627_510_170_258_8) < 1e-15,
+        rel(v["mi_bits"].as_f64().unwrap(), 3.891_627_510_170_258_8) < 1e-15,
         "{v}"
     );
 }
@@ -150,7 +150,7 @@ fn the_mse_sum_is_compensated() {
         "--json",
     ]);
     assert!(
-        rel(v["mse"].as_f64().unwrap(), 1.048_575_999_999_900_1e-4) < 1e-15,
+        rel(v["mse_total"].as_f64().unwrap(), 1.048_575_999_999_900_1e-4) < 1e-15,
         "{v}"
     );
 }

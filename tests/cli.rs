@@ -1,19 +1,8 @@
 //! The command line: bad input gets a clear error and exit code 2, good input a
 //! report. Runs the built `umbra` binary.
 
-use std::process::Command;
-
-fn umbra(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_umbra"))
-        .args(args)
-        .output()
-        .expect("run umbra");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::*;
 
 fn tmp(name: &str, bytes: &[u8]) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("umbra-cli-{}", std::process::id()));
@@ -34,7 +23,7 @@ fn mask_check_reports_a_flat_sequence() {
 #[test]
 fn bad_masks_are_rejected_with_reasons() {
     for (args, needle) in [
-        (vec!["mask", "check", "--seq", "1102"], "only 0 and 1"),
+        (vec!["mask", "check", "--seq", "1102"], "holds 0 and 1"),
         (vec!["mask", "check", "--seq", ""], "empty"),
         (vec!["mask", "check", "--seq", "1"], "one cell"),
         (vec!["mask", "check"], "--seq"),
@@ -77,7 +66,7 @@ fn families_and_construct_errors() {
     assert!(err.contains("3 mod 4"), "{err}");
     let (code, _, err) = umbra(&["construct", "nonsense", "7"]);
     assert_eq!(code, 2);
-    assert!(err.contains("known:"), "{err}");
+    assert!(err.contains("sequence families:") && err.contains("mura-2d"), "{err}");
     let (code, out, _) = umbra(&["families", "--below", "100", "--family", "singer"]);
     assert_eq!(code, 0);
     assert!(out.contains("[3, 7, 15, 31, 63]"), "{out}");

@@ -18,7 +18,7 @@ fn first_members_of_every_family_are_certified() {
 }
 
 #[test]
-fn seed_examples_of_quartic_and_octic_families() {
+fn thesis_examples_of_quartic_and_octic_families() {
     // Thesis 3.9: 37 and 101 (about 1/4), 73 and 26041 (about 1/8).
     assert!(Family::ChowlaQuartic.admissible(37).is_ok());
     assert!(Family::ChowlaQuartic.admissible(101).is_ok());

@@ -11,19 +11,8 @@ fn bin() -> &'static str {
     env!("CARGO_BIN_EXE_umbra")
 }
 
-/// Run umbra in `dir`: (exit code, stdout, stderr).
-fn run_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(bin())
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run umbra");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::run_in;
 
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("umbra-robust-{name}-{}", std::process::id()));
@@ -110,7 +99,7 @@ fn output_through_a_symlink_writes_its_target_and_keeps_the_link() {
         .is_symlink());
     let written = std::fs::read_to_string(d.join("real.txt")).unwrap();
     assert!(
-        written.trim().len() == 7 && written.trim().chars().all(|c| c == '0' || c == '1'),
+        written.split_whitespace().count() == 7 && written.split_whitespace().all(|c| c == "0" || c == "1"),
         "{written}"
     );
     // A symlink to a device is refused like the device.
@@ -263,7 +252,7 @@ fn mi_at_theta_1e308_is_finite_and_right() {
     );
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let bits = v["mi"]["mi_bits"].as_f64().unwrap();
+    let bits = v["mi_bits"].as_f64().unwrap();
     // |a_hat_0|^2 = 16, |a_hat_k|^2 = 2 (k != 0); noise n (W + p J) = 7.
     let l = |h: f64| (1e308f64.ln() + h.ln() - 7f64.ln()) / 2f64.ln();
     let want = l(16.0) + 6.0 * l(2.0);
@@ -290,16 +279,17 @@ fn pstar_approximation_does_not_overflow_at_1e308() {
     let (code, out, err) = run_in(&scratch("p308"), &["pstar", "--w", "1e308", "--j", "1e308", "--json"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert!((v["pstar"].as_f64().unwrap() - (2f64.sqrt() - 1.0)).abs() < 1e-15);
-    // J = W is outside both approximations' ranges: they are not shown.
+    assert!((v["p"].as_f64().unwrap() - (2f64.sqrt() - 1.0)).abs() < 1e-15);
+    // J = W is outside both approximations' ranges: they are marked so and carry no value.
+    let ap = &v["approximations"];
     assert!(
-        v["approx_w_dominant"].is_null() && v["approx_j_dominant"].is_null(),
+        ap[0]["value"].is_null() && ap[1]["value"].is_null() && ap[0]["applies"] == false && ap[1]["applies"] == false,
         "{v}"
     );
     let (_, out, _) = run_in(&scratch("p308b"), &["pstar", "--w", "1e308", "--j", "1e306", "--json"]);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert!(
-        (v["approx_w_dominant"].as_f64().unwrap() - (0.5 - 0.01 / 8.0)).abs() < 1e-15,
+        (v["approximations"][0]["value"].as_f64().unwrap() - (0.5 - 0.01 / 8.0)).abs() < 1e-15,
         "{v}"
     );
 }
@@ -703,4 +693,22 @@ fn every_command_refuses_non_finite_numbers_with_a_reason() {
             assert!(!out.contains("NaN"), "{a:?}: {out}");
         }
     }
+}
+
+/// Progress goes to standard error only when a person is watching (standard output a terminal)
+/// or when asked with `--progress`; a piped run writes nothing there.
+#[test]
+fn progress_only_when_watched_or_asked() {
+    let d = scratch("progress");
+    let row: Vec<String> = (0..3000u64)
+        .map(|i| ((i.wrapping_mul(2654435761) >> 7) & 1).to_string())
+        .collect();
+    let row = row.join(",");
+    let (code, out, err) = run_in(&d, &["det", "--row", &row]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("multimodular"), "{out}");
+    assert!(err.is_empty(), "stderr of a piped run: {err:?}");
+    let (code, _, err) = run_in(&d, &["det", "--row", &row, "--progress"]);
+    assert_eq!(code, 0);
+    assert!(err.contains("primes"), "asked-for progress: {err:?}");
 }

@@ -61,8 +61,16 @@ fn paley(n: u64) -> Result<Vec<f64>, InfoError> {
         .map_err(|e| InfoError::Size(e.to_string()))
 }
 
+/// Number of tables [`measure`] produces (for progress reporting).
+pub const METHOD_TABLES: usize = 8;
+
 /// Measure every table.
 pub fn measure() -> Result<Vec<Table>, InfoError> {
+    measure_with(&mut |_, _| {})
+}
+
+/// [`measure`], calling `progress(done, method)` after each of the [`METHOD_TABLES`] tables.
+pub fn measure_with(progress: &mut dyn FnMut(usize, &str)) -> Result<Vec<Table>, InfoError> {
     let iid = Model::new(10.0, Noise::new(1.0, 1.0)?, Prior::Iid, Normalisation::PerPixel)?;
     let mut tables = Vec::new();
 
@@ -79,6 +87,7 @@ pub fn measure() -> Result<Vec<Table>, InfoError> {
             note: format!("dense {td:.3e} s"),
         });
     }
+    progress(tables.len() + 1, "");
     tables.push(Table {
         method: "FFT MI (mi_circulant)".into(),
         reference: "dense Cholesky log det (mi_dense)".into(),
@@ -98,6 +107,7 @@ pub fn measure() -> Result<Vec<Table>, InfoError> {
             note: format!("95% half-width {:.2e} (relative)", e.half_width / exact),
         });
     }
+    progress(tables.len() + 1, "");
     tables.push(Table {
         method: "Monte Carlo, random on-off p = 1/2, n = 1024".into(),
         reference: "finite-n expectation (3.23)".into(),
@@ -121,6 +131,7 @@ pub fn measure() -> Result<Vec<Table>, InfoError> {
             ),
         });
     }
+    progress(tables.len() + 1, "");
     tables.push(Table {
         method: "quadrature wrapper, int_0^1 log2(1 + c beta^u) du".into(),
         reference: "dilogarithm closed form".into(),
@@ -140,6 +151,7 @@ pub fn measure() -> Result<Vec<Table>, InfoError> {
             note: "flat (Paley) mask, total normalisation".into(),
         });
     }
+    progress(tables.len() + 1, "");
     tables.push(Table {
         method: "finite-n MI against its limit (Prop 3.7.1)".into(),
         reference: "log2(1 + gamma/4) + gamma/(4 ln 2)".into(),
@@ -163,6 +175,7 @@ pub fn measure() -> Result<Vec<Table>, InfoError> {
             ),
         });
     }
+    progress(tables.len() + 1, "");
     tables.push(Table {
         method: "finite-n expectation (3.23), random on-off p = 1/2, IID".into(),
         reference: "the limit e^(1/c) E1(1/c) / ln 2 (Prop 3.7.2, corrected)".into(),
@@ -183,6 +196,7 @@ pub fn measure() -> Result<Vec<Table>, InfoError> {
             note: format!("exact multimodular {td:.3e} s"),
         });
     }
+    progress(tables.len() + 1, "");
     tables.push(Table {
         method: "f64 ln|det| from the FFT".into(),
         reference: "exact integer determinant (multimodular)".into(),
@@ -215,6 +229,7 @@ pub fn measure() -> Result<Vec<Table>, InfoError> {
         seconds: secs,
         note: format!("two-rule error estimate {:.1e}, {} evaluations", q.error, q.evaluations),
     });
+    progress(tables.len() + 1, "");
     tables.push(Table {
         method: "Szego / Parter mean over singular values (fixed symbol 1 - 0.7 e^(if), F = ln(1 + 10 s^2))".into(),
         reference: "closed form ln((A + sqrt(A^2 - B^2)) / 2)".into(),
@@ -269,6 +284,7 @@ pub fn measure() -> Result<Vec<Table>, InfoError> {
             note: format!("dense Cholesky {td:.3e} s"),
         });
     }
+    progress(tables.len() + 1, "");
     tables.push(Table {
         method: "LMMSE by conjugate gradients (n = 1500 Toeplitz, exp-decay prior)".into(),
         reference: "dense Cholesky solve (relative 2-norm error of the estimate)".into(),

@@ -91,9 +91,22 @@ pub fn run(a: Args) -> i32 {
         }
     };
     let r = match rank(n, &model, &opt) {
-        Ok(r) => r,
+        Ok(r) => r.in_convention(a.cond.convention()),
         Err(e) => return fail(e),
     };
+    let conditions = format!(
+        "n = {}, theta = {}, W = {}, J = {}, {}, {} normalisation, t = {}",
+        r.n,
+        umbra::display::num(model.theta),
+        umbra::display::num(model.noise.w),
+        umbra::display::num(model.noise.j),
+        match model.prior {
+            umbra::info::model::Prior::Iid => "IID scene".to_string(),
+            umbra::info::model::Prior::ExpDecay { beta, .. } => format!("decay prior beta = {beta}"),
+        },
+        model.normalisation,
+        a.t
+    );
     let best = &r.candidates[r.recommended];
     if let Some(path) = &a.out {
         let seq: Vec<u8> = best
@@ -109,13 +122,32 @@ pub fn run(a: Args) -> i32 {
         eprintln!("wrote the recommended mask ({}) to {}", best.name, path.display());
     }
     if let Some(path) = &a.svg {
-        let bars: Vec<(String, f64)> = r
+        // The lens is a reference, not a candidate: it is stated in the title rather than drawn,
+        // so that its bar does not flatten the occluders' differences.
+        let lens = r.candidates.iter().find(|c| c.kind == umbra::design::rank::Kind::Lens);
+        let shown: Vec<(usize, &umbra::design::rank::Candidate)> = r
             .candidates
             .iter()
-            .map(|c| (c.name.clone(), c.mi_bits_per_pixel.max(0.0)))
+            .enumerate()
+            .filter(|(_, c)| c.kind != umbra::design::rank::Kind::Lens)
             .collect();
-        let title = format!("MI per pixel (bits), n = {}, theta = {}", r.n, model.theta);
-        let svg = match umbra::plot::bar_chart(&title, "bits per pixel (thesis convention)", &bars) {
+        let bars: Vec<(String, f64)> = shown
+            .iter()
+            .map(|(i, c)| {
+                let mark = if *i == r.recommended { "  (recommended)" } else { "" };
+                (format!("{}{mark}", c.name), c.mi_bits_per_pixel.max(0.0))
+            })
+            .collect();
+        let highlight = shown.iter().position(|(i, _)| *i == r.recommended);
+        let title = format!(
+            "MI per pixel; {conditions}{}",
+            lens.map_or(String::new(), |l| format!(
+                "; lens {:.3} bits/pixel",
+                l.mi_bits_per_pixel
+            ))
+        );
+        let x_label = format!("bits per pixel ({})", a.cond.convention_words());
+        let svg = match umbra::plot::bar_chart(&title, &x_label, &bars, highlight) {
             Ok(s) => s,
             Err(e) => return fail(e),
         };
@@ -130,13 +162,14 @@ pub fn run(a: Args) -> i32 {
     if a.json {
         return print_json(&r);
     }
+    outln!("conditions: {conditions}; MI in the {}", a.cond.convention_words());
     outln!(
         "{:<48} {:>6} {:>12} {:>12} {:>12} {:>6}",
         "candidate",
         "p",
         "MI bits",
         "bits/pixel",
-        "MSE",
+        "MSE total",
         "freqs"
     );
     for (i, c) in r.candidates.iter().enumerate() {

@@ -69,9 +69,16 @@ pub fn run(a: Args) -> i32 {
     }
     let t = Instant::now();
     let result = match a.method.as_str() {
+        // Beyond Bareiss' range the chooser's choice, with progress on the multimodular method.
+        "auto" if row.len() > umbra::exact::det::BAREISS_MAX_N => det_circulant_with_progress(&row),
         "auto" => det_circulant(&row).map(|d| (d.value, d.method)),
         "bareiss" => Bareiss.det(&row).map(|d| (d, Bareiss.method())),
-        "multimodular" => Multimodular.det(&row).map(|d| (d, Multimodular.method())),
+        "multimodular" => {
+            let bar = super::progress::Progress::new(Some(0), "primes");
+            let r = Multimodular.det_with_progress(&row, &|k, t| bar.set(k as u64, Some(t as u64), ""));
+            bar.finish();
+            r.map(|d| (d, Multimodular.method()))
+        }
         _ => ClosedForm.det(&row).map(|d| (d, ClosedForm.method())),
     };
     let secs = t.elapsed().as_secs_f64();
@@ -89,9 +96,24 @@ pub fn run(a: Args) -> i32 {
                     s.digits
                 )
             });
-            outln!("det = {shown}\nmethod {} , n = {}, {secs:.3} s", m.name(), row.len());
+            outln!("det = {shown}\nmethod {}, n = {}, {secs:.3} s", m.name(), row.len());
             0
         }
         Err(e) => fail(e),
     }
+}
+
+/// The chooser of `det_circulant` for large rows, with progress on the multimodular method.
+fn det_circulant_with_progress(
+    row: &[i64],
+) -> Result<(num_bigint::BigInt, umbra::exact::det::Method), umbra::exact::det::DetError> {
+    if row.iter().all(|&x| x == 0 || x == 1) {
+        if let Ok(v) = ClosedForm.det(row) {
+            return Ok((v, ClosedForm.method()));
+        }
+    }
+    let bar = super::progress::Progress::new(Some(0), "primes");
+    let r = Multimodular.det_with_progress(row, &|k, t| bar.set(k as u64, Some(t as u64), ""));
+    bar.finish();
+    r.map(|d| (d, Multimodular.method()))
 }

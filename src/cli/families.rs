@@ -46,22 +46,32 @@ pub fn run(a: Args) -> i32 {
     };
     let listing: Vec<(Family, Vec<u64>)> = fams.iter().map(|&f| (f, f.admissible_below(a.below))).collect();
     if a.json {
-        let m: std::collections::BTreeMap<&str, &Vec<u64>> = listing.iter().map(|(f, v)| (f.name(), v)).collect();
+        let m: std::collections::BTreeMap<&str, serde_json::Value> = listing
+            .iter()
+            .map(|(f, v)| (f.name(), serde_json::json!({"n": v, "ones": f.describe()})))
+            .collect();
         return print_json(&m);
     }
     for (f, ns) in &listing {
-        outln!("{:<22} {:>5} below {}: {:?}", f.name(), ns.len(), a.below, ns);
+        outln!("{:<22} {}", f.name(), f.describe());
+        outln!("{:<22} {} lengths below {}: {:?}", "", ns.len(), a.below, ns);
     }
+    outln!(
+        "arrays (umbra construct): {}",
+        umbra::families::arrays::ARRAY_FAMILIES.join(", ")
+    );
     0
 }
 
 #[derive(clap::Args)]
 pub struct ConstructArgs {
-    /// Family name.
+    /// Family name: a sequence family (see `umbra families`) or an array: mura (prime p = 1 mod
+    /// 4), mura-2d (prime p), ura-2d (twin primes p, p + 2), xor or xnor (FAMILY:N,FAMILY:M).
     family: String,
-    /// Length n.
-    n: u64,
-    /// Write to this file (.npy for NumPy, anything else for text); default: print.
+    /// The length n, the prime p, or for xor/xnor the two factors, e.g. paley:7,singer:15.
+    n: String,
+    /// Write to this file: .npy (NumPy uint8), .png (picture), .csv, or text (space-separated
+    /// rows); default: print.
     #[arg(long)]
     out: Option<PathBuf>,
     /// Print JSON with the provenance.
@@ -72,48 +82,88 @@ pub struct ConstructArgs {
 /// Largest length `construct` builds (the sequence is held in memory).
 const MAX_CONSTRUCT: u64 = 1 << 26;
 
+/// Write a mask in the format its extension names; if the write fails the mask goes to
+/// standard output so the work is not lost.
+pub fn write_mask_any(path: &std::path::Path, mask: &umbra::mask::Mask) -> Result<(), String> {
+    umbra::mask::write::write_mask(path, mask).map_err(|e| {
+        let text = umbra::mask::write::encode(std::path::Path::new("mask.txt"), mask)
+            .map(|b| String::from_utf8_lossy(&b).into_owned())
+            .unwrap_or_default();
+        super::out(&text);
+        format!("{e} (the mask is printed above)")
+    })
+}
+
 pub fn construct(a: ConstructArgs) -> i32 {
     if let Some(p) = &a.out {
         if let Err(e) = umbra::io::check_writable(p) {
             return fail(format!("--out {}: cannot be written: {e}", p.display()));
         }
     }
-    let f = match parse_family(&a.family) {
-        Ok(f) => f,
-        Err(e) => return fail(e),
-    };
-    if a.n > MAX_CONSTRUCT {
-        return fail(format!(
-            "n = {} is too large; at most {MAX_CONSTRUCT} cells are built",
-            a.n
-        ));
-    }
-    let c = match f.construct(a.n) {
-        Ok(c) => c,
-        Err(e) => return fail(e),
+    let (mask, provenance) = if let Some(f) = Family::parse(&a.family) {
+        let n: u64 = match a.n.parse() {
+            Ok(n) => n,
+            Err(_) => return fail(format!("n = {:?}: {} takes a whole-number length", a.n, f.name())),
+        };
+        if n > MAX_CONSTRUCT {
+            return fail(format!("n = {n} is too large; at most {MAX_CONSTRUCT} cells are built"));
+        }
+        let c = match f.construct(n) {
+            Ok(c) => c,
+            Err(e) => return fail(e),
+        };
+        let m = match umbra::mask::Mask::new(1, c.seq.len(), c.seq.clone()) {
+            Ok(m) => m,
+            Err(e) => return fail(e),
+        };
+        let desc = format!(
+            "claimed (v, k, lambda) = ({}, {}, {})",
+            c.claimed.0, c.claimed.1, c.claimed.2
+        );
+        let json = serde_json::json!({
+            "family": f.name(), "n": c.n, "shape": [1, c.n], "params": c.params,
+            "claimed": [c.claimed.0, c.claimed.1, c.claimed.2], "claim": desc, "cells": c.seq,
+        });
+        (m, (json, desc))
+    } else {
+        let c = match umbra::families::arrays::construct_array(&a.family, &a.n) {
+            Ok(c) => c,
+            Err(e) => return fail(e),
+        };
+        let m = match umbra::mask::Mask::new(c.rows, c.cols, c.cells.clone()) {
+            Ok(m) => m,
+            Err(e) => return fail(e),
+        };
+        let desc = format!("claimed: {}", c.claim);
+        let json = serde_json::json!({
+            "family": c.family, "n": c.rows * c.cols, "shape": [c.rows, c.cols], "params": {"argument": c.argument},
+            "claimed": null, "claim": c.claim, "cells": c.cells,
+        });
+        (m, (json, desc))
     };
     if let Some(path) = a.out {
-        if let Err(e) = super::mask::write_mask_file(&path, &c.seq) {
+        if let Err(e) = write_mask_any(&path, &mask) {
             return fail(e);
         }
+        let ones = mask.cells.iter().filter(|&&x| x == 1).count();
         eprintln!(
-            "wrote {} ({} cells, {} ones, claimed {:?})",
+            "wrote {} ({} x {} cells, {ones} open, {}; check it with `umbra mask check {}`)",
             path.display(),
-            c.n,
-            c.claimed.1,
-            c.claimed
+            mask.rows,
+            mask.cols,
+            provenance.1,
+            path.display()
         );
         return 0;
     }
     if a.json {
-        return print_json(&c);
+        return print_json(&provenance.0);
     }
-    outln!(
-        "{}",
-        c.seq
-            .iter()
-            .map(|&b| if b == 1 { '1' } else { '0' })
-            .collect::<String>()
-    );
+    for row in mask.cells.chunks(mask.cols) {
+        outln!(
+            "{}",
+            row.iter().map(|&b| if b == 1 { '1' } else { '0' }).collect::<String>()
+        );
+    }
     0
 }

@@ -5,7 +5,7 @@ use super::{fail, print_json};
 use std::path::PathBuf;
 use umbra::info::limits;
 use umbra::info::mi::{mi_circulant, mse_circulant};
-use umbra::info::model::{DecayExponent, DecayNormaliser, Model, Noise, Normalisation, Prior};
+use umbra::info::model::{Convention, DecayExponent, DecayNormaliser, Model, Noise, Normalisation, Prior};
 use umbra::info::InfoError;
 
 /// Scene and noise options shared by `mi` and `limit`.
@@ -32,9 +32,37 @@ pub struct Conditions {
     /// Normaliser Z of the decay prior: one or unit-mean.
     #[arg(long, default_value = "one", value_parser = ["one", "unit-mean"])]
     z: String,
+    /// MI convention: log-det (the thesis', log2 det(I + A Q A^T / sigma^2)) or shannon (half of it).
+    #[arg(long, default_value = "log-det", value_parser = ["log-det", "shannon"])]
+    pub convention: String,
 }
 
 impl Conditions {
+    /// The MI convention asked for.
+    pub fn convention(&self) -> Convention {
+        if self.convention == "shannon" {
+            Convention::Shannon
+        } else {
+            Convention::LogDet
+        }
+    }
+
+    /// The factor from the log-det convention to the one asked for (1 or 1/2).
+    pub fn mi_factor(&self) -> f64 {
+        match self.convention() {
+            Convention::LogDet => 1.0,
+            Convention::Shannon => 0.5,
+        }
+    }
+
+    /// The convention in words, for every output that reports MI.
+    pub fn convention_words(&self) -> &'static str {
+        match self.convention() {
+            Convention::LogDet => "log-det convention (the thesis'; default)",
+            Convention::Shannon => "Shannon convention (half the thesis' log-det)",
+        }
+    }
+
     /// The model these options describe.
     pub fn model(&self) -> Result<Model, InfoError> {
         let prior = match self.beta {
@@ -76,7 +104,7 @@ pub struct MiArgs {
     /// A standard aperture of length --n: pinhole, edge, open, or box:M (M open cells).
     #[arg(long, requires = "n", conflicts_with_all = ["family", "seq", "file"])]
     aperture: Option<String>,
-    /// A text/CSV or .npy mask file (1D).
+    /// A text/CSV or .npy mask file, 1D or 2D (a 2D mask takes the IID prior).
     file: Option<PathBuf>,
     #[command(flatten)]
     cond: Conditions,
@@ -92,6 +120,8 @@ pub struct MiArgs {
 }
 
 pub fn mi(a: MiArgs) -> i32 {
+    // (cells, rows, cols): rows = 1 for a sequence.
+    let mut shape = None;
     let mask: Vec<f64> = if let Some(ap) = &a.aperture {
         use umbra::info::apertures;
         let n = a.n.unwrap_or(0) as usize;
@@ -130,8 +160,12 @@ pub fn mi(a: MiArgs) -> i32 {
         }
     } else {
         match super::mask::read_mask(a.seq.clone(), a.file.clone()) {
-            Ok(m) if m.is_1d() => m.cells.iter().map(|&x| x as f64).collect(),
-            Ok(_) => return fail("umbra mi takes a 1D mask (one row)"),
+            Ok(m) => {
+                if !m.is_1d() {
+                    shape = Some((m.rows, m.cols));
+                }
+                m.cells.iter().map(|&x| x as f64).collect()
+            }
             Err(e) => return fail(e),
         }
     };
@@ -139,14 +173,22 @@ pub fn mi(a: MiArgs) -> i32 {
         Ok(m) => m,
         Err(e) => return fail(e),
     };
+    let compute = || match shape {
+        Some((r, c)) => umbra::info::mi::mi_circulant_2d(&mask, r, c, &model),
+        None => mi_circulant(&mask, &model),
+    };
     let mut mi_seconds = f64::INFINITY;
-    let mut mi_result = mi_circulant(&mask, &model);
+    let mut mi_result = compute();
     for _ in 0..a.repeat.clamp(1, 1000) {
         let t0 = std::time::Instant::now();
-        mi_result = mi_circulant(&mask, &model);
+        mi_result = compute();
         mi_seconds = mi_seconds.min(t0.elapsed().as_secs_f64());
     }
-    let (v, mse) = match (mi_result, mse_circulant(&mask, &model, a.t)) {
+    let mse = match shape {
+        Some((r, c)) => umbra::info::mi::mse_circulant_2d(&mask, r, c, &model, a.t),
+        None => mse_circulant(&mask, &model, a.t),
+    };
+    let (v, mse) = match (mi_result, mse) {
         (Ok(v), Ok(m)) => (v, m),
         (Err(e), _) | (_, Err(e)) => return fail(e),
     };
@@ -156,19 +198,45 @@ pub fn mi(a: MiArgs) -> i32 {
             v.mi_bits, model.theta, model.noise.w, model.noise.j
         ));
     }
+    let f = a.cond.mi_factor();
+    let (rows, cols) = shape.unwrap_or((1, v.n));
     if a.json {
-        return print_json(
-            &serde_json::json!({"model": model, "mi": v, "mse": mse, "t": a.t, "mi_seconds": mi_seconds}),
-        );
+        return print_json(&serde_json::json!({
+            "n": v.n,
+            "shape": [rows, cols],
+            "p": v.p,
+            "convention": a.cond.convention(),
+            "mi_bits": v.mi_bits * f,
+            "mi_bits_per_pixel": v.mi_bits_per_pixel * f,
+            "mse_total": mse,
+            "mse_per_pixel": mse / v.n as f64,
+            "t": a.t,
+            "model": model,
+            "mi_seconds": mi_seconds,
+        }));
     }
-    outln!("n = {}, p = {:.6}, {} normalisation", v.n, v.p, model.normalisation);
     outln!(
-        "MI (thesis convention, log2 det)  {:.10} bits  ({:.10} per pixel)",
-        v.mi_bits,
-        v.mi_bits_per_pixel
+        "n = {} ({rows} x {cols}), p = {:.6}, {} normalisation, {} prior",
+        v.n,
+        v.p,
+        model.normalisation,
+        match model.prior {
+            Prior::Iid => "IID".to_string(),
+            Prior::ExpDecay { beta, .. } => format!("exponential-decay (beta = {beta})"),
+        }
     );
-    outln!("MI (Shannon, half of it)        {:.10} bits", v.shannon_bits);
-    outln!("LMMSE error (t = {})             {:.10}", a.t, mse);
+    outln!(
+        "MI              {:.10} bits ({:.10} per pixel), {}",
+        v.mi_bits * f,
+        v.mi_bits_per_pixel * f,
+        a.cond.convention_words()
+    );
+    outln!(
+        "LMMSE error     {:.10} total, {:.10} per pixel (t = {})",
+        mse,
+        mse / v.n as f64,
+        a.t
+    );
     0
 }
 
@@ -259,14 +327,22 @@ pub fn limit(a: LimitArgs) -> i32 {
     let note = (a.aperture == "onoff" && w == 0.0 && a.p.is_none()).then(|| {
         "W = 0: p* = 0 is a supremum, approached as p -> 0; the value is the limit there (c = theta/J)".to_string()
     });
+    let f = a.cond.mi_factor();
+    let per_pixel = !total || matches!(a.aperture.as_str(), "lens");
     if a.json {
         return print_json(&serde_json::json!({
             "aperture": a.aperture,
+            "w": w,
+            "j": j,
+            "theta": theta,
+            "normalisation": model.normalisation,
+            "convention": a.cond.convention(),
             "p": uses_p.then_some(p),
             "gamma_p": gamma_shown,
             "c": (a.aperture == "onoff").then_some(c_onoff),
-            "mi_bits": value,
-            "error_estimate": error,
+            "mi_bits": value * f,
+            "per_pixel": per_pixel,
+            "error_estimate": error.map(|e| e * f),
             "form": form,
             "note": note
         }));
@@ -276,9 +352,20 @@ pub fn limit(a: LimitArgs) -> i32 {
         (false, Some(g)) => format!(" (gamma = {})", umbra::display::num(g)),
         _ => String::new(),
     };
-    outln!("{}{params}: {value:.12e} bits\n  {form}", a.aperture);
+    outln!(
+        "{}{params}: {:.12e} bits{}, {}\n  {form}{}",
+        a.aperture,
+        value * f,
+        if per_pixel { " per pixel" } else { " in total" },
+        a.cond.convention_words(),
+        if f != 1.0 {
+            " (the formula is in the log-det convention; halved here)"
+        } else {
+            ""
+        }
+    );
     if let Some(e) = error {
-        outln!("  quadrature error estimate {e:.1e} bits");
+        outln!("  quadrature error estimate {:.1e} bits", e * f);
     }
     if let Some(n) = note {
         outln!("  note: {n}");
@@ -307,9 +394,18 @@ pub fn pstar(a: PstarArgs) -> i32 {
             let lo = (a.j <= a.w / 10.0).then_some(lo);
             let hi = (a.w <= a.j / 10.0).then_some(hi);
             if a.json {
-                return print_json(
-                    &serde_json::json!({"w": a.w, "j": a.j, "pstar": p, "approx_w_dominant": lo, "approx_j_dominant": hi}),
-                );
+                let (alo, ahi) = limits::pstar_approximations(a.w, a.j);
+                return print_json(&serde_json::json!({
+                    "w": a.w,
+                    "j": a.j,
+                    "p": p,
+                    "approximations": [
+                        {"form": "1/2 - J/(8W)", "applies_when": "J <= W/10", "applies": lo.is_some(),
+                         "value": lo, "value_outside_range": if lo.is_none() { Some(alo) } else { None }},
+                        {"form": "sqrt(W/J)", "applies_when": "W <= J/10", "applies": hi.is_some(),
+                         "value": hi, "value_outside_range": if hi.is_none() { Some(ahi) } else { None }}
+                    ]
+                }));
             }
             let show =
                 |v: Option<f64>, end: &str| v.map_or(format!("not applicable unless {end}"), |x| format!("{x:.9}"));
@@ -344,17 +440,26 @@ pub fn accuracy(dir: &std::path::Path) -> i32 {
     if let Err(c) = check_dir(dir, &["accuracy.md", "accuracy.svg"]) {
         return c;
     }
-    eprintln!("measuring every approximating function against the 320-bit reference ...");
-    let functions = umbra::accuracy::functions::tables(false);
-    eprintln!("measuring the cost of accuracy per method ...");
-    let tables = match umbra::accuracy::measure() {
+    use umbra::accuracy::{functions::FUNCTION_TABLES, METHOD_TABLES};
+    let total = (FUNCTION_TABLES + METHOD_TABLES) as u64;
+    let bar = super::progress::Progress::new(Some(total), "accuracy tables");
+    let functions = umbra::accuracy::functions::tables_with(false, &mut |k, name| bar.set(k as u64, None, name));
+    let tables = umbra::accuracy::measure_with(&mut |k, _| {
+        bar.set((FUNCTION_TABLES + k) as u64, None, "cost of accuracy per method")
+    });
+    bar.finish();
+    let tables = match tables {
         Ok(t) => t,
         Err(e) => return fail(e),
     };
     // Error against time; a zero error is drawn at 1e-17 (below double precision).
     let series: Vec<Series> = tables
         .iter()
-        .map(|t| Series {
+        .enumerate()
+        .map(|(i, t)| Series {
+            colour: Some(i),
+            dashed: i >= umbra::plot::PALETTE.len(),
+            error: None,
             name: t.method.clone(),
             points: t
                 .points
@@ -408,26 +513,34 @@ pub fn figures(dir: &std::path::Path) -> i32 {
     let betas = [0.1, 0.5, 0.9];
     let ps: Vec<f64> = (1..20).map(|i| i as f64 / 20.0).collect();
     let mut md = String::from("# Figs 3-12 and 3-13: random on-off masks, correlated scene\n\nGenerated by `cargo run --release -- figures` (Fig 3-6 is at the end). Per pixel, exponential-decay prior (u_k = 2k/n, Z = 1), J/W = 0 dB, theta/W = 30 dB. MI in bits per pixel (thesis convention).\n");
-    for (fig, n, masks) in [("3-12", 251usize, 200usize), ("3-13", 1000, 100)] {
+    let bar = super::progress::Progress::new(Some(4), "figure groups");
+    for (k, (fig, n, masks)) in [("3-12", 251usize, 200usize), ("3-13", 1000, 100)]
+        .into_iter()
+        .enumerate()
+    {
+        bar.set(k as u64, None, &format!("Fig {fig}"));
         let pts = match onoff_correlated_figure(n, masks, &betas, &ps, 1) {
             Ok(p) => p,
             Err(e) => return fail(e),
         };
         let mut series = Vec::new();
-        for &b in &betas {
+        for (bi, &b) in betas.iter().enumerate() {
             let of = |f: &dyn Fn(&umbra::info::figures::FigPoint) -> f64| {
                 pts.iter()
                     .filter(|q| q.beta == b)
                     .map(|q| (q.p, f(q)))
                     .collect::<Vec<_>>()
             };
+            // One colour per beta: solid with 95% error bars for the simulation, dashed for (3.23).
             series.push(Series {
-                name: format!("simulated, beta = {b}"),
-                points: of(&|q| q.simulated.0),
+                colour: Some(bi),
+                error: Some(pts.iter().filter(|q| q.beta == b).map(|q| q.simulated.1).collect()),
+                ..Series::new(format!("simulated, beta = {b}"), of(&|q| q.simulated.0))
             });
             series.push(Series {
-                name: format!("(3.23), beta = {b}"),
-                points: of(&|q| q.formula),
+                colour: Some(bi),
+                dashed: true,
+                ..Series::new(format!("(3.23), beta = {b}"), of(&|q| q.formula))
             });
         }
         let svg = match log_line_chart(
@@ -453,12 +566,15 @@ pub fn figures(dir: &std::path::Path) -> i32 {
             );
         }
     }
+    bar.set(2, None, "Fig 3-6");
     if let Err(e) = effective_pixel_figure(dir, &mut md) {
         return fail(e);
     }
+    bar.set(3, None, "Figs 3-14, 3-15");
     if let Err(e) = reconstruction_figures(dir, &mut md) {
         return fail(e);
     }
+    bar.finish();
     let path = dir.join("figures.md");
     if let Err(e) = umbra::io::atomic_write(&path, md.as_bytes()) {
         return fail(format!("cannot write {}: {e}", path.display()));

@@ -1,20 +1,36 @@
-//! `umbra mask check`: exact report of a 0/1 mask.
+//! `umbra mask check`: exact report of a 0/1 mask, its structure, and a user's decoder.
 
 use super::outln;
 use super::{fail, print_json};
 use std::path::PathBuf;
-use umbra::mask::{check_mask, parse_seq, report::CheckOptions, Mask, MaskError};
+use umbra::mask::decoder::{Decoder, DecoderCheck};
+use umbra::mask::report::{check_hexagonal, check_reading, CheckOptions, MaskReport};
+use umbra::mask::{parse_seq, Mask, MaskError, ReadOptions, Reading};
 
 #[derive(clap::Subcommand)]
 pub enum MaskCommand {
-    /// Exact flatness, determinant, Hadamard bound and decoding sidelobes.
+    /// Exact flatness, spectrum, determinant, Hadamard bound, structure and decoding sidelobes.
     Check {
-        /// A 1D mask given inline, e.g. 1110100.
+        /// A 1D mask given inline, e.g. 1110100 (or 1,1,1,0,1,0,0; -1/+1 values are read as 0/1).
         #[arg(long, conflicts_with = "file")]
         seq: Option<String>,
-        /// A text/CSV file (one row per line) or a NumPy .npy file.
+        /// A text/CSV file (one row per line; numpy.savetxt output included) or a NumPy .npy file.
         file: Option<PathBuf>,
-        /// Print JSON.
+        /// A decoding array (text or .npy, same shape as the mask or as its base period) to check
+        /// against the mask by exact periodic cross-correlation.
+        #[arg(long)]
+        decoder: Option<PathBuf>,
+        /// The file is a hexagonal mask in axial coordinates with NaN outside the hexagon: find
+        /// its lattice labelling and check it on the lattice.
+        #[arg(long, conflicts_with_all = ["seq", "hex_labels"])]
+        hexagonal: bool,
+        /// A hexagonal mask given by its label sequence (0/1 per label, e.g. 1110100); needs --hex-r.
+        #[arg(long, requires = "hex_r", conflicts_with_all = ["seq", "file"])]
+        hex_labels: Option<String>,
+        /// The multiplier r of the labelling l = (i + r j) mod v, for --hex-labels.
+        #[arg(long, requires = "hex_labels")]
+        hex_r: Option<u64>,
+        /// Print JSON (schema in docs/json.md).
         #[arg(long)]
         json: bool,
         /// Print the full decimal determinant however long it is.
@@ -39,9 +55,19 @@ fn spread<K: std::fmt::Display + Copy, V: std::fmt::Display>(h: &std::collection
 
 /// Read a mask from an inline sequence or a file (.npy by its magic bytes, otherwise text).
 pub fn read_mask(seq: Option<String>, file: Option<PathBuf>) -> Result<Mask, MaskError> {
+    read_mask_with(seq, file, ReadOptions::default()).map(|r| r.mask)
+}
+
+/// [`read_mask`] keeping what the reading decided.
+pub fn read_mask_with(seq: Option<String>, file: Option<PathBuf>, opts: ReadOptions) -> Result<Reading, MaskError> {
     match (seq, file) {
-        (Some(s), _) => parse_seq(&s),
-        (None, Some(path)) => umbra::mask::read_mask_file(&path),
+        (Some(s), _) => parse_seq(&s).map(|mask| Reading {
+            mask,
+            mapping: umbra::mask::raw::ValueMapping::ZeroOne,
+            support: None,
+            notes: Vec::new(),
+        }),
+        (None, Some(path)) => umbra::mask::read_mask_file_with(&path, opts),
         (None, None) => Err(MaskError::Io("give a mask with --seq 1110100 or a file path".into())),
     }
 }
@@ -49,81 +75,184 @@ pub fn read_mask(seq: Option<String>, file: Option<PathBuf>) -> Result<Mask, Mas
 /// Write a 1D 0/1 mask atomically: `.npy` (uint8, shape `(n,)`) by extension, otherwise one
 /// line of `0`/`1` characters.
 pub fn write_mask_file(path: &std::path::Path, seq: &[u8]) -> Result<(), String> {
-    let bytes = if path.extension().is_some_and(|e| e == "npy") {
-        umbra::mask::npy::to_npy(&Mask::new(1, seq.len(), seq.to_vec()).map_err(|e| e.to_string())?)
-    } else {
-        let mut s: String = seq.iter().map(|&b| if b == 1 { '1' } else { '0' }).collect();
-        s.push('\n');
-        s.into_bytes()
-    };
-    umbra::io::atomic_write(path, &bytes).map_err(|e| {
-        // The work is not lost: the mask goes to standard output as a line of 0/1.
-        super::out(&format!(
-            "{}\n",
-            seq.iter().map(|&b| if b == 1 { '1' } else { '0' }).collect::<String>()
-        ));
-        format!("cannot write {} (the mask is printed above): {e}", path.display())
-    })
+    let mask = Mask::new(1, seq.len(), seq.to_vec()).map_err(|e| e.to_string())?;
+    super::families::write_mask_any(path, &mask)
 }
 
-pub fn run(cmd: MaskCommand) -> i32 {
-    let MaskCommand::Check {
-        seq,
-        file,
-        json,
-        full_det,
-    } = cmd;
-    let mask = match read_mask(seq, file) {
-        Ok(m) => m,
-        Err(e) => return fail(e),
+fn print_decoder(d: &DecoderCheck, pad: &str) {
+    let unit = if d.denominator == 1 {
+        String::new()
+    } else {
+        format!(" (decoder scaled by {} to integers)", d.denominator)
     };
-    let r = check_mask(&mask, CheckOptions { full_det });
-    if json {
-        return print_json(&r);
+    if d.perfect {
+        outln!(
+            "{pad}decoding {:<5} perfect: peak {}, every sidelobe {}{unit}",
+            d.decoder,
+            d.peak,
+            d.sidelobes.keys().next().copied().unwrap_or(0)
+        );
+        return;
     }
-    outln!("shape          {} x {}", r.shape.0, r.shape.1);
     outln!(
-        "weight         {} (transmissivity {} = {:.6})",
-        r.weight,
-        r.transmissivity,
-        r.transmissivity_decimal
+        "{pad}decoding {:<5} NOT perfect: peak {}, sidelobes take {} values{}{unit}",
+        d.decoder,
+        d.peak,
+        d.sidelobes.len(),
+        spread(&d.sidelobes)
     );
-    if let Some(f) = &r.flatness {
-        if let Some(d) = f.degenerate {
-            outln!("degenerate     {d}");
+    outln!(
+        "{pad}               offending ((row, col) shift, value): {:?}",
+        d.offending
+    );
+    for &((r, c), from, to) in &d.repairs {
+        outln!("{pad}               perfect if cell ({r}, {c}) is changed from {from} to {to}");
+    }
+    if d.perfect_if_reflected {
+        outln!("{pad}               perfect when reflected, G(-i): the array is a convolution kernel, not a correlation kernel");
+    }
+}
+
+fn print_report(r: &MaskReport, pad: &str) {
+    for note in &r.reading {
+        outln!("{pad}read as        {note}");
+    }
+    if r.hexagonal.is_some() || r.hexagonal_note.is_some() {
+        outln!(
+            "{pad}cells          {} on the hexagon (array {} x {})",
+            r.n,
+            r.shape.0,
+            r.shape.1
+        );
+    } else {
+        outln!("{pad}shape          {} x {} (n = {})", r.shape.0, r.shape.1, r.n);
+    }
+    outln!("{pad}weight         {} (p = {} = {:.6})", r.weight, r.p_exact, r.p);
+    if let Some(d) = r.degenerate {
+        outln!("{pad}degenerate     {d}");
+    }
+    if let Some(h) = &r.hexagonal {
+        outln!(
+            "{pad}lattice        labels l = (i + {} j) mod {}; r^2 - r + 1 = 0 (mod v): {}",
+            h.r,
+            h.v,
+            if h.hexagonal_labelling {
+                "yes (hexagonal)"
+            } else {
+                "NO (not a hexagonal labelling)"
+            }
+        );
+        match h.symmetry_centre_label {
+            Some(t) => outln!(
+                "{pad}symmetry       {}-fold about the cell of label {t}{}",
+                h.symmetry_order,
+                if h.antisymmetric_60 {
+                    "; the 60-degree turn complements every other cell"
+                } else {
+                    ""
+                }
+            ),
+            None => outln!("{pad}symmetry       no rotational symmetry about any cell"),
         }
-        match f.difference_set {
-            None if f.degenerate.is_some() => outln!("flat           not applicable (degenerate mask)"),
+        match h.flatness.difference_set {
             Some((v, k, l)) => outln!(
-                "flat           yes: ({v}, {k}, {l}) difference set; |a_hat_j|^2 = {} for j != 0, |a_hat_0|^2 = {}",
+                "{pad}flat on lattice yes: labels form a ({v}, {k}, {l}) difference set; |A_hat|^2 = {} off DC",
+                k - l
+            ),
+            None => outln!(
+                "{pad}flat on lattice no: label autocorrelation takes {} values{}",
+                h.flatness.sidelobe_values.len(),
+                spread(&h.flatness.sidelobe_values)
+            ),
+        }
+    }
+    if let Some(n) = &r.hexagonal_note {
+        outln!("{pad}lattice        {n}");
+    }
+    if let Some(t) = &r.tiling {
+        outln!(
+            "{pad}tiling         {} x {} periods of a {} x {} base{}; the checks below are the base's",
+            t.repeats.0,
+            t.repeats.1,
+            t.base.0,
+            t.base.1,
+            if t.exact {
+                ""
+            } else {
+                " (a mosaic: the period does not divide the side)"
+            }
+        );
+    }
+    if let Some(b) = &r.base {
+        let inner = format!("{pad}  ");
+        outln!("{pad}base period:");
+        print_report(b, &inner);
+        return;
+    }
+    if let Some(s) = &r.separable {
+        let kind = match s.kind {
+            umbra::mask::structure::SeparableKind::Product => "A = x y^T (AND product of 0/1 factors)",
+            umbra::mask::structure::SeparableKind::Xnor => "2A - 1 = (2x - 1)(2y - 1)^T (XNOR product)",
+        };
+        outln!("{pad}separable      rank 1: {kind}");
+        for (name, f) in ["row factor x", "column factor y"].iter().zip(&r.factors) {
+            outln!("{pad}{name}:");
+            print_report(f, &format!("{pad}  "));
+        }
+    }
+    if let Some(f) = &r.flatness {
+        match f.difference_set {
+            None if r.degenerate.is_some() => outln!("{pad}flat           not applicable (degenerate mask)"),
+            Some((v, k, l)) => outln!(
+                "{pad}flat           yes: ({v}, {k}, {l}) difference set; |A_hat_j|^2 = {} for j != 0, |A_hat_0|^2 = {}",
                 k - l,
                 k * k
             ),
             None => {
                 outln!(
-                    "flat           no: off-peak autocorrelation takes {} values{}",
+                    "{pad}flat           no: off-peak autocorrelation takes {} values{}",
                     f.sidelobe_values.len(),
                     spread(&f.sidelobe_values)
                 );
-                outln!("               offending shifts (u, R(u)): {:?}", f.offending_shifts);
+                outln!("{pad}               offending shifts (u, R(u)): {:?}", f.offending_shifts);
             }
         }
     }
     if let Some(s) = &r.spectrum_2d {
-        if s.four_level {
+        if s.fully_flat && r.degenerate.is_none() {
             outln!(
-                "2D spectrum    four-level: |C00|^2 = {}, |C0j|^2 = {:?}, |Ci0|^2 = {:?}, |Cij|^2 = {:?}; fully flat: {}",
+                "{pad}flat           yes: 2D difference set, |A_hat|^2 = {} off DC",
+                s.ac_ac.or(s.dc_ac).or(s.ac_dc).unwrap_or(0)
+            );
+        } else if s.four_level {
+            outln!(
+                "{pad}2D spectrum    four-level: |A_hat(0,0)|^2 = {}, |A_hat(0,l)|^2 = {}, |A_hat(k,0)|^2 = {}, |A_hat(k,l)|^2 = {}",
                 s.dc_dc,
                 s.dc_ac.unwrap_or(0),
                 s.ac_dc.unwrap_or(0),
-                s.ac_ac.unwrap_or(0),
-                s.fully_flat
+                s.ac_ac.unwrap_or(0)
             );
         } else {
-            outln!("2D spectrum    not flat (autocorrelation is not of the four-level form)");
+            outln!("{pad}flat           no: the 2D autocorrelation is not two-level, nor of the four-level form");
         }
     }
-    if let Some(d) = &r.determinant {
+    if let Some(p) = &r.power {
+        let how = if p.method == "exact" {
+            "exact".to_string()
+        } else {
+            format!("double-precision FFT, each within {:.1e}", p.error_bound)
+        };
+        let cond = p
+            .condition_number
+            .map_or("infinite (singular)".to_string(), |c| format!("{c:.6}"));
+        outln!(
+            "{pad}|A_hat|^2      min {:.6} (off DC {:.6}), max {:.6}; condition number {cond} [{how}]",
+            p.min_power,
+            p.min_power_ac,
+            p.max_power
+        );
+    }
+    if let Some(d) = &r.det {
         let shown = d.value.clone().unwrap_or_else(|| {
             format!(
                 "{}{}... ({} digits)",
@@ -132,32 +261,107 @@ pub fn run(cmd: MaskCommand) -> i32 {
                 d.digits
             )
         });
-        outln!("det circ(a)    {shown}  [{}]", d.method.name());
+        outln!("{pad}det circ(A)    {shown}  [{}]", d.method.name());
     }
-    if let Some(note) = &r.determinant_note {
-        outln!("det circ(a)    {note}");
+    if let Some(note) = &r.det_note {
+        outln!("{pad}det circ(A)    {note}");
     }
     if let Some(h) = &r.hadamard {
-        outln!("Hadamard (3.8) {} (|det| / bound = {:.6})", h.comparison, h.ratio);
+        let ratio = if h.ratio != 0.0 && h.ratio < 1e-3 {
+            format!("{:.3e}", h.ratio)
+        } else {
+            format!("{:.6}", h.ratio)
+        };
+        outln!("{pad}Hadamard (3.8) {} (|det| / bound = {ratio})", h.comparison);
     }
     for d in &r.decoding {
-        if d.perfect {
-            outln!(
-                "decoding {:<5} perfect: peak {}, every sidelobe {}",
-                d.decoder,
-                d.peak,
-                d.sidelobes.keys().next().copied().unwrap_or(0)
-            );
-        } else {
-            outln!(
-                "decoding {:<5} NOT perfect: peak {}, sidelobes take {} values{}; offending ((u, v), value): {:?}",
-                d.decoder,
-                d.peak,
-                d.sidelobes.len(),
-                spread(&d.sidelobes),
-                d.offending
-            );
-        }
+        print_decoder(d, pad);
     }
+    if let Some((i, j)) = r.mura_flipped_cell {
+        outln!(
+            "{pad}MURA, shifted  the MURA decoder is perfect with its flipped cell at ({i}, {j}) instead of (0, 0): a cyclically shifted MURA"
+        );
+    }
+    if let Some(m) = &r.nearest_mura {
+        outln!(
+            "{pad}{:<15}differs from the {}MURA of side {} in {} of {} cells; first: {:?}",
+            format!("vs MURA {}", m.p),
+            if m.transposed { "transposed " } else { "" },
+            m.p,
+            m.differing_cells,
+            r.n,
+            m.first_differences
+        );
+    }
+    if let Some(d) = &r.decoder {
+        print_decoder(d, pad);
+    }
+}
+
+fn read_decoder(path: &std::path::Path) -> Result<Decoder, String> {
+    let raw = umbra::mask::read_raw_file(path).map_err(|e| format!("--decoder {}: {e}", path.display()))?;
+    Decoder::from_raw(&raw).map_err(|e| format!("--decoder {}: {e}", path.display()))
+}
+
+pub fn run(cmd: MaskCommand) -> i32 {
+    let MaskCommand::Check {
+        seq,
+        file,
+        decoder,
+        hexagonal,
+        hex_labels,
+        hex_r,
+        json,
+        full_det,
+    } = cmd;
+    let report = if let Some(labels) = hex_labels {
+        let seq = match parse_seq(&labels) {
+            Ok(m) => m.cells,
+            Err(e) => return fail(format!("--hex-labels: {e}")),
+        };
+        let rep = match umbra::mask::hex::check_labels(&seq, hex_r.unwrap_or(0)) {
+            Ok(r) => r,
+            Err(e) => return fail(e),
+        };
+        let reading = Reading {
+            mask: match Mask::new(1, seq.len(), seq) {
+                Ok(m) => m,
+                Err(e) => return fail(e),
+            },
+            mapping: umbra::mask::raw::ValueMapping::ZeroOne,
+            support: None,
+            notes: vec!["a hexagonal mask given by its label sequence".into()],
+        };
+        let mut r = check_hexagonal(&reading);
+        r.hexagonal = Some(rep);
+        r.hexagonal_note = None;
+        r
+    } else {
+        let reading = match read_mask_with(seq, file, ReadOptions { allow_nan: hexagonal }) {
+            Ok(m) => m,
+            Err(e) => return fail(e),
+        };
+        if hexagonal {
+            if decoder.is_some() {
+                return fail(
+                    "--decoder is not available with --hexagonal (a hexagonal decoder is the label sequence's)",
+                );
+            }
+            check_hexagonal(&reading)
+        } else {
+            let g = match decoder.as_deref().map(read_decoder).transpose() {
+                Ok(g) => g,
+                Err(e) => return fail(e),
+            };
+            match check_reading(&reading, g.as_ref(), CheckOptions { full_det }) {
+                Ok(r) => r,
+                Err(e) => return fail(format!("--decoder: {e}")),
+            }
+        }
+    };
+    if json {
+        return print_json(&report);
+    }
+    print_report(&report, "");
     0
 }

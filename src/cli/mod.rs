@@ -7,6 +7,7 @@ mod families;
 pub(crate) mod info;
 mod mask;
 mod maxdet;
+pub(crate) mod progress;
 mod simulate;
 mod verify;
 
@@ -16,6 +17,9 @@ use clap::{Parser, Subcommand};
 #[derive(Parser)]
 #[command(name = "umbra", version, about)]
 struct Cli {
+    /// Show progress on standard error even when standard output is not a terminal.
+    #[arg(long, global = true)]
+    progress: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -116,6 +120,7 @@ pub fn run() -> i32 {
             return code;
         }
     };
+    progress::set_asked(cli.progress);
     match cli.command {
         Command::Verify(a) => verify::run(a),
         Command::Mask { command } => mask::run(command),

@@ -1,8 +1,6 @@
 //! `umbra verify`: run the claims catalogue.
 
 use super::{fail, print_json};
-use indicatif::{ProgressBar, ProgressStyle};
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use umbra::claims::{default_catalog_dir, load_catalog, report, runner, ClaimError};
 
@@ -65,30 +63,13 @@ pub fn run(a: Args) -> i32 {
             return fail(format!("cannot write {}: {e}", p.display()));
         }
     }
-    let bar = if std::io::stderr().is_terminal() && !a.json {
-        let b = ProgressBar::new(0);
-        b.set_style(
-            ProgressStyle::with_template("{bar:30} {pos}/{len} checker runs {elapsed} (eta {eta}) {msg}")
-                .unwrap_or(ProgressStyle::default_bar()),
-        );
-        Some(b)
-    } else {
-        None
-    };
-    let progress = |done: usize, total: usize, id: &str| {
-        if let Some(b) = &bar {
-            b.set_length(total as u64);
-            b.set_position(done as u64);
-            b.set_message(id.to_string());
-        }
-    };
+    let bar = super::progress::Progress::new(Some(0), "checker runs");
+    let progress = |done: usize, total: usize, id: &str| bar.set(done as u64, Some(total as u64), id);
     let results = match runner::run_claims(&claims, &a.tier, &progress) {
         Ok(r) => r,
         Err(e) => return fail(e),
     };
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
+    bar.finish();
     let code = if a.json {
         print_json(&results)
     } else {

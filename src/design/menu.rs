@@ -7,7 +7,7 @@ use crate::info::InfoError;
 use serde::Serialize;
 
 /// A flat sequence of length `m` resampled to length `n` by nearest-cell stretching,
-/// `a_j = s[floor(j m / n)]` for `j = 0..n`. The seed does not say how it resamples its menu;
+/// `a_j = s[floor(j m / n)]` for `j = 0..n`. The thesis does not say how it resamples its menu;
 /// this is the rule used throughout umbra (exact: no interpolation, the result stays 0/1).
 pub fn stretch(s: &[u8], n: usize) -> Vec<f64> {
     let m = s.len();

@@ -43,11 +43,14 @@ pub struct Candidate {
     pub kind: Kind,
     /// Transmissivity.
     pub p: f64,
-    /// Thesis-convention MI in bits (`log2 det(I + A Q A^T / sigma^2)`).
+    /// MI in bits in [`Ranking::convention`] (the thesis' `log2 det(I + A Q A^T / sigma^2)` by
+    /// default, half of it in Shannon's).
     pub mi_bits: f64,
     /// `mi_bits / n`.
     pub mi_bits_per_pixel: f64,
-    /// LMMSE error (trace of the posterior covariance) at the requested exposure.
+    /// LMMSE error, total over the `n` pixels (trace of the posterior covariance), at the
+    /// requested exposure.
+    #[serde(rename = "mse_total")]
     pub mse: f64,
     /// Frequencies whose SNR `d_k |a_hat_k|^2 / (n (W + pJ))` is at least 1 (circulant
     /// candidates; `None` for the edge camera).
@@ -72,6 +75,27 @@ pub struct Ranking {
     pub effective_pixels: usize,
     /// Substitutions and fallbacks, in words.
     pub notes: Vec<String>,
+    /// The MI convention of every `mi_bits`.
+    pub convention: crate::info::model::Convention,
+}
+
+impl Ranking {
+    /// Express every MI in convention `c` (the ranking is computed in the log-det convention;
+    /// Shannon's is half, so the order is unchanged).
+    pub fn in_convention(mut self, c: crate::info::model::Convention) -> Ranking {
+        use crate::info::model::Convention;
+        let f = match (self.convention, c) {
+            (Convention::LogDet, Convention::Shannon) => 0.5,
+            (Convention::Shannon, Convention::LogDet) => 2.0,
+            _ => 1.0,
+        };
+        for cand in &mut self.candidates {
+            cand.mi_bits *= f;
+            cand.mi_bits_per_pixel *= f;
+        }
+        self.convention = c;
+        self
+    }
 }
 
 /// Options of [`rank`].
@@ -270,6 +294,7 @@ pub fn rank(n: usize, model: &Model, opt: &Options) -> Result<Ranking, InfoError
         recommended,
         effective_pixels: winner.scale,
         notes,
+        convention: crate::info::model::Convention::LogDet,
     })
 }
 

@@ -3,7 +3,7 @@
 //! `R(u, v) = sum_{i,j} a[i][j] b[(i+u) mod r][(j+v) mod c]`, in integers.
 //! For `b = a` this is the periodic autocorrelation whose discrete Fourier
 //! transform is `|a_hat|^2` (Wiener-Khinchin), the basis of the exact flatness
-//! test of seed sections 3.2.2 and 3.17.2.
+//! test of thesis sections 3.2.2 and 3.17.2.
 
 use super::bits::BitRow;
 use rayon::prelude::*;

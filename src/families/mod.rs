@@ -2,7 +2,7 @@
 //! each returned with its provenance, plus the 2D XOR product, MURA arrays and
 //! the complex chirp sequences.
 //!
-//! | family | n | (v, k, lambda) | seed |
+//! | family | n | (v, k, lambda) | thesis |
 //! |---|---|---|---|
 //! | `paley` | prime = 3 mod 4 | (p, (p-1)/2, (p-3)/4) | 3.2.2 |
 //! | `paley-zero` | prime = 3 mod 4 | (p, (p+1)/2, (p+1)/4) | 3.2.2 |
@@ -15,6 +15,7 @@
 //! | `lehmer-octic` | prime 8a^2+1 = 64b^2+9, a, b odd | (p, (p-1)/8, (p-9)/64) | 3.9 |
 //! | `lehmer-octic-zero` | prime 8a^2+49 = 64b^2+441, a odd, b even | (p, (p+7)/8, (p+7)/64) | 3.9 |
 
+pub mod arrays;
 pub mod certify;
 pub mod chirp;
 pub mod mura;
@@ -120,6 +121,22 @@ impl Family {
             Family::LehmerQuarticZero => "lehmer-quartic-zero",
             Family::LehmerOctic => "lehmer-octic",
             Family::LehmerOcticZero => "lehmer-octic-zero",
+        }
+    }
+
+    /// What the family's ones are, in words (how each differs from its sibling).
+    pub fn describe(self) -> &'static str {
+        match self {
+            Family::Paley => "the nonzero squares mod p (weight (p-1)/2)",
+            Family::PaleyZero => "the nonzero squares mod p and 0 (weight (p+1)/2; attains Hadamard's bound)",
+            Family::TwinPrime => "twin-prime set (weight (v-1)/2)",
+            Family::TwinPrimeComplement => "its complement (weight (v+1)/2; attains Hadamard's bound)",
+            Family::Singer => "ones of an m-sequence (weight (v+1)/2; attains Hadamard's bound)",
+            Family::HallSextic => "Hall's sextic residues, complement form (weight (p+1)/2)",
+            Family::ChowlaQuartic => "the nonzero fourth powers mod p (weight (p-1)/4)",
+            Family::LehmerQuarticZero => "the nonzero fourth powers mod p and 0 (weight (p+3)/4)",
+            Family::LehmerOctic => "the nonzero eighth powers mod p (weight (p-1)/8)",
+            Family::LehmerOcticZero => "the nonzero eighth powers mod p and 0 (weight (p+7)/8)",
         }
     }
 

@@ -39,3 +39,20 @@ pub fn build(p: u64, complement: bool) -> Vec<u8> {
         })
         .collect()
 }
+
+/// The twin-prime set as a `p x (p + 2)` array (row-major): cell `(i, j)` holds the element
+/// `x` of `Z_pq` with `x = i mod p`, `x = j mod q` (the Chinese remainder isomorphism
+/// `Z_pq = Z_p x Z_q`). The 2D periodic autocorrelation is the 1D one read through the
+/// isomorphism, so the array is a 2D difference set: the URA of Fenimore and Cannon (1978) up
+/// to the cell `(0, 0)`, which the difference set includes.
+pub fn build_2d(p: u64, complement: bool) -> Vec<u8> {
+    let q = p + 2;
+    let seq = build(p, complement);
+    let v = p * q;
+    let mut out = vec![0u8; v as usize];
+    for x in 0..v {
+        let (i, j) = (x % p, x % q);
+        out[(i * q + j) as usize] = seq[x as usize];
+    }
+    out
+}

@@ -239,3 +239,94 @@ pub fn log_abs_det_circulant(a: &[f64]) -> Result<(f64, bool), InfoError> {
     }
     Ok((super::accurate_sum(s.iter().map(|p| 0.5 * p.ln())), false))
 }
+
+/// `|A_hat(k, l)|^2` of a `rows x cols` mask (row-major) by a 2D FFT.
+pub fn power_spectrum_2d(a: &[f64], rows: usize, cols: usize) -> Vec<f64> {
+    use rustfft::num_complex::Complex64;
+    let mut buf: Vec<Complex64> = a.iter().map(|&x| Complex64::new(x, 0.0)).collect();
+    crate::fft::forward_2d(&mut buf, rows, cols);
+    buf.iter().map(|z| z.norm_sqr()).collect()
+}
+
+fn iid_variance(model: &Model, n: usize) -> Result<f64, InfoError> {
+    match model.prior {
+        super::model::Prior::Iid => Ok(match model.normalisation {
+            super::model::Normalisation::Total => model.theta / n as f64,
+            super::model::Normalisation::PerPixel => model.theta,
+        }),
+        _ => Err(InfoError::Size(
+            "a 2D mask takes the IID prior: the exponential-decay prior orders 1D frequencies only".into(),
+        )),
+    }
+}
+
+/// Exact MI of a 2D mask's block-circulant transfer matrix (thesis 3.17; IID prior): the 1D
+/// formula over the `N = rows cols` 2D frequencies, `sum_{k,l} log2(1 + d |A_hat(k,l)|^2 / (N (W + pJ)))`,
+/// compensated sum. Accuracy as [`mi_circulant`] with `n = N`.
+pub fn mi_circulant_2d(a: &[f64], rows: usize, cols: usize, model: &Model) -> Result<MiValue, InfoError> {
+    let p = check_mask(a)?;
+    let n = rows * cols;
+    if a.len() != n {
+        return Err(InfoError::Size(format!(
+            "{} cells do not fill {rows} x {cols}",
+            a.len()
+        )));
+    }
+    let d = iid_variance(model, n)?;
+    let denom = n as f64 * model.noise.power(p);
+    let mi_bits = super::accurate_sum(
+        power_spectrum_2d(a, rows, cols)
+            .iter()
+            .map(|&s| ln1p_ratio(d, s, denom)),
+    ) / std::f64::consts::LN_2;
+    Ok(MiValue {
+        n,
+        p,
+        mi_bits,
+        shannon_bits: mi_bits / 2.0,
+        mi_bits_per_pixel: mi_bits / n as f64,
+    })
+}
+
+/// LMMSE error (total over the `N` pixels) of a 2D mask, IID prior, exposure `t`:
+/// `sum_{k,l} [1/d + t |A_hat(k,l)|^2 / (N (W + pJ))]^-1`.
+pub fn mse_circulant_2d(a: &[f64], rows: usize, cols: usize, model: &Model, t: f64) -> Result<f64, InfoError> {
+    super::positive("t", t)?;
+    let p = check_mask(a)?;
+    let n = rows * cols;
+    let d = iid_variance(model, n)?;
+    let denom = n as f64 * model.noise.power(p);
+    Ok(super::accurate_sum(
+        power_spectrum_2d(a, rows, cols)
+            .iter()
+            .map(|&s| 1.0 / (1.0 / d + t * s / denom)),
+    ))
+}
+
+#[cfg(test)]
+mod tests_2d {
+    use super::*;
+    use crate::info::model::{Noise, Normalisation, Prior};
+
+    #[test]
+    fn one_row_equals_the_1d_formula_and_a_product_spectrum_factors() {
+        let m = Model::new(50.0, Noise::new(1.0, 0.5).unwrap(), Prior::Iid, Normalisation::PerPixel).unwrap();
+        let row: Vec<f64> = [1.0, 1.0, 1.0, 0.0, 1.0, 0.0, 0.0].to_vec();
+        let a = mi_circulant(&row, &m).unwrap().mi_bits;
+        let b = mi_circulant_2d(&row, 1, 7, &m).unwrap().mi_bits;
+        assert!((a - b).abs() <= 1e-13 * a, "{a} {b}");
+        let e1 = mse_circulant(&row, &m, 2.0).unwrap();
+        let e2 = mse_circulant_2d(&row, 1, 7, &m, 2.0).unwrap();
+        assert!((e1 - e2).abs() <= 1e-13 * e1);
+        // A 2D mask that is constant down its columns: |A_hat(k, l)|^2 = 0 for k != 0, so only
+        // the cols frequencies with k = 0 carry information, each with |A_hat|^2 = rows^2 |a_hat_l|^2.
+        let tall: Vec<f64> = (0..3).flat_map(|_| row.clone()).collect();
+        let two = mi_circulant_2d(&tall, 3, 7, &m).unwrap().mi_bits;
+        let denom = 21.0 * m.noise.power(4.0 / 7.0);
+        let want: f64 = power_spectrum(&row)
+            .iter()
+            .map(|&s| (1.0 + 50.0 * 9.0 * s / denom).log2())
+            .sum();
+        assert!((two - want).abs() <= 1e-12 * want, "{two} {want}");
+    }
+}

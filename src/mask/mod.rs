@@ -2,11 +2,18 @@
 //! text/CSV files and NumPy `.npy` files, and the exact report of
 //! `umbra mask check`.
 
+pub mod decoder;
+pub mod hex;
 pub mod npy;
 pub mod parse;
+pub mod raw;
 pub mod report;
+pub mod spectrum;
+pub mod structure;
+pub mod write;
 
 pub use parse::{parse_seq, parse_text};
+pub use raw::{ReadOptions, Reading};
 pub use report::{check_mask, MaskReport};
 
 /// Largest number of cells accepted (a 2D mask of 4096 x 4096); beyond it the
@@ -19,12 +26,24 @@ pub const MAX_MASK_FILE_BYTES: u64 = 512 << 20;
 
 /// Read a mask file: a NumPy `.npy` file (recognised by its magic bytes, whatever its name) or
 /// text (one row per line; a byte-order mark and CR or CRLF line ends are accepted). Only
-/// regular files of at most [`MAX_MASK_FILE_BYTES`] are read.
+/// regular files of at most [`MAX_MASK_FILE_BYTES`] are read. The values are read as a mask by
+/// the rules of [`raw::interpret`] with NaN refused.
 pub fn read_mask_file(path: &std::path::Path) -> Result<Mask, MaskError> {
+    read_mask_file_with(path, ReadOptions::default()).map(|r| r.mask)
+}
+
+/// [`read_mask_file`] with options, keeping what the reading decided (value mapping, a column
+/// read as 1D, the support of a NaN-padded array).
+pub fn read_mask_file_with(path: &std::path::Path, opts: ReadOptions) -> Result<Reading, MaskError> {
+    raw::interpret(read_raw_file(path)?, opts)
+}
+
+/// Read a file into a [`raw::RawArray`] of values, without deciding what they mean.
+pub fn read_raw_file(path: &std::path::Path) -> Result<raw::RawArray, MaskError> {
     let bytes = crate::io::read_limited(path, MAX_MASK_FILE_BYTES)
         .map_err(|e| MaskError::Io(format!("{}: {e}", path.display())))?;
     if bytes.starts_with(b"\x93NUMPY") {
-        return npy::parse_npy(&bytes);
+        return npy::parse_npy_raw(&bytes);
     }
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&bytes);
     let text = std::str::from_utf8(bytes).map_err(|_| {
@@ -33,7 +52,7 @@ pub fn read_mask_file(path: &std::path::Path) -> Result<Mask, MaskError> {
             path.display()
         ))
     })?;
-    parse_text(&text.replace("\r\n", "\n").replace('\r', "\n"))
+    parse::parse_text_raw(&text.replace("\r\n", "\n").replace('\r', "\n"))
 }
 
 /// A 0/1 mask, row-major; a 1D mask has one row.
@@ -103,6 +122,24 @@ pub enum MaskError {
         /// The value found.
         value: String,
     },
+    /// A value that is neither in {0, 1} nor in {-1, +1} (row and column, 0-based).
+    BadValue {
+        /// Row (0-based).
+        row: usize,
+        /// Column (0-based).
+        col: usize,
+        /// The value found.
+        value: String,
+    },
+    /// A NaN cell where NaN is not accepted.
+    NanCell {
+        /// Row of the first NaN (0-based).
+        row: usize,
+        /// Column of the first NaN (0-based).
+        col: usize,
+        /// Number of NaN cells.
+        count: usize,
+    },
     /// A token that could not be read.
     BadToken {
         /// The line (1-based).
@@ -135,6 +172,15 @@ impl std::fmt::Display for MaskError {
             Self::NonBinary { position, value } => {
                 write!(f, "cell {position} is {value}: only 0 and 1 are accepted (or 0.0 and 1.0, true and false)")
             }
+            Self::BadValue { row, col, value } => write!(
+                f,
+                "cell (row {row}, column {col}) is {value}: a mask holds 0 and 1 (also 0.0/1.0, true/false) or -1 and +1 (read as closed/open)"
+            ),
+            Self::NanCell { row, col, count } => write!(
+                f,
+                "cell (row {row}, column {col}) is NaN ({count} NaN cell{} in all): a rectangular mask has no NaN; for a hexagonal mask stored with NaN outside the hexagon, pass --hexagonal",
+                if *count == 1 { "" } else { "s" }
+            ),
             Self::BadToken { line, token } => {
                 write!(f, "line {line}: cannot read {token:?} as a cell; cells are 0 or 1 separated by spaces, commas or nothing")
             }

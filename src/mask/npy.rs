@@ -1,10 +1,13 @@
 //! Reader for NumPy `.npy` files (format versions 1.0, 2.0 and 3.0) holding a
-//! 1D or 2D array of 0/1 values: `bool`, signed or unsigned integers of 1, 2, 4 or
-//! 8 bytes, or `float32`/`float64`, little- or big-endian, C or Fortran order.
+//! 1D or 2D array: `bool`, signed or unsigned integers of 1, 2, 4 or 8 bytes, or
+//! `float32`/`float64`, little- or big-endian, C or Fortran order. The values are read as `f64`
+//! (exact for every integer of at most 53 bits) and then as a mask by
+//! [`super::raw::interpret`].
 //!
 //! The header is a Python dict literal; only the three standard keys are read.
 //! Every malformed input gives a [`MaskError::Npy`] naming the problem.
 
+use super::raw::{interpret, RawArray, ReadOptions};
 use super::{Mask, MaskError, MAX_CELLS};
 
 const MAGIC: &[u8] = b"\x93NUMPY";
@@ -28,8 +31,13 @@ fn err(s: impl Into<String>) -> MaskError {
     MaskError::Npy(s.into())
 }
 
-/// Parse the bytes of a `.npy` file into a mask.
+/// Parse the bytes of a `.npy` file into a mask (NaN refused).
 pub fn parse_npy(bytes: &[u8]) -> Result<Mask, MaskError> {
+    interpret(parse_npy_raw(bytes)?, ReadOptions::default()).map(|r| r.mask)
+}
+
+/// Parse the bytes of a `.npy` file into raw values, row-major.
+pub fn parse_npy_raw(bytes: &[u8]) -> Result<RawArray, MaskError> {
     if bytes.len() < 10 || &bytes[..6] != MAGIC {
         return Err(err("missing the \\x93NUMPY magic string at the start of the file"));
     }
@@ -72,6 +80,7 @@ pub fn parse_npy(bytes: &[u8]) -> Result<Mask, MaskError> {
         v => return Err(err(format!("fortran_order is {v:?}; expected True or False"))),
     };
     let shape = parse_shape(shape_src)?;
+    let one_dimensional = shape.len() == 1;
     let (rows, cols) = match shape.as_slice() {
         [n] => (1usize, *n),
         [r, c] => (*r, *c),
@@ -97,22 +106,18 @@ pub fn parse_npy(bytes: &[u8]) -> Result<Mask, MaskError> {
             data.len()
         )));
     }
-    let mut out = vec![0u8; cells];
+    let mut out = vec![0f64; cells];
     for idx in 0..cells {
         let chunk = &data[idx * dtype.size..(idx + 1) * dtype.size];
-        let v = read_binary(chunk, dtype).ok_or_else(|| MaskError::NonBinary {
-            position: idx,
-            value: describe(chunk, dtype),
-        })?;
         // Map storage order to row-major.
         let (i, j) = if fortran {
             (idx % rows.max(1), idx / rows.max(1))
         } else {
             (idx / cols.max(1), idx % cols.max(1))
         };
-        out[i * cols + j] = v;
+        out[i * cols + j] = read_value(chunk, dtype);
     }
-    Mask::new(rows, cols, out)
+    RawArray::new(rows, cols, one_dimensional, out)
 }
 
 /// The text of `'key': value` in the header dict (up to the next top-level comma or brace).
@@ -202,41 +207,17 @@ fn raw_u64(chunk: &[u8], big: bool) -> u64 {
     }
 }
 
-fn read_binary(chunk: &[u8], d: Dtype) -> Option<u8> {
+fn read_value(chunk: &[u8], d: Dtype) -> f64 {
     let raw = raw_u64(chunk, d.big_endian);
     match d.kind {
-        Kind::Bool | Kind::Int | Kind::Uint => match raw {
-            0 => Some(0),
-            1 => Some(1),
-            _ => None,
-        },
-        Kind::Float => {
-            let x = if d.size == 4 {
-                f32::from_bits(raw as u32) as f64
-            } else {
-                f64::from_bits(raw)
-            };
-            if x == 0.0 {
-                Some(0)
-            } else if x == 1.0 {
-                Some(1)
-            } else {
-                None
-            }
-        }
-    }
-}
-
-fn describe(chunk: &[u8], d: Dtype) -> String {
-    let raw = raw_u64(chunk, d.big_endian);
-    match d.kind {
-        Kind::Float if d.size == 4 => format!("{}", f32::from_bits(raw as u32)),
-        Kind::Float => format!("{}", f64::from_bits(raw)),
+        Kind::Bool => f64::from(u8::from(raw != 0)),
+        Kind::Uint => raw as f64,
         Kind::Int => {
             let shift = 64 - 8 * d.size as u32;
-            format!("{}", ((raw << shift) as i64) >> shift)
+            (((raw << shift) as i64) >> shift) as f64
         }
-        _ => format!("{raw}"),
+        Kind::Float if d.size == 4 => f32::from_bits(raw as u32) as f64,
+        Kind::Float => f64::from_bits(raw),
     }
 }
 
@@ -318,7 +299,7 @@ mod tests {
         assert!(parse_npy(&npy_bytes("|u1", false, "(4,)", &[0, 1])).is_err());
         assert!(matches!(
             parse_npy(&npy_bytes("<f8", false, "(1,)", &0.5f64.to_le_bytes())),
-            Err(MaskError::NonBinary { .. }) | Err(MaskError::TooSmall)
+            Err(MaskError::BadValue { .. }) | Err(MaskError::TooSmall)
         ));
         assert!(matches!(
             parse_npy(&npy_bytes("|u1", false, "(100000, 100000)", &[])),

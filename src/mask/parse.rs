@@ -1,57 +1,53 @@
-//! Text forms of a mask: a `--seq` string such as `1110100`, or a text/CSV
-//! file with one row per line (cells separated by commas, spaces, tabs or nothing).
+//! Text forms of a mask: a `--seq` string such as `1110100`, or a text/CSV file with one row per
+//! line (cells separated by commas, spaces, tabs, semicolons or nothing). A line without
+//! separators is a row of `0`/`1` characters when it holds only those, otherwise one value (so
+//! `numpy.savetxt` of a 1D array, one `%.18e` value per line, is read as an `n x 1` array).
 
+use super::raw::{interpret, RawArray, ReadOptions};
 use super::{Mask, MaskError};
 
 /// Parse a 1D sequence string: `0` and `1` characters, optionally separated by
-/// commas or spaces (`1110100`, `1,1,1,0,1,0,0`).
+/// commas or spaces (`1110100`, `1,1,1,0,1,0,0`); `-1`/`+1` values are read as closed/open.
 pub fn parse_seq(s: &str) -> Result<Mask, MaskError> {
-    let cells = parse_line(s, 1)?;
-    Mask::new(1, cells.len(), cells)
+    let values = parse_line(s.trim(), 1, 0)?;
+    let raw = RawArray::new(1, values.len().max(1), true, values)?;
+    interpret(raw, ReadOptions::default()).map(|r| r.mask)
 }
 
-fn parse_line(line: &str, line_no: usize) -> Result<Vec<u8>, MaskError> {
-    let separated = line.contains([',', ' ', '\t', ';']);
-    let mut cells = Vec::new();
-    if separated {
-        for tok in line.split([',', ' ', '\t', ';']).filter(|t| !t.is_empty()) {
-            cells.push(parse_token(tok, line_no, cells.len())?);
-        }
-    } else {
-        for (i, ch) in line.chars().enumerate() {
-            cells.push(match ch {
-                '0' => 0,
-                '1' => 1,
-                c if c.is_ascii_digit() => {
-                    return Err(MaskError::NonBinary {
-                        position: i,
-                        value: format!("{c} (line {line_no})"),
-                    })
-                }
-                c => {
-                    return Err(MaskError::BadToken {
-                        line: line_no,
-                        token: c.to_string(),
-                    })
-                }
-            });
-        }
+fn parse_line(line: &str, line_no: usize, row: usize) -> Result<Vec<f64>, MaskError> {
+    if line.is_empty() {
+        return Ok(Vec::new());
     }
-    Ok(cells)
+    let separated = line.contains([',', ' ', '\t', ';']);
+    if !separated && line.len() > 1 && line.bytes().all(|b| b == b'0' || b == b'1') {
+        return Ok(line.bytes().map(|b| f64::from(b - b'0')).collect());
+    }
+    if !separated && line.chars().all(|c| c.is_ascii_digit()) && line.len() > 1 {
+        // Digits other than 0/1 run together: name the first such digit.
+        let (i, c) = line
+            .char_indices()
+            .find(|&(_, c)| c != '0' && c != '1')
+            .expect("a digit other than 0 or 1");
+        return Err(MaskError::BadValue {
+            row,
+            col: i,
+            value: c.to_string(),
+        });
+    }
+    line.split([',', ' ', '\t', ';'])
+        .filter(|t| !t.is_empty())
+        .map(|tok| parse_token(tok, line_no))
+        .collect()
 }
 
-fn parse_token(tok: &str, line_no: usize, col: usize) -> Result<u8, MaskError> {
+fn parse_token(tok: &str, line_no: usize) -> Result<f64, MaskError> {
     match tok.to_ascii_lowercase().as_str() {
-        "0" | "0.0" | "false" => Ok(0),
-        "1" | "1.0" | "true" => Ok(1),
+        "false" => Ok(0.0),
+        "true" => Ok(1.0),
+        "nan" | "+nan" | "-nan" => Ok(f64::NAN),
         t => match t.parse::<f64>() {
-            Ok(0.0) => Ok(0),
-            Ok(1.0) => Ok(1),
-            Ok(_) => Err(MaskError::NonBinary {
-                position: col,
-                value: format!("{tok} (line {line_no})"),
-            }),
-            Err(_) => Err(MaskError::BadToken {
+            Ok(x) if x.is_finite() => Ok(x),
+            _ => Err(MaskError::BadToken {
                 line: line_no,
                 token: tok.to_string(),
             }),
@@ -59,15 +55,15 @@ fn parse_token(tok: &str, line_no: usize, col: usize) -> Result<u8, MaskError> {
     }
 }
 
-/// Parse a text/CSV mask: one row per non-empty line; `#` starts a comment.
-pub fn parse_text(text: &str) -> Result<Mask, MaskError> {
-    let mut rows: Vec<Vec<u8>> = Vec::new();
+/// Parse text into raw values: one row per non-empty line; `#` starts a comment.
+pub fn parse_text_raw(text: &str) -> Result<RawArray, MaskError> {
+    let mut rows: Vec<Vec<f64>> = Vec::new();
     for (i, raw) in text.lines().enumerate() {
         let line = raw.split('#').next().unwrap_or("").trim();
         if line.is_empty() {
             continue;
         }
-        let cells = parse_line(line, i + 1)?;
+        let cells = parse_line(line, i + 1, rows.len())?;
         if let Some(first) = rows.first() {
             if first.len() != cells.len() {
                 return Err(MaskError::Ragged {
@@ -86,7 +82,12 @@ pub fn parse_text(text: &str) -> Result<Mask, MaskError> {
     }
     let r = rows.len();
     let c = rows.first().map_or(0, Vec::len);
-    Mask::new(r, c, rows.concat())
+    RawArray::new(r, c, r == 1, rows.concat())
+}
+
+/// Parse a text/CSV mask (see [`parse_text_raw`]) and read it as a mask, NaN refused.
+pub fn parse_text(text: &str) -> Result<Mask, MaskError> {
+    interpret(parse_text_raw(text)?, ReadOptions::default()).map(|r| r.mask)
 }
 
 #[cfg(test)]
@@ -98,20 +99,43 @@ mod tests {
         let a = parse_seq("1110100").unwrap();
         let b = parse_seq("1,1,1,0,1,0,0").unwrap();
         let c = parse_text("1 1 1 0 1 0 0\n").unwrap();
-        assert_eq!(a, b);
-        assert_eq!(a, c);
+        let d = parse_text("1\n1\n1\n0\n1\n0\n0\n").unwrap();
+        let e = parse_text(
+            "1.000000000000000000e+00\n1.000000000000000000e+00\n1.000000000000000000e+00\n0.000000000000000000e+00\n1.000000000000000000e+00\n0.000000000000000000e+00\n0.000000000000000000e+00\n",
+        )
+        .unwrap();
+        let f = parse_seq("1 1 1 -1 1 -1 -1").unwrap();
+        for m in [&b, &c, &d, &e, &f] {
+            assert_eq!(&a, m);
+        }
     }
 
     #[test]
     fn errors_name_the_problem() {
         assert!(matches!(parse_seq(""), Err(MaskError::Empty)));
         assert!(matches!(parse_seq("1"), Err(MaskError::TooSmall)));
-        assert!(matches!(parse_seq("1102"), Err(MaskError::NonBinary { .. })));
+        assert!(matches!(
+            parse_seq("1102"),
+            Err(MaskError::BadValue { row: 0, col: 3, .. })
+        ));
         assert!(matches!(
             parse_text("101\n10\n"),
             Err(MaskError::Ragged { line: 2, .. })
         ));
         assert!(matches!(parse_text("1,x,0"), Err(MaskError::BadToken { .. })));
-        assert!(matches!(parse_text("1,0.5,0"), Err(MaskError::NonBinary { .. })));
+        assert!(matches!(
+            parse_text("1,0.5,0"),
+            Err(MaskError::BadValue { row: 0, col: 1, .. })
+        ));
+        assert!(matches!(
+            parse_text("1 0\n0 nan\n"),
+            Err(MaskError::NanCell {
+                row: 1,
+                col: 1,
+                count: 1
+            })
+        ));
+        // 0 with -1 mixes the two alphabets.
+        assert!(matches!(parse_text("1 0 -1"), Err(MaskError::BadValue { col: 2, .. })));
     }
 }

@@ -2,7 +2,7 @@
 //! deterministic primality, factorisation, primitive roots, Legendre/Jacobi
 //! symbols and cyclotomic (e-th power residue) classes.
 //!
-//! Everything here is exact. It underpins the residue constructions of seed
+//! Everything here is exact. It underpins the residue constructions of thesis
 //! sections 3.2.2 (Paley, Hall) and 3.9 (quartic and octic residues), and the
 //! choice of primes for the multimodular determinant.
 

@@ -67,6 +67,8 @@ pub enum Method {
     Multimodular,
     /// Difference-set closed form.
     ClosedForm,
+    /// Closed form from a four-level 2D spectrum (levels and the real eigenvalues).
+    FourLevel,
 }
 
 impl Method {
@@ -76,6 +78,7 @@ impl Method {
             Method::Bareiss => "bareiss",
             Method::Multimodular => "multimodular",
             Method::ClosedForm => "closed-form",
+            Method::FourLevel => "four-level",
         }
     }
 }

@@ -32,6 +32,14 @@ impl CirculantDet for Multimodular {
     }
 
     fn det(&self, row: &[i64]) -> Result<BigInt, DetError> {
+        self.det_with_progress(row, &|_, _| {})
+    }
+}
+
+impl Multimodular {
+    /// [`CirculantDet::det`], calling `progress(primes done, primes needed)` as the residues
+    /// come in (from the worker threads, in any order).
+    pub fn det_with_progress(&self, row: &[i64], progress: &(dyn Fn(usize, usize) + Sync)) -> Result<BigInt, DetError> {
         let n = row.len();
         if n == 0 {
             return Err(DetError::Empty);
@@ -81,9 +89,15 @@ impl CirculantDet for Multimodular {
             bits = log2_b + 2.0 - 1.0; // bound check failed: force one more prime
         }
         let odd_primes_m: Vec<u64> = factorize(m).into_iter().map(|(q, _)| q).collect();
+        let done = std::sync::atomic::AtomicUsize::new(0);
         let residues: Vec<u64> = primes
             .par_iter()
-            .map(|&p| det_mod_prime(row, p, m, l, &odd_primes_m))
+            .map(|&p| {
+                let r = det_mod_prime(row, p, m, l, &odd_primes_m);
+                let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                progress(k, primes.len());
+                r
+            })
             .collect();
         Ok(crt_symmetric(&residues, &primes, &product))
     }
