@@ -1,7 +1,23 @@
-//! SVG line charts (plotters' SVG backend, which needs no font files), written atomically.
+//! Charts: SVG line and bar charts and heat maps, and the font every picture uses.
+//!
+//! Text is laid out (and, in PNG pictures, drawn) with DejaVu Sans, compiled into the binary from
+//! `src/fonts/` (licence in `src/fonts/LICENSE`), so pictures look the same on every machine.
 
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
+
+/// DejaVu Sans (Bitstream Vera licence, `src/fonts/LICENSE`).
+static DEJAVU_SANS: &[u8] = include_bytes!("fonts/DejaVuSans.ttf");
+
+/// Register the font as `sans-serif` (once); every drawing function calls this first.
+pub fn ensure_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        // The bytes are a valid TrueType font (the tests draw text with it); if registration failed, text
+        // drawing would report the error where it happens.
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, DEJAVU_SANS);
+    });
+}
 
 /// One named series of `(x, y)` points, with its style.
 #[derive(Debug, Clone, Default)]
@@ -49,6 +65,7 @@ pub const PALETTE: [RGBColor; 10] = [
 /// logarithmic scale. Later series are drawn on top. The legend sits in its own column right of
 /// the plot, so it never covers a curve; error bars are drawn where a series has them.
 pub fn log_line_chart(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> Result<String, String> {
+    ensure_font();
     let bars = |s: &Series, i: usize| s.error.as_ref().and_then(|e| e.get(i)).copied().unwrap_or(0.0);
     let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
     for s in series {
@@ -179,6 +196,7 @@ pub fn bar_chart(
     if bars.is_empty() || bars.iter().any(|b| !(b.1.is_finite() && b.1 >= 0.0)) {
         return Err("a bar chart needs at least one bar, each finite and >= 0".into());
     }
+    ensure_font();
     let xmax = bars.iter().map(|b| b.1).fold(0.0, f64::max).max(1e-300) * 1.02;
     let k = bars.len() as f64;
     let mut svg = String::new();
@@ -245,6 +263,7 @@ pub fn heat_map(
     ys: &[f64],
     grid: &[Vec<usize>],
 ) -> Result<String, String> {
+    ensure_font();
     if xs.len() < 2 || ys.len() < 2 || grid.len() != ys.len() || grid.iter().any(|r| r.len() != xs.len()) {
         return Err("a heat map needs at least 2 x 2 cells and a grid of ys.len() rows of xs.len() values".into());
     }
@@ -303,4 +322,23 @@ pub fn heat_map(
         root.present().map_err(|e| e.to_string())?;
     }
     Ok(svg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    // Each chart lays out its text with the embedded font: without it the SVG backend fails
+    // with "FontUnavailable", so each function is called on its own here.
+    #[test]
+    fn every_chart_draws_its_labels() {
+        let bars = bar_chart("bars", "MI", &[("a".into(), 1.0), ("b".into(), 2.5)], Some(1)).unwrap();
+        assert!(bars.contains("<svg") && bars.contains("<text"), "{bars}");
+        let line = log_line_chart("t", "x", "y", &[Series::new("s", vec![(1.0, 1.0), (10.0, 0.1)])]).unwrap();
+        assert!(line.contains("<text"));
+        let heat = heat_map("h", "x", "y", &[0.0, 1.0], &[0.0, 1.0], &[vec![1, 2], vec![2, 1]]).unwrap();
+        assert!(heat.contains("<text"));
+        assert!(bar_chart("empty", "x", &[], None).is_err());
+        assert!(bar_chart("nan", "x", &[("a".into(), f64::NAN)], None).is_err());
+    }
 }

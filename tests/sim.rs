@@ -5,6 +5,7 @@
 
 use proptest::prelude::*;
 use std::path::Path;
+use std::process::Command;
 use umbra::info::mi::mi_circulant;
 use umbra::info::model::{Model, Noise, Normalisation};
 use umbra::sim::operator::Operator;
@@ -556,5 +557,70 @@ fn a_checkpointed_run_resumes_to_the_same_numbers() {
         .unwrap()
         .to_string()
         .contains("does not reproduce"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Scenes given as a `.npy` array or a 16-bit TIFF are read at their precision, and
+/// `--save-npy` writes what was simulated back as float64 arrays.
+#[test]
+fn npy_and_tiff_scenes_and_saved_arrays() {
+    let dir = std::env::temp_dir().join(format!("umbra-npy-scene-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // A 2D float64 array: a ramp. Rescaled to mean 0 and theta it keeps its shape exactly.
+    let (r, c) = (20usize, 24usize);
+    let vals: Vec<f64> = (0..r * c).map(|q| (q % c) as f64 + 0.25 * (q / c) as f64).collect();
+    let npy = umbra::mask::npy::f64_npy(&[r, c], &vals);
+    std::fs::write(dir.join("ramp.npy"), &npy).unwrap();
+    // The same picture as a 16-bit TIFF: values that 8 bits would merge stay distinct.
+    let tiff = image::ImageBuffer::<image::Luma<u16>, Vec<u16>>::from_fn(c as u32, r as u32, |x, y| {
+        image::Luma([(x as u16) * 2000 + (y as u16) * 500 + 7])
+    });
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    tiff.write_to(&mut bytes, image::ImageOutputFormat::Tiff).unwrap();
+    std::fs::write(dir.join("ramp.tif"), bytes.into_inner()).unwrap();
+    for name in ["ramp.npy", "ramp.tif"] {
+        let text = format!(
+            "[occluder]\nkind = \"random\"\np = 0.5\n[scene]\nimage = \"{}\"\n[noise]\ntheta = 100.0\n[run]\nn = 12\n[geometry]\ndimension = 2\n",
+            dir.join(name).display()
+        );
+        let path = dir.join(format!("{name}.toml"));
+        std::fs::write(&path, &text).unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_umbra"))
+            .args(["simulate", path.to_str().unwrap(), "--save-npy", dir.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        let scene = umbra::mask::npy::parse_npy_raw(&std::fs::read(dir.join("scene.npy")).unwrap()).unwrap();
+        assert_eq!((scene.rows, scene.cols), (12, 12), "{name}");
+        // Nearest-pixel resampling of the ramp: along a row the values rise; rescaled to mean 0.
+        let row0 = &scene.values[..12];
+        assert!(row0.windows(2).all(|w| w[1] > w[0]), "{name}: {row0:?}");
+        let mean = scene.values.iter().sum::<f64>() / 144.0;
+        assert!(mean.abs() < 1e-9, "{name}: mean {mean}");
+        let var = scene.values.iter().map(|v| v * v).sum::<f64>() / 144.0;
+        assert!((var - 100.0).abs() < 1e-6, "{name}: variance {var}");
+        for f in ["observation.npy", "reconstruction.npy"] {
+            let a = umbra::mask::npy::parse_npy_raw(&std::fs::read(dir.join(f)).unwrap()).unwrap();
+            assert!(
+                a.values.iter().all(|v| v.is_finite()) && a.values.len() >= 144,
+                "{name} {f}"
+            );
+        }
+    }
+    // A scene array with a NaN is refused with its position.
+    let mut bad = vals.clone();
+    bad[c + 3] = f64::NAN;
+    std::fs::write(dir.join("bad.npy"), umbra::mask::npy::f64_npy(&[r, c], &bad)).unwrap();
+    let text = format!(
+        "[occluder]\nkind = \"random\"\np = 0.5\n[scene]\nimage = \"{}\"\n[noise]\ntheta = 100.0\n[run]\nn = 12\n",
+        dir.join("bad.npy").display()
+    );
+    std::fs::write(dir.join("bad.toml"), &text).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_umbra"))
+        .args(["simulate", dir.join("bad.toml").to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("row 1, column 3"));
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -647,18 +647,17 @@ fn reconstruction_figures(dir: &std::path::Path, md: &mut String) -> Result<(), 
             cands[3].0 = format!("square box ({m_opt} x {m_opt} cells)");
         }
         let res = compare(geom, &cands, n, 10.0, 0.1, 40, 5).map_err(|e| e.to_string())?;
-        let recons: Vec<&[f64]> = res.iter().map(|c| c.first.reconstruction.as_slice()).collect();
-        let png = if geom.is_empty() {
-            umbra::sim::picture::compare_1d(&res[0].first.scene, &recons)?
-        } else {
-            umbra::sim::picture::compare_2d(n, &res[0].first.scene, &recons)?
-        };
+        let recons: Vec<(String, &[f64])> = res
+            .iter()
+            .map(|c| (c.name.clone(), c.first.reconstruction.as_slice()))
+            .collect();
+        let png = umbra::sim::picture::compare(n, !geom.is_empty(), &res[0].first.scene, &recons)?;
         let path = dir.join(format!("fig{fig}.png"));
         umbra::io::atomic_write(&path, &png).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         eprintln!("wrote {}", path.display());
         let _ = write!(
             md,
-            "\n## Fig {fig}: reconstructions, {}, 10 dB, beta = 0.1\n\n`fig{fig}.png`: {} then the reconstructions through {}. MSE per pixel over 40 seeds x 5 scenes, 95% intervals:\n\n| occluder | MSE | +- 95% | MI (bits) |\n|---|---|---|---|\n",
+            "\n## Fig {fig}: reconstructions, {}, 10 dB, beta = 0.1\n\n`fig{fig}.png`: {} then the reconstructions through {}, each titled with its MSE per pixel on that scene. MSE per pixel over 40 seeds x 5 scenes, 95% intervals:\n\n| occluder | MSE | +- 95% | MI (bits) |\n|---|---|---|---|\n",
             if geom.is_empty() { format!("n = {n}") } else { format!("{n} x {n}") },
             if geom.is_empty() { "top panel the scene (seed 1)" } else { "left the scene (seed 1)" },
             res.iter().map(|c| c.name.clone()).collect::<Vec<_>>().join(", ")

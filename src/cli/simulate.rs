@@ -15,6 +15,10 @@ pub struct Args {
     /// Write a PNG of scene, observation and reconstruction here.
     #[arg(long)]
     png: Option<PathBuf>,
+    /// Save the first sample's scene, observation and reconstruction as float64 .npy files
+    /// (scene.npy, observation.npy, reconstruction.npy) in this directory, for re-plotting.
+    #[arg(long)]
+    save_npy: Option<PathBuf>,
     /// Save progress here (atomically, every 5 s) and resume from it if it exists.
     #[arg(long)]
     checkpoint: Option<PathBuf>,
@@ -32,6 +36,19 @@ pub fn run(a: Args) -> i32 {
         if let Some(p) = p {
             if let Err(e) = umbra::io::check_writable(p) {
                 return fail(format!("{flag} {}: cannot be written: {e}", p.display()));
+            }
+        }
+    }
+    if let Some(dir) = &a.save_npy {
+        if !dir.is_dir() {
+            return fail(format!(
+                "--save-npy {}: not a directory; give an existing directory to write scene.npy, observation.npy and reconstruction.npy into",
+                dir.display()
+            ));
+        }
+        for f in ["scene.npy", "observation.npy", "reconstruction.npy"] {
+            if let Err(e) = umbra::io::check_writable(&dir.join(f)) {
+                return fail(format!("--save-npy: {} cannot be written: {e}", dir.join(f).display()));
             }
         }
     }
@@ -69,6 +86,32 @@ pub fn run(a: Args) -> i32 {
             return fail(e);
         }
         eprintln!("wrote {}", p.display());
+    }
+    if let Some(dir) = &a.save_npy {
+        let two_d = s.geometry.dimension == 2;
+        let shape = |len: usize| -> Vec<usize> {
+            let side = (len as f64).sqrt().round() as usize;
+            if two_d && side * side == len {
+                vec![side, side]
+            } else {
+                vec![len]
+            }
+        };
+        for (name, v) in [
+            ("scene.npy", &out.traces.scene),
+            ("observation.npy", &out.traces.observation),
+            ("reconstruction.npy", &out.traces.reconstruction),
+        ] {
+            let path = dir.join(name);
+            let bytes = umbra::mask::npy::f64_npy(&shape(v.len()), v);
+            if let Err(e) = umbra::io::atomic_write(&path, &bytes) {
+                return fail(format!("cannot write {}: {e}", path.display()));
+            }
+        }
+        eprintln!(
+            "wrote scene.npy, observation.npy, reconstruction.npy in {}",
+            dir.display()
+        );
     }
     if a.json {
         #[derive(serde::Serialize)]

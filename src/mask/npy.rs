@@ -241,6 +241,20 @@ pub fn to_npy(mask: &Mask) -> Vec<u8> {
     out
 }
 
+/// Serialise a float64 array (`<f8`, C order) of shape `shape` (1 or 2 dimensions), for
+/// scenes, observations and reconstructions that users re-plot.
+pub fn f64_npy(shape: &[usize], values: &[f64]) -> Vec<u8> {
+    let shape_text = match shape {
+        [n] => format!("({n},)"),
+        dims => format!(
+            "({})",
+            dims.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(", ")
+        ),
+    };
+    let data: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
+    npy_bytes("<f8", false, &shape_text, &data)
+}
+
 /// Build a `.npy` file with an arbitrary header and data (for tests and fixtures).
 pub fn npy_bytes(descr: &str, fortran: bool, shape: &str, data: &[u8]) -> Vec<u8> {
     let mut header = format!(

@@ -1,10 +1,57 @@
-//! Pictures of a run, so a user can look rather than read: 1D runs as three stacked line
-//! panels (scene, observation, reconstruction over the scene in grey), 2D runs as three
-//! greyscale images side by side (scene and reconstruction share one grey scale). PNG via
-//! plotters' bitmap backend; no text is drawn, so no font is needed. Written atomically.
+//! Pictures of a run, for a user to look at or put in a paper: 1D runs as stacked line panels,
+//! 2D runs as greyscale images side by side, each panel titled (with its MSE per pixel against
+//! the scene where it is a reconstruction), with axis labels and, for images, a colour bar of
+//! the grey scale. Text is drawn with the font of [`crate::plot::ensure_font`]. PNG, written
+//! atomically.
 
 use plotters::prelude::*;
 use std::path::Path;
+
+/// One panel: a title and the values drawn.
+pub struct Panel<'a> {
+    /// Title (drawn above the panel; in image rows, split into lines at `": "`).
+    pub title: String,
+    /// Values (length `n` for 1D, `n * n` row-major for 2D).
+    pub values: &'a [f64],
+    /// 1D: draw the reference (the scene) in grey under this panel, on its scale.
+    pub over_reference: bool,
+    /// 1D: palette index of the line.
+    pub colour: usize,
+}
+
+impl<'a> Panel<'a> {
+    /// A panel drawn on its own.
+    pub fn new(title: impl Into<String>, values: &'a [f64]) -> Panel<'a> {
+        Panel {
+            title: title.into(),
+            values,
+            over_reference: false,
+            colour: 0,
+        }
+    }
+
+    /// A reconstruction: drawn in red over the reference.
+    pub fn over(title: impl Into<String>, values: &'a [f64]) -> Panel<'a> {
+        Panel {
+            over_reference: true,
+            colour: 3,
+            ..Panel::new(title, values)
+        }
+    }
+}
+
+/// A number in four significant digits, for titles and labels.
+pub fn short(x: f64) -> String {
+    let a = x.abs();
+    if a == 0.0 {
+        "0".into()
+    } else if (1e-2..1e4).contains(&a) {
+        let digits = (3 - a.log10().floor() as i32).max(0) as usize;
+        format!("{x:.digits$}")
+    } else {
+        format!("{x:.3e}")
+    }
+}
 
 fn range(v: &[f64]) -> (f64, f64) {
     let lo = v.iter().cloned().fold(f64::INFINITY, f64::min);
@@ -16,145 +63,253 @@ fn range(v: &[f64]) -> (f64, f64) {
     }
 }
 
-/// PNG bytes of the 1D panels.
-pub fn plot_1d(scene: &[f64], observation: &[f64], reconstruction: &[f64]) -> Result<Vec<u8>, String> {
-    let (w, h) = (900u32, 600u32);
+/// Mean squared error per pixel of `x` against `reference`.
+pub fn mse_per_pixel(x: &[f64], reference: &[f64]) -> f64 {
+    let n = x.len().min(reference.len()).max(1);
+    x.iter().zip(reference).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / n as f64
+}
+
+/// An axis tick: [`short`] without trailing zeros.
+fn tick(x: f64) -> String {
+    let s = short(x);
+    if s.contains('.') && !s.contains('e') {
+        let t = s.trim_end_matches('0').trim_end_matches('.');
+        if t == "-0" {
+            "0".into()
+        } else {
+            t.to_string()
+        }
+    } else {
+        s
+    }
+}
+
+fn err(e: impl std::fmt::Display) -> String {
+    e.to_string()
+}
+
+/// PNG bytes of stacked 1D line panels. `reference` (the scene), when given, is drawn in light
+/// grey under the panels marked `over_reference`, which share its vertical scale.
+pub fn line_panels(
+    panels: &[Panel],
+    reference: Option<&[f64]>,
+    x_label: &str,
+    y_label: &str,
+) -> Result<Vec<u8>, String> {
+    crate::plot::ensure_font();
+    let (w, ph) = (900u32, 210u32);
+    let h = ph * panels.len().max(1) as u32;
     let mut rgb = vec![0u8; (w * h * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let panels = root.split_evenly((3, 1));
-        let both: Vec<f64> = scene.iter().chain(reconstruction).copied().collect();
-        let series: [(&[f64], (f64, f64), RGBColor); 3] = [
-            (scene, range(&both), BLUE),
-            (observation, range(observation), BLACK),
-            (reconstruction, range(&both), RED),
-        ];
-        for (k, (panel, (v, (lo, hi), colour))) in panels.iter().zip(series).enumerate() {
-            let mut chart = ChartBuilder::on(panel)
-                .margin(8)
-                .build_cartesian_2d(0f64..v.len().max(2) as f64 - 1.0, lo..hi)
-                .map_err(|e| e.to_string())?;
-            if k == 2 {
-                chart
-                    .draw_series(LineSeries::new(
-                        scene.iter().enumerate().map(|(i, &y)| (i as f64, y)),
-                        RGBColor(180, 180, 180),
-                    ))
-                    .map_err(|e| e.to_string())?;
+        root.fill(&WHITE).map_err(err)?;
+        let areas = root.split_evenly((panels.len().max(1), 1));
+        for (k, (area, p)) in areas.iter().zip(panels).enumerate() {
+            let (lo, hi) = match reference.filter(|_| p.over_reference) {
+                Some(r) => {
+                    let both: Vec<f64> = r.iter().chain(p.values).copied().collect();
+                    range(&both)
+                }
+                None => range(p.values),
+            };
+            let pad = 0.08 * (hi - lo);
+            let n = p.values.len().max(2);
+            let mut chart = ChartBuilder::on(area)
+                .caption(&p.title, ("sans-serif", 16))
+                .margin(6)
+                .x_label_area_size(if k + 1 == panels.len() { 34 } else { 22 })
+                .y_label_area_size(60)
+                .build_cartesian_2d(0f64..n as f64 - 1.0, lo - pad..hi + pad)
+                .map_err(err)?;
+            let mut mesh = chart.configure_mesh();
+            mesh.disable_mesh()
+                .y_desc(y_label)
+                .label_style(("sans-serif", 11))
+                .x_label_formatter(&|x| format!("{x:.0}"))
+                .y_label_formatter(&|y| tick(*y));
+            if k + 1 == panels.len() {
+                mesh.x_desc(x_label);
             }
+            mesh.draw().map_err(err)?;
+            let pts = |v: &[f64]| v.iter().enumerate().map(|(i, &y)| (i as f64, y)).collect::<Vec<_>>();
+            if let (Some(r), true) = (reference, p.over_reference) {
+                chart
+                    .draw_series(LineSeries::new(pts(r), RGBColor(185, 185, 185).stroke_width(2)))
+                    .map_err(err)?;
+            }
+            let colour = crate::plot::PALETTE[p.colour % crate::plot::PALETTE.len()];
             chart
-                .draw_series(LineSeries::new(
-                    v.iter().enumerate().map(|(i, &y)| (i as f64, y)),
-                    colour.stroke_width(2),
-                ))
-                .map_err(|e| e.to_string())?;
-            panel
-                .draw(&Rectangle::new([(0, 0), (w as i32 - 1, (h / 3) as i32 - 1)], BLACK))
-                .map_err(|e| e.to_string())?;
+                .draw_series(LineSeries::new(pts(p.values), colour.stroke_width(2)))
+                .map_err(err)?;
         }
-        root.present().map_err(|e| e.to_string())?;
+        root.present().map_err(err)?;
     }
     encode(rgb, w, h)
 }
 
-/// PNG bytes of the three `n x n` images side by side (each pixel drawn as a square).
-pub fn images_2d(n: usize, scene: &[f64], observation: &[f64], reconstruction: &[f64]) -> Result<Vec<u8>, String> {
-    let both: Vec<f64> = scene.iter().chain(reconstruction).copied().collect();
-    grey_panels(
-        n,
-        &[
-            (scene, range(&both)),
-            (observation, range(observation)),
-            (reconstruction, range(&both)),
-        ],
-    )
-}
-
-/// `n x n` greyscale panels side by side, each with its own `(black, white)` levels.
-fn grey_panels(n: usize, panes: &[(&[f64], (f64, f64))]) -> Result<Vec<u8>, String> {
-    let cell = (256 / n).max(1);
-    let (side, gap) = (n * cell, 8);
-    let k = panes.len();
-    let (w, h) = ((k * side + (k - 1) * gap) as u32, side as u32);
-    let mut img = image::RgbImage::from_pixel(w, h, image::Rgb([255, 255, 255]));
-    for (p, (v, (lo, hi))) in panes.iter().enumerate() {
-        for (q, val) in v.iter().enumerate().take(n * n) {
-            let g = (255.0 * ((val - lo) / (hi - lo)).clamp(0.0, 1.0)).round() as u8;
-            let (r0, c0) = ((q / n) * cell, p * (side + gap) + (q % n) * cell);
-            for dr in 0..cell {
-                for dc in 0..cell {
-                    img.put_pixel((c0 + dc) as u32, (r0 + dr) as u32, image::Rgb([g, g, g]));
-                }
+/// PNG bytes of `n x n` greyscale images side by side, each titled, all on the grey scale
+/// `levels` (black, white), with a colour bar labelled with the scale's ends.
+pub fn image_panels(n: usize, panels: &[Panel], levels: (f64, f64)) -> Result<Vec<u8>, String> {
+    crate::plot::ensure_font();
+    let cell = (240 / n.max(1)).max(1) as i32;
+    let side = n as i32 * cell;
+    let (gap, top, bar_w, label_w) = (16i32, 40i32, 18i32, 80i32);
+    let k = panels.len() as i32;
+    let w = (k * side + (k + 1) * gap + bar_w + label_w) as u32;
+    let h = (side + top + gap) as u32;
+    let (lo, hi) = if levels.1 > levels.0 {
+        levels
+    } else {
+        (levels.0 - 1.0, levels.0 + 1.0)
+    };
+    let grey = |v: f64| {
+        let g = (255.0 * ((v - lo) / (hi - lo)).clamp(0.0, 1.0)).round() as u8;
+        RGBColor(g, g, g)
+    };
+    let mut rgb = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        for (p, panel) in panels.iter().enumerate() {
+            let x0 = gap + p as i32 * (side + gap);
+            for (line, text) in panel.title.split(": ").enumerate() {
+                root.draw(&Text::new(
+                    text.to_string(),
+                    (x0, 4 + 16 * line as i32),
+                    ("sans-serif", 13),
+                ))
+                .map_err(err)?;
             }
+            for (q, &v) in panel.values.iter().enumerate().take(n * n) {
+                let (r, c) = ((q / n) as i32, (q % n) as i32);
+                let (px, py) = (x0 + c * cell, top + r * cell);
+                root.draw(&Rectangle::new([(px, py), (px + cell, py + cell)], grey(v).filled()))
+                    .map_err(err)?;
+            }
+            root.draw(&Rectangle::new([(x0 - 1, top - 1), (x0 + side, top + side)], BLACK))
+                .map_err(err)?;
         }
+        // Colour bar: white (hi) at the top, black (lo) at the bottom.
+        let bx = gap + k * (side + gap);
+        for y in 0..side {
+            let v = hi - (hi - lo) * y as f64 / (side - 1).max(1) as f64;
+            root.draw(&Rectangle::new(
+                [(bx, top + y), (bx + bar_w, top + y + 1)],
+                grey(v).filled(),
+            ))
+            .map_err(err)?;
+        }
+        root.draw(&Rectangle::new([(bx, top), (bx + bar_w, top + side)], BLACK))
+            .map_err(err)?;
+        let label = short;
+        for (y, v) in [(top, hi), (top + side / 2, 0.5 * (lo + hi)), (top + side - 12, lo)] {
+            root.draw(&Text::new(label(v), (bx + bar_w + 4, y), ("sans-serif", 11)))
+                .map_err(err)?;
+        }
+        root.present().map_err(err)?;
     }
-    encode(img.into_raw(), w, h)
+    encode(rgb, w, h)
 }
 
 fn encode(rgb: Vec<u8>, w: u32, h: u32) -> Result<Vec<u8>, String> {
     let img = image::RgbImage::from_raw(w, h, rgb).ok_or("image buffer of the wrong size")?;
     let mut out = std::io::Cursor::new(Vec::new());
-    img.write_to(&mut out, image::ImageOutputFormat::Png)
-        .map_err(|e| e.to_string())?;
+    img.write_to(&mut out, image::ImageOutputFormat::Png).map_err(err)?;
     Ok(out.into_inner())
+}
+
+/// The picture of one run: scene, observation and reconstruction (with its MSE per pixel).
+pub fn run_picture(n: usize, two_d: bool, t: &super::run::Traces) -> Result<Vec<u8>, String> {
+    let mse = mse_per_pixel(&t.reconstruction, &t.scene);
+    let recon_title = format!("reconstruction: MSE {} per pixel", short(mse));
+    if two_d && t.scene.len() == n * n && t.observation.len() == n * n {
+        // Scene and reconstruction share the scene's grey scale (one colour bar); the
+        // observation, on a scale of its own, is mapped linearly onto it and its title gives its
+        // own range.
+        let (olo, ohi) = range(&t.observation);
+        let (slo, shi) = range(&t.scene);
+        let rescaled: Vec<f64> = t
+            .observation
+            .iter()
+            .map(|&v| slo + (v - olo) / (ohi - olo) * (shi - slo))
+            .collect();
+        image_panels(
+            n,
+            &[
+                Panel::new("scene", &t.scene),
+                Panel::new(format!("observation: {} to {}", short(olo), short(ohi)), &rescaled),
+                Panel::new(recon_title, &t.reconstruction),
+            ],
+            (slo, shi),
+        )
+    } else {
+        line_panels(
+            &[
+                Panel::new("scene", &t.scene),
+                Panel {
+                    colour: 1,
+                    ..Panel::new("observation", &t.observation)
+                },
+                Panel::over(recon_title, &t.reconstruction),
+            ],
+            Some(&t.scene),
+            "pixel",
+            "intensity",
+        )
+    }
 }
 
 /// Write the run's picture to `path` (atomically).
 pub fn write(path: &Path, n: usize, two_d: bool, t: &super::run::Traces) -> Result<(), String> {
-    let bytes = if two_d && t.scene.len() == n * n && t.observation.len() == n * n {
-        images_2d(n, &t.scene, &t.observation, &t.reconstruction)?
-    } else {
-        plot_1d(&t.scene, &t.observation, &t.reconstruction)?
-    };
+    let bytes = run_picture(n, two_d, t)?;
     crate::io::atomic_write(path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
-/// PNG bytes of a 1D comparison: the scene on top, then one panel per reconstruction (drawn
-/// over the scene in grey), all on the scene's scale.
-pub fn compare_1d(scene: &[f64], recons: &[&[f64]]) -> Result<Vec<u8>, String> {
-    let (w, ph) = (900u32, 180u32);
-    let h = ph * (1 + recons.len() as u32);
-    let mut rgb = vec![0u8; (w * h * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let panels = root.split_evenly((1 + recons.len(), 1));
-        let (lo, hi) = range(scene);
-        let pad = 0.15 * (hi - lo);
-        for (k, panel) in panels.iter().enumerate() {
-            let mut chart = ChartBuilder::on(panel)
-                .margin(6)
-                .build_cartesian_2d(0f64..scene.len().max(2) as f64 - 1.0, lo - pad..hi + pad)
-                .map_err(|e| e.to_string())?;
-            let pts = |v: &[f64]| v.iter().enumerate().map(|(i, &y)| (i as f64, y)).collect::<Vec<_>>();
-            if k == 0 {
-                chart
-                    .draw_series(LineSeries::new(pts(scene), BLUE.stroke_width(2)))
-                    .map_err(|e| e.to_string())?;
-            } else {
-                chart
-                    .draw_series(LineSeries::new(pts(scene), RGBColor(180, 180, 180)))
-                    .map_err(|e| e.to_string())?;
-                chart
-                    .draw_series(LineSeries::new(pts(recons[k - 1]), RED.stroke_width(2)))
-                    .map_err(|e| e.to_string())?;
-            }
-            panel
-                .draw(&Rectangle::new([(0, 0), (w as i32 - 1, ph as i32 - 1)], BLACK))
-                .map_err(|e| e.to_string())?;
-        }
-        root.present().map_err(|e| e.to_string())?;
+/// PNG bytes of a comparison: the scene, then each `(name, reconstruction)` titled with its
+/// MSE per pixel against the scene; 1D as stacked panels over the scene in grey, 2D side by side
+/// on the scene's grey scale.
+pub fn compare(n: usize, two_d: bool, scene: &[f64], recons: &[(String, &[f64])]) -> Result<Vec<u8>, String> {
+    let mut panels = vec![Panel::new("scene", scene)];
+    for (name, r) in recons {
+        panels.push(Panel::over(
+            format!("{name}: MSE {}", short(mse_per_pixel(r, scene))),
+            r,
+        ));
     }
-    encode(rgb, w, h)
+    if two_d {
+        image_panels(n, &panels, range(scene))
+    } else {
+        line_panels(&panels, Some(scene), "pixel", "intensity")
+    }
 }
 
-/// PNG bytes of a 2D comparison: scene, then each reconstruction, side by side on one scale.
-pub fn compare_2d(n: usize, scene: &[f64], recons: &[&[f64]]) -> Result<Vec<u8>, String> {
-    let levels = range(scene);
-    let panes: Vec<(&[f64], (f64, f64))> = std::iter::once(scene)
-        .chain(recons.iter().copied())
-        .map(|v| (v, levels))
-        .collect();
-    grey_panels(n, &panes)
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pictures_have_text_and_the_right_size() {
+        let scene: Vec<f64> = (0..16).map(|i| (i as f64 * 0.7).sin()).collect();
+        let recon: Vec<f64> = scene.iter().map(|x| x + 0.1).collect();
+        let png = compare(4, true, &scene, &[("flat".into(), &recon)]).unwrap();
+        let img = image::load_from_memory(&png).unwrap().to_rgb8();
+        // Two 4 x 4 panels of 60-pixel cells, gaps, a colour bar and its labels.
+        assert_eq!(img.height(), 240 + 40 + 16);
+        // The title row above the first panel holds dark (text) pixels; without the font it
+        // would be blank.
+        let dark = (0..img.width())
+            .flat_map(|x| (0..28).map(move |y| (x, y)))
+            .filter(|&(x, y)| img.get_pixel(x, y).0[0] < 128)
+            .count();
+        assert!(dark > 20, "no title drawn ({dark} dark pixels)");
+        assert!((mse_per_pixel(&recon, &scene) - 0.01).abs() < 1e-12);
+        assert_eq!(short(12.711960343), "12.71");
+        assert_eq!(short(0.0012345), "1.234e-3");
+        assert_eq!(
+            (tick(4.0), tick(-2.5), tick(-0.0001)),
+            ("4".into(), "-2.5".into(), "-1.000e-4".into())
+        );
+        let line = compare(16, false, &scene, &[("flat".into(), &recon)]).unwrap();
+        assert!(image::load_from_memory(&line).is_ok());
+    }
 }

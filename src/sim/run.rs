@@ -62,21 +62,44 @@ pub const MAX_IMAGE_FILE_BYTES: u64 = 256 << 20;
 /// The largest checkpoint read, in bytes (one float per sample: far below this).
 pub const MAX_CHECKPOINT_BYTES: u64 = 64 << 20;
 
-/// Load an image as the scene: luminance, the middle row in 1D, resized by nearest pixel to
-/// `n` (per side), rescaled to the prior's mean and variance.
+/// Load an image or a NumPy array as the scene: luminance (16-bit TIFF and PNG keep their
+/// precision), the middle row in 1D (a 1D array as it is), resized by nearest pixel to `n` (per
+/// side), rescaled to the prior's mean and variance.
 fn image_scene(path: &std::path::Path, n: usize, two_d: bool, prior: &ScenePrior) -> Result<Vec<f64>, SceneError> {
     let bytes = crate::io::read_limited(path, MAX_IMAGE_FILE_BYTES)
         .map_err(|e| SceneError(format!("scene.image: cannot read {}: {e}", path.display())))?;
-    let img = image::load_from_memory(&bytes)
-        .map_err(|e| SceneError(format!("scene.image: cannot read {} as an image: {e}", path.display())))?
-        .to_luma32f();
-    let (w, h) = (img.width() as usize, img.height() as usize);
+    // A NumPy array (1D or 2D, any numeric dtype) by its magic bytes, otherwise an image.
+    let (w, h, values): (usize, usize, Vec<f64>) = if bytes.starts_with(b"\x93NUMPY") {
+        let a = crate::mask::npy::parse_npy_raw(&bytes)
+            .map_err(|e| SceneError(format!("scene.image: {}: {e}", path.display())))?;
+        if let Some(i) = a.values.iter().position(|v| !v.is_finite()) {
+            let (r, c) = a.position(i);
+            return Err(SceneError(format!(
+                "scene.image: {} has a non-finite value at (row {r}, column {c}); a scene needs finite intensities",
+                path.display()
+            )));
+        }
+        (a.cols, a.rows, a.values)
+    } else {
+        let img = image::load_from_memory(&bytes)
+            .map_err(|e| {
+                SceneError(format!(
+                    "scene.image: cannot read {} as an image (PNG, JPEG, 8/16-bit TIFF, PGM) or a .npy array: {e}",
+                    path.display()
+                ))
+            })?
+            .to_luma32f();
+        let (w, h) = (img.width() as usize, img.height() as usize);
+        (w, h, img.pixels().map(|p| p.0[0] as f64).collect())
+    };
     if w == 0 || h == 0 {
         return Err(SceneError(format!("scene.image: {} is empty", path.display())));
     }
-    let at = |r: usize, c: usize| img.get_pixel((c * w / n) as u32, (r * h / n) as u32).0[0] as f64;
+    let at = |r: usize, c: usize| values[(r * h / n) * w + c * w / n];
     let raw: Vec<f64> = if two_d {
         (0..n * n).map(|q| at(q / n, q % n)).collect()
+    } else if h == 1 {
+        (0..n).map(|c| at(0, c)).collect()
     } else {
         (0..n).map(|c| at(n / 2, c)).collect()
     };
