@@ -121,11 +121,10 @@ fn flat(a: &[Vec<u8>]) -> Mask {
 /// One package builds its MURA with the residue test applied to `i - 1` and `j - 1` (and 0
 /// counted as a square): `A[1:, 0] = 1`, `A[i][j] = 1` iff `[i - 1 is a square] == [j - 1 is a
 /// square]`. The review measured MURA-decoding sidelobes from -24 to +12 at p = 13 (issue 13).
-#[test]
-fn off_by_one_mura_is_not_a_mura() {
-    let p = 13;
+/// The lensless-style MURA: residues including 0 and the test shifted by one (`i - 1, j - 1`).
+fn off_by_one_mura(p: usize) -> Vec<Vec<u8>> {
     let sq = squares(p, true);
-    let a: Vec<Vec<u8>> = (0..p)
+    (0..p)
         .map(|i| {
             (0..p)
                 .map(|j| match (i, j) {
@@ -135,7 +134,13 @@ fn off_by_one_mura_is_not_a_mura() {
                 })
                 .collect()
         })
-        .collect();
+        .collect()
+}
+
+#[test]
+fn off_by_one_mura_is_not_a_mura() {
+    let p = 13;
+    let a = off_by_one_mura(p);
     // The MURA decoder G = 2A - 1 with G(0, 0) = +1, by brute force.
     let mut g: Vec<Vec<i64>> = a
         .iter()
@@ -608,4 +613,74 @@ fn json_output_follows_the_published_schema() {
         sections += 1;
     }
     assert!(sections >= 10, "{sections} sections");
+}
+
+/// MI in bits (log-det convention, IID prior per pixel, W = 1, J = 0) of a 2D periodic mask by a
+/// naive 2D DFT: the independent check of `umbra design --mask`.
+fn naive_mi_2d(a: &[Vec<u8>], theta: f64) -> f64 {
+    let (r, c) = (a.len(), a[0].len());
+    let n = (r * c) as f64;
+    let mut total = 0.0;
+    for k in 0..r {
+        for l in 0..c {
+            let (mut re, mut im) = (0.0, 0.0);
+            for (i, row) in a.iter().enumerate() {
+                for (j, &x) in row.iter().enumerate() {
+                    let ph = -2.0 * std::f64::consts::PI * ((k * i) as f64 / r as f64 + (l * j) as f64 / c as f64);
+                    re += x as f64 * ph.cos();
+                    im += x as f64 * ph.sin();
+                }
+            }
+            // W + pJ = 1 at J = 0.
+            total += (theta * (re * re + im * im) / n).ln_1p();
+        }
+    }
+    total / std::f64::consts::LN_2
+}
+
+#[test]
+fn design_ranks_a_users_2d_mask_against_the_2d_candidates() {
+    let good = mura(13);
+    let bad = off_by_one_mura(13);
+    let theta = 50.0;
+    let mut mis = vec![];
+    for (name, a) in [("good.txt", &good), ("offbyone.txt", &bad)] {
+        let rows: Vec<Vec<f64>> = as_f64(a);
+        let path = tmp(name, &savetxt(&rows));
+        let (code, out, err) = umbra(&["design", "--mask", &path, "--theta", "50", "--json"]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(v["shape"], serde_json::json!([13, 13]));
+        let cands = v["candidates"].as_array().unwrap();
+        let user = cands
+            .iter()
+            .find(|c| c["kind"] == "user")
+            .expect("the user's mask is ranked");
+        let mine = user["mi_bits"].as_f64().unwrap();
+        let naive = naive_mi_2d(a, theta);
+        assert!((mine - naive).abs() <= 1e-9 * naive, "{name}: {mine} vs naive {naive}");
+        // The 2D MURA of this shape is among the candidates, and nothing reported beats the
+        // recommendation except the lens.
+        let mura_mi = cands.iter().find(|c| c["kind"] == "family").unwrap()["mi_bits"]
+            .as_f64()
+            .unwrap();
+        assert!((mura_mi - naive_mi_2d(&good, theta)).abs() <= 1e-9 * mura_mi);
+        let rec = &cands[v["recommended"].as_u64().unwrap() as usize];
+        for c in cands.iter().filter(|c| c["kind"] != "lens") {
+            assert!(c["mi_bits"].as_f64().unwrap() <= rec["mi_bits"].as_f64().unwrap());
+        }
+        mis.push(mine);
+    }
+    // The off-by-one array is a different mask with a different MI.
+    assert!((mis[0] - mis[1]).abs() > 1e-6 * mis[0], "{mis:?}");
+    // A 1D file sets n; a decay prior is refused in 2D with a reason.
+    let seq = tmp("seq15.txt", b"1\n1\n1\n1\n0\n1\n0\n1\n1\n0\n0\n1\n0\n0\n0\n");
+    let (code, out, _) = umbra(&["design", "--mask", &seq, "--theta", "10", "--beta", "0.1", "--json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["n"], 15);
+    let path = tmp("good2.txt", &savetxt(&as_f64(&good)));
+    let (code, _, err) = umbra(&["design", "--mask", &path, "--theta", "10", "--beta", "0.1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("IID prior"), "{err}");
 }

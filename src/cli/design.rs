@@ -9,10 +9,14 @@ use umbra::design::rank::{rank, Options};
 #[derive(clap::Args)]
 pub struct Args {
     /// Resolution (pixels of scene and observation), 2..=65536; or give --sensor-width and --pixel-pitch.
-    #[arg(long, required_unless_present = "sensor_width", conflicts_with = "sensor_width")]
+    #[arg(
+        long,
+        required_unless_present_any = ["sensor_width", "mask"],
+        conflicts_with_all = ["sensor_width", "mask"]
+    )]
     n: Option<usize>,
     /// Sensor (observation) width, any length unit; with --pixel-pitch gives n = floor(width / pitch).
-    #[arg(long, requires = "pixel_pitch", allow_hyphen_values = true)]
+    #[arg(long, requires = "pixel_pitch", allow_hyphen_values = true, conflicts_with = "mask")]
     sensor_width: Option<f64>,
     /// Pixel pitch, in the unit of --sensor-width.
     #[arg(long, requires = "sensor_width", allow_hyphen_values = true)]
@@ -28,7 +32,11 @@ pub struct Args {
     /// Seed of the random on-off masks.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Write the recommended mask here (.npy, otherwise a line of 0/1).
+    /// Rank your own mask (any format `umbra mask check` reads) with the candidates at its
+    /// shape: a 1D mask sets n, a 2D mask makes a 2D design (IID prior).
+    #[arg(long)]
+    mask: Option<PathBuf>,
+    /// Write the recommended mask here (.npy, .png, .csv, otherwise text rows of 0/1).
     #[arg(long)]
     out: Option<PathBuf>,
     /// Write an SVG bar chart of MI per pixel here.
@@ -51,15 +59,27 @@ pub fn run(a: Args) -> i32 {
         Ok(m) => m,
         Err(e) => return fail(e),
     };
-    let opt = Options {
+    let mut opt = Options {
         t: a.t,
         p_requests: a.p.clone(),
         seed: a.seed,
         ..Options::default()
     };
-    let n = match (a.n, a.sensor_width, a.pixel_pitch) {
-        (Some(n), _, _) => n,
-        (None, Some(w), Some(pp)) if w.is_finite() && pp.is_finite() && w > 0.0 && pp > 0.0 => {
+    let mut shape2d = None;
+    if let Some(path) = &a.mask {
+        let m = match super::mask::read_mask(None, Some(path.clone())) {
+            Ok(m) => m,
+            Err(e) => return fail(e),
+        };
+        if !m.is_1d() {
+            shape2d = Some((m.rows, m.cols));
+        }
+        opt.user_mask = Some((path.display().to_string(), m.cells.iter().map(|&x| x as f64).collect()));
+    }
+    let n = match (a.n, a.sensor_width, a.pixel_pitch, &opt.user_mask) {
+        (_, _, _, Some((_, cells))) => cells.len(),
+        (Some(n), _, _, _) => n,
+        (None, Some(w), Some(pp), _) if w.is_finite() && pp.is_finite() && w > 0.0 && pp > 0.0 => {
             // The pixel count: a ratio within 1e-9 (relative) of an integer is that integer, so
             // 0.3 / 0.1 = 2.9999999999999996 is 3 pixels.
             let x = w / pp;
@@ -82,7 +102,7 @@ pub fn run(a: Args) -> i32 {
             );
             n as usize
         }
-        (None, w, pp) => {
+        (None, w, pp, _) => {
             return fail(format!(
                 "--sensor-width {} and --pixel-pitch {}: both must be positive and finite",
                 w.map_or("(missing)".to_string(), |v| v.to_string()),
@@ -90,13 +110,22 @@ pub fn run(a: Args) -> i32 {
             ))
         }
     };
-    let r = match rank(n, &model, &opt) {
+    let ranked = match shape2d {
+        Some((rows, cols)) => umbra::design::rank2d::rank_2d(rows, cols, &model, &opt),
+        None => rank(n, &model, &opt),
+    };
+    let r = match ranked {
         Ok(r) => r.in_convention(a.cond.convention()),
         Err(e) => return fail(e),
     };
     let conditions = format!(
-        "n = {}, theta = {}, W = {}, J = {}, {}, {} normalisation, t = {}",
+        "n = {}{}, theta = {}, W = {}, J = {}, {}, {} normalisation, t = {}",
         r.n,
+        if r.shape[0] > 1 {
+            format!(" ({} x {})", r.shape[0], r.shape[1])
+        } else {
+            String::new()
+        },
         umbra::display::num(model.theta),
         umbra::display::num(model.noise.w),
         umbra::display::num(model.noise.j),
@@ -116,7 +145,16 @@ pub fn run(a: Args) -> i32 {
             .iter()
             .map(|&x| (x > 0.5) as u8)
             .collect();
-        if let Err(e) = super::mask::write_mask_file(path, &seq) {
+        // A 1D candidate may be longer than n (the edge camera's 2n - 1 cells): one row.
+        let (rows, cols) = if r.shape[0] > 1 {
+            (r.shape[0], r.shape[1])
+        } else {
+            (1, seq.len())
+        };
+        let written = umbra::mask::Mask::new(rows, cols, seq)
+            .map_err(|e| e.to_string())
+            .and_then(|m| super::families::write_mask_any(path, &m));
+        if let Err(e) = written {
             return fail(e);
         }
         eprintln!("wrote the recommended mask ({}) to {}", best.name, path.display());

@@ -72,13 +72,6 @@ pub fn read_mask_with(seq: Option<String>, file: Option<PathBuf>, opts: ReadOpti
     }
 }
 
-/// Write a 1D 0/1 mask atomically: `.npy` (uint8, shape `(n,)`) by extension, otherwise one
-/// line of `0`/`1` characters.
-pub fn write_mask_file(path: &std::path::Path, seq: &[u8]) -> Result<(), String> {
-    let mask = Mask::new(1, seq.len(), seq.to_vec()).map_err(|e| e.to_string())?;
-    super::families::write_mask_any(path, &mask)
-}
-
 fn print_decoder(d: &DecoderCheck, pad: &str) {
     let unit = if d.denominator == 1 {
         String::new()

@@ -6,12 +6,14 @@
 //! - [`pinhole`]: the optimal circulant box ("pinhole") width by exhaustive 1D search (3.13).
 //! - [`edge`]: the edge camera, a non-repeating half-plane occluder (4.1.2), by the dense path.
 //! - [`rank`]: every candidate evaluated and ranked; what `umbra design` prints.
+//! - [`rank2d`]: the same for a 2D sensor (3.17): 2D families, separable products, boxes.
 
 pub mod edge;
 pub mod greedy;
 pub mod menu;
 pub mod pinhole;
 pub mod rank;
+pub mod rank2d;
 
 use crate::info::model::{DecayExponent, DecayNormaliser, Model, Noise, Normalisation, Prior};
 use crate::info::InfoError;

@@ -30,6 +30,10 @@ pub enum Kind {
     Edge,
     /// No occluder.
     Open,
+    /// The user's own mask (`umbra design --mask`).
+    User,
+    /// A known 2D family at the sensor's shape (2D MURA, twin-prime URA).
+    Family,
     /// A lens, `A = I` (reference only: not an occluder).
     Lens,
 }
@@ -65,8 +69,10 @@ pub struct Candidate {
 /// The ranking.
 #[derive(Debug, Clone, Serialize)]
 pub struct Ranking {
-    /// Resolution.
+    /// Resolution (pixels in all).
     pub n: usize,
+    /// `[rows, cols]` of the sensor (`[1, n]` for a 1D design).
+    pub shape: [usize; 2],
     /// Candidates, best MI first.
     pub candidates: Vec<Candidate>,
     /// Index into `candidates` of the best occluder (the lens excluded).
@@ -109,6 +115,9 @@ pub struct Options {
     pub seed: u64,
     /// Random masks averaged for the random candidate's MSE.
     pub random_samples: usize,
+    /// The user's own mask, ranked with the candidates: a name and `n` (1D) or `rows cols`
+    /// (2D, row-major) values in `[0, 1]`.
+    pub user_mask: Option<(String, Vec<f64>)>,
 }
 
 impl Default for Options {
@@ -118,6 +127,7 @@ impl Default for Options {
             p_requests: vec![],
             seed: 1,
             random_samples: 16,
+            user_mask: None,
         }
     }
 }
@@ -165,6 +175,22 @@ pub fn rank(n: usize, model: &Model, opt: &Options) -> Result<Ranking, InfoError
     let t = crate::info::positive("t", opt.t)?;
     let mut notes = vec![];
     let mut out = vec![];
+    if let Some((name, a)) = opt.user_mask.clone() {
+        if a.len() != n {
+            return Err(InfoError::Size(format!(
+                "the mask has {} cells; a design at n = {n} needs {n}",
+                a.len()
+            )));
+        }
+        out.push(circulant(
+            format!("your mask: {name}"),
+            Kind::User,
+            a,
+            model,
+            t,
+            "as given".into(),
+        )?);
+    }
     // The menu (3.4): Singer masks at n = 2^K - 1 as in the thesis, flat ~1/2 families otherwise.
     let menu = if (n + 1).is_power_of_two() && n >= 3 {
         singer_menu(n).map_err(InfoError::Size)?
@@ -290,6 +316,7 @@ pub fn rank(n: usize, model: &Model, opt: &Options) -> Result<Ranking, InfoError
         .expect("occluders present");
     Ok(Ranking {
         n,
+        shape: [1, n],
         candidates: out,
         recommended,
         effective_pixels: winner.scale,
