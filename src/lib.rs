@@ -3,6 +3,7 @@
 //! Occluder-Based Imaging* (MIT PhD thesis, 2020), chapter 3.
 //!
 //! Module map (see `docs/architecture.md`):
+//! - [`api`]: what each command returns, shared by the command line's `--json` and the Python package.
 //! - [`numtheory`]: exact `u64` number theory (primality, primitive roots, residue classes).
 //! - [`families`]: the difference-set constructions with provenance (thesis 3.2.2, 3.9, 3.17).
 //! - [`exact`]: integer facts about masks: flatness, determinants, Hadamard's bound, ranks.
@@ -19,6 +20,7 @@
 #![warn(missing_docs)]
 
 pub mod accuracy;
+pub mod api;
 pub mod claims;
 pub mod design;
 pub mod display;

@@ -251,22 +251,42 @@ pub fn load_catalog(dir: &Path) -> Result<Vec<Claim>, ClaimError> {
             file: file.clone(),
             message: "is not UTF-8 text".into(),
         })?;
-        let claim: Claim = toml::from_str(&text).map_err(|e| ClaimError::Parse {
-            file: file.clone(),
-            message: e.to_string(),
-        })?;
         let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
-        if claim.id != stem {
-            return Err(ClaimError::Parse {
-                file,
-                message: format!("id {:?} must equal the file name", claim.id),
-            });
-        }
-        claim.validate()?;
-        claims.push(claim);
+        claims.push(parse_claim(&file, stem, &text)?);
     }
     if claims.is_empty() {
         return Err(ClaimError::Empty(dir.display().to_string()));
+    }
+    claims.sort_by(|a, b| a.id.cmp(&b.id));
+    Ok(claims)
+}
+
+/// Parse and validate one claim file's `text`; `file` names it in errors and its id must equal
+/// `stem` (the file name without `.toml`).
+pub fn parse_claim(file: &str, stem: &str, text: &str) -> Result<Claim, ClaimError> {
+    let claim: Claim = toml::from_str(text).map_err(|e| ClaimError::Parse {
+        file: file.to_string(),
+        message: e.to_string(),
+    })?;
+    if claim.id != stem {
+        return Err(ClaimError::Parse {
+            file: file.to_string(),
+            message: format!("id {:?} must equal the file name", claim.id),
+        });
+    }
+    claim.validate()?;
+    Ok(claim)
+}
+
+/// A catalogue from `(file stem, text)` pairs (claim files compiled into a program), validated
+/// and sorted by id like [`load_catalog`].
+pub fn catalog_from_texts(files: &[(&str, &str)]) -> Result<Vec<Claim>, ClaimError> {
+    let mut claims = files
+        .iter()
+        .map(|(stem, text)| parse_claim(&format!("theorems/{stem}.toml"), stem, text))
+        .collect::<Result<Vec<_>, _>>()?;
+    if claims.is_empty() {
+        return Err(ClaimError::Empty("(compiled-in catalogue)".into()));
     }
     claims.sort_by(|a, b| a.id.cmp(&b.id));
     Ok(claims)

@@ -3,7 +3,6 @@
 use super::outln;
 use super::{fail, print_json};
 use std::time::Instant;
-use umbra::exact::det::{det_circulant, Bareiss, CirculantDet, ClosedForm, Multimodular};
 use umbra::families::Family;
 use umbra::mask::report::summarise_det;
 
@@ -58,29 +57,11 @@ pub fn run(a: Args) -> i32 {
         }
         (None, None) => return fail("give --row 1,1,0,1 or --family paley-zero --n 499"),
     };
-    if row.iter().any(|x| x.unsigned_abs() > 1 << 40) {
-        return fail("row entries must have |a_j| <= 2^40");
-    }
-    if a.method == "bareiss" && row.len() > 2000 {
-        return fail(format!(
-            "Bareiss at n = {} would take hours; use --method multimodular",
-            row.len()
-        ));
-    }
     let t = Instant::now();
-    let result = match a.method.as_str() {
-        // Beyond Bareiss' range the chooser's choice, with progress on the multimodular method.
-        "auto" if row.len() > umbra::exact::det::BAREISS_MAX_N => det_circulant_with_progress(&row),
-        "auto" => det_circulant(&row).map(|d| (d.value, d.method)),
-        "bareiss" => Bareiss.det(&row).map(|d| (d, Bareiss.method())),
-        "multimodular" => {
-            let bar = super::progress::Progress::new(Some(0), "primes");
-            let r = Multimodular.det_with_progress(&row, &|k, t| bar.set(k as u64, Some(t as u64), ""));
-            bar.finish();
-            r.map(|d| (d, Multimodular.method()))
-        }
-        _ => ClosedForm.det(&row).map(|d| (d, ClosedForm.method())),
-    };
+    // Progress shows only on the multimodular route, the one that can take long.
+    let bar = super::progress::Progress::new(Some(0), "primes");
+    let result = umbra::api::mask::det(&row, &a.method, &|k, t| bar.set(k as u64, Some(t as u64), ""));
+    bar.finish();
     let secs = t.elapsed().as_secs_f64();
     match result {
         Ok((d, m)) => {
@@ -101,19 +82,4 @@ pub fn run(a: Args) -> i32 {
         }
         Err(e) => fail(e),
     }
-}
-
-/// The chooser of `det_circulant` for large rows, with progress on the multimodular method.
-fn det_circulant_with_progress(
-    row: &[i64],
-) -> Result<(num_bigint::BigInt, umbra::exact::det::Method), umbra::exact::det::DetError> {
-    if row.iter().all(|&x| x == 0 || x == 1) {
-        if let Ok(v) = ClosedForm.det(row) {
-            return Ok((v, ClosedForm.method()));
-        }
-    }
-    let bar = super::progress::Progress::new(Some(0), "primes");
-    let r = Multimodular.det_with_progress(row, &|k, t| bar.set(k as u64, Some(t as u64), ""));
-    bar.finish();
-    r.map(|d| (d, Multimodular.method()))
 }

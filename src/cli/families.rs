@@ -79,9 +79,6 @@ pub struct ConstructArgs {
     json: bool,
 }
 
-/// Largest length `construct` builds (the sequence is held in memory).
-const MAX_CONSTRUCT: u64 = 1 << 26;
-
 /// Write a mask in the format its extension names; if the write fails the mask goes to
 /// standard output so the work is not lost.
 pub fn write_mask_any(path: &std::path::Path, mask: &umbra::mask::Mask) -> Result<(), String> {
@@ -100,46 +97,18 @@ pub fn construct(a: ConstructArgs) -> i32 {
             return fail(format!("--out {}: cannot be written: {e}", p.display()));
         }
     }
-    let (mask, provenance) = if let Some(f) = Family::parse(&a.family) {
-        let n: u64 = match a.n.parse() {
-            Ok(n) => n,
-            Err(_) => return fail(format!("n = {:?}: {} takes a whole-number length", a.n, f.name())),
-        };
-        if n > MAX_CONSTRUCT {
-            return fail(format!("n = {n} is too large; at most {MAX_CONSTRUCT} cells are built"));
-        }
-        let c = match f.construct(n) {
-            Ok(c) => c,
-            Err(e) => return fail(e),
-        };
-        let m = match umbra::mask::Mask::new(1, c.seq.len(), c.seq.clone()) {
-            Ok(m) => m,
-            Err(e) => return fail(e),
-        };
-        let desc = format!(
-            "claimed (v, k, lambda) = ({}, {}, {})",
-            c.claimed.0, c.claimed.1, c.claimed.2
-        );
-        let json = serde_json::json!({
-            "family": f.name(), "n": c.n, "shape": [1, c.n], "params": c.params,
-            "claimed": [c.claimed.0, c.claimed.1, c.claimed.2], "claim": desc, "cells": c.seq,
-        });
-        (m, (json, desc))
+    let c = match umbra::api::mask::construct(&a.family, &a.n) {
+        Ok(c) => c,
+        Err(e) => return fail(e),
+    };
+    let mask = match umbra::mask::Mask::new(c.shape[0], c.shape[1], c.cells.clone()) {
+        Ok(m) => m,
+        Err(e) => return fail(e),
+    };
+    let desc = if c.claimed.is_some() {
+        c.claim.clone()
     } else {
-        let c = match umbra::families::arrays::construct_array(&a.family, &a.n) {
-            Ok(c) => c,
-            Err(e) => return fail(e),
-        };
-        let m = match umbra::mask::Mask::new(c.rows, c.cols, c.cells.clone()) {
-            Ok(m) => m,
-            Err(e) => return fail(e),
-        };
-        let desc = format!("claimed: {}", c.claim);
-        let json = serde_json::json!({
-            "family": c.family, "n": c.rows * c.cols, "shape": [c.rows, c.cols], "params": {"argument": c.argument},
-            "claimed": null, "claim": c.claim, "cells": c.cells,
-        });
-        (m, (json, desc))
+        format!("claimed: {}", c.claim)
     };
     if let Some(path) = a.out {
         if let Err(e) = write_mask_any(&path, &mask) {
@@ -151,13 +120,13 @@ pub fn construct(a: ConstructArgs) -> i32 {
             path.display(),
             mask.rows,
             mask.cols,
-            provenance.1,
+            desc,
             path.display()
         );
         return 0;
     }
     if a.json {
-        return print_json(&provenance.0);
+        return print_json(&c);
     }
     for row in mask.cells.chunks(mask.cols) {
         outln!(

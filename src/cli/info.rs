@@ -3,10 +3,7 @@
 use super::outln;
 use super::{fail, print_json};
 use std::path::PathBuf;
-use umbra::info::limits;
-use umbra::info::mi::{mi_circulant, mse_circulant};
-use umbra::info::model::{Convention, DecayExponent, DecayNormaliser, Model, Noise, Normalisation, Prior};
-use umbra::info::InfoError;
+use umbra::info::model::{Convention, Model, Prior};
 
 /// Scene and noise options shared by `mi` and `limit`.
 #[derive(clap::Args, Clone)]
@@ -38,55 +35,38 @@ pub struct Conditions {
 }
 
 impl Conditions {
+    /// The same conditions as the library's value (checked by its `model`).
+    pub fn to_api(&self) -> umbra::api::Conditions {
+        umbra::api::Conditions {
+            theta: self.theta,
+            w: self.w,
+            j: self.j,
+            normalisation: self.normalisation.clone(),
+            beta: self.beta,
+            exponent: self.exponent.clone(),
+            z: self.z.clone(),
+            convention: self.convention.clone(),
+        }
+    }
+
     /// The MI convention asked for.
     pub fn convention(&self) -> Convention {
-        if self.convention == "shannon" {
-            Convention::Shannon
-        } else {
-            Convention::LogDet
-        }
+        self.to_api().convention()
     }
 
     /// The factor from the log-det convention to the one asked for (1 or 1/2).
     pub fn mi_factor(&self) -> f64 {
-        match self.convention() {
-            Convention::LogDet => 1.0,
-            Convention::Shannon => 0.5,
-        }
+        self.to_api().mi_factor()
     }
 
     /// The convention in words, for every output that reports MI.
     pub fn convention_words(&self) -> &'static str {
-        match self.convention() {
-            Convention::LogDet => "log-det convention (the thesis'; default)",
-            Convention::Shannon => "Shannon convention (half the thesis' log-det)",
-        }
+        self.to_api().convention_words()
     }
 
     /// The model these options describe.
-    pub fn model(&self) -> Result<Model, InfoError> {
-        let prior = match self.beta {
-            None => Prior::Iid,
-            Some(b) => Prior::exp_decay(
-                b,
-                if self.exponent == "2k/n" {
-                    DecayExponent::TwoKOverN
-                } else {
-                    DecayExponent::ZeroToOne
-                },
-                if self.z == "one" {
-                    DecayNormaliser::One
-                } else {
-                    DecayNormaliser::UnitMean
-                },
-            )?,
-        };
-        let norm = if self.normalisation == "total" {
-            Normalisation::Total
-        } else {
-            Normalisation::PerPixel
-        };
-        Model::new(self.theta, Noise::new(self.w, self.j)?, prior, norm)
+    pub fn model(&self) -> Result<Model, umbra::api::ApiError> {
+        self.to_api().model()
     }
 }
 
@@ -169,48 +149,36 @@ pub fn mi(a: MiArgs) -> i32 {
             Err(e) => return fail(e),
         }
     };
-    let model = match a.cond.model() {
-        Ok(m) => m,
-        Err(e) => return fail(e),
-    };
-    let compute = || match shape {
-        Some((r, c)) => umbra::info::mi::mi_circulant_2d(&mask, r, c, &model),
-        None => mi_circulant(&mask, &model),
+    let cond = a.cond.to_api();
+    let (rows, cols) = shape.unwrap_or((1, mask.len()));
+    let m = umbra::api::info::MaskRef {
+        cells: &mask,
+        rows,
+        cols,
     };
     let mut mi_seconds = f64::INFINITY;
-    let mut mi_result = compute();
+    let mut mi_result = umbra::api::info::mi(m, &cond);
     for _ in 0..a.repeat.clamp(1, 1000) {
         let t0 = std::time::Instant::now();
-        mi_result = compute();
+        mi_result = umbra::api::info::mi(m, &cond);
         mi_seconds = mi_seconds.min(t0.elapsed().as_secs_f64());
     }
-    let mse = match shape {
-        Some((r, c)) => umbra::info::mi::mse_circulant_2d(&mask, r, c, &model, a.t),
-        None => mse_circulant(&mask, &model, a.t),
-    };
-    let (v, mse) = match (mi_result, mse) {
-        (Ok(v), Ok(m)) => (v, m),
+    let (v, e) = match (mi_result, umbra::api::info::mse(m, &cond, a.t)) {
+        (Ok(v), Ok(e)) => (v, e),
         (Err(e), _) | (_, Err(e)) => return fail(e),
     };
-    if !(v.mi_bits.is_finite() && mse.is_finite()) {
-        return fail(format!(
-            "the MI ({}) or MSE ({mse}) is not finite at theta = {:e}, W = {:e}, J = {:e}: these leave double precision",
-            v.mi_bits, model.theta, model.noise.w, model.noise.j
-        ));
-    }
-    let f = a.cond.mi_factor();
-    let (rows, cols) = shape.unwrap_or((1, v.n));
+    let model = v.model;
     if a.json {
         return print_json(&serde_json::json!({
             "n": v.n,
-            "shape": [rows, cols],
+            "shape": v.shape,
             "p": v.p,
-            "convention": a.cond.convention(),
-            "mi_bits": v.mi_bits * f,
-            "mi_bits_per_pixel": v.mi_bits_per_pixel * f,
-            "mse_total": mse,
-            "mse_per_pixel": mse / v.n as f64,
-            "t": a.t,
+            "convention": v.convention,
+            "mi_bits": v.mi_bits,
+            "mi_bits_per_pixel": v.mi_bits_per_pixel,
+            "mse_total": e.mse_total,
+            "mse_per_pixel": e.mse_per_pixel,
+            "t": e.t,
             "model": model,
             "mi_seconds": mi_seconds,
         }));
@@ -227,14 +195,14 @@ pub fn mi(a: MiArgs) -> i32 {
     );
     outln!(
         "MI              {:.10} bits ({:.10} per pixel), {}",
-        v.mi_bits * f,
-        v.mi_bits_per_pixel * f,
+        v.mi_bits,
+        v.mi_bits_per_pixel,
         a.cond.convention_words()
     );
     outln!(
         "LMMSE error     {:.10} total, {:.10} per pixel (t = {})",
-        mse,
-        mse / v.n as f64,
+        e.mse_total,
+        e.mse_per_pixel,
         a.t
     );
     0
@@ -259,115 +227,35 @@ pub struct LimitArgs {
 }
 
 pub fn limit(a: LimitArgs) -> i32 {
-    let model = match a.cond.model() {
-        Ok(m) => m,
+    let r = match umbra::api::info::limit(&a.aperture, &a.cond.to_api(), a.p, a.n) {
+        Ok(r) => r,
         Err(e) => return fail(e),
     };
-    let (w, j, theta) = (model.noise.w, model.noise.j, model.theta);
-    let p = match a.p {
-        Some(p) if !(p > 0.0 && p < 1.0) => return fail(format!("--p {p}: p must lie strictly between 0 and 1")),
-        Some(p) => p,
-        None if a.aperture == "onoff" => limits::pstar(w, j).unwrap_or(0.5),
-        None => 0.5,
-    };
-    if a.aperture == "pinhole" && a.n == 0 {
-        return fail("--n 0: the pinhole's MI needs n >= 1 pixels");
-    }
-    let gp = model.noise.gamma(theta, p);
-    let c_onoff = limits::onoff_c(p, theta, &model.noise);
-    let z = model.prior.z();
-    let beta = match model.prior {
-        Prior::ExpDecay { beta, .. } => Some(beta),
-        Prior::Iid => None,
-    };
-    let total = model.normalisation == Normalisation::Total;
-    // (value, form, quadrature error estimate).
-    let (value, form, error) = match (a.aperture.as_str(), beta, total) {
-        ("flat", None, false) => (limits::flat_per_pixel(p, gp), "lim I/n = log2(1 + p(1-p) gamma_p)", None),
-        ("flat", None, true) => (limits::flat_total(p, gp), "lim I = log2(1 + p^2 gamma_p) + p(1-p) gamma_p / ln 2", None),
-        ("flat", Some(b), false) => (
-            limits::flat_correlated_per_pixel(p * (1.0 - p) * gp / z, b),
-            "lim I/n = [Li2(-c beta) - Li2(-c)]/(ln(1/beta) ln 2)",
-            None,
-        ),
-        ("onoff", None, false) => (limits::onoff_per_pixel_c(c_onoff), "lim I/n = e^(1/c) E1(1/c)/ln 2, c = p(1-p) gamma_p", None),
-        ("onoff", Some(b), false) => match limits::onoff_correlated_per_pixel(c_onoff / z, b) {
-            Ok(r) => (r.value, "lim I/n = int_0^1 E log2(1 + c beta^u E) du (quadrature)", Some(r.error)),
-            Err(e) => return fail(e),
-        },
-        ("onoff", None, true) => (limits::flat_total(p, gp), "lim I = log2(1 + p^2 gamma_p) + p(1-p) gamma_p / ln 2", None),
-        ("uniform", None, false) => (limits::uniform_per_pixel(model.noise.gamma(theta, 0.5)), "lim I/n = E log2(1 + gamma E / 12)", None),
-        ("uniform", None, true) => (limits::uniform_total(model.noise.gamma(theta, 0.5)), "lim I = log2(1 + gamma/4) + gamma/(12 ln 2)", None),
-        ("pinhole", None, true) => (limits::pinhole_total(a.n, theta, w, j), "I = n log2(1 + theta/(n(nW + J))) (exact)", None),
-        ("lens", None, true) => (limits::lens_total_per_pixel(theta, w, j), "I/n = log2(1 + theta/(W + J))", None),
-        _ => {
-            return fail(format!(
-                "no closed form for {} with this prior and normalisation (pinhole and lens: --normalisation total, IID; correlated forms: per-pixel)",
-                a.aperture
-            ))
-        }
-    };
-    if !value.is_finite() {
-        return fail(format!(
-            "the {} limit is not a finite number at theta = {}, W = {}, J = {}, p = {p}: theta/(W + pJ) = {} leaves double precision",
-            a.aperture,
-            umbra::display::num(theta),
-            umbra::display::num(w),
-            umbra::display::num(j),
-            umbra::display::num(gp)
-        ));
-    }
-    // p and gamma_p are shown only for the apertures whose formulas use them.
-    let uses_p = matches!(a.aperture.as_str(), "flat" | "onoff");
-    let gamma_shown = match a.aperture.as_str() {
-        "flat" | "onoff" => Some(gp),
-        "uniform" => Some(model.noise.gamma(theta, 0.5)),
-        _ => None,
-    };
-    let note = (a.aperture == "onoff" && w == 0.0 && a.p.is_none()).then(|| {
-        "W = 0: p* = 0 is a supremum, approached as p -> 0; the value is the limit there (c = theta/J)".to_string()
-    });
-    let f = a.cond.mi_factor();
-    let per_pixel = !total || matches!(a.aperture.as_str(), "lens");
     if a.json {
-        return print_json(&serde_json::json!({
-            "aperture": a.aperture,
-            "w": w,
-            "j": j,
-            "theta": theta,
-            "normalisation": model.normalisation,
-            "convention": a.cond.convention(),
-            "p": uses_p.then_some(p),
-            "gamma_p": gamma_shown,
-            "c": (a.aperture == "onoff").then_some(c_onoff),
-            "mi_bits": value * f,
-            "per_pixel": per_pixel,
-            "error_estimate": error.map(|e| e * f),
-            "form": form,
-            "note": note
-        }));
+        return print_json(&r);
     }
-    let params = match (uses_p, gamma_shown) {
-        (true, Some(g)) => format!(" (p = {p:.6}, gamma_p = {})", umbra::display::num(g)),
-        (false, Some(g)) => format!(" (gamma = {})", umbra::display::num(g)),
+    let params = match (r.p, r.gamma_p) {
+        (Some(p), Some(g)) => format!(" (p = {p:.6}, gamma_p = {})", umbra::display::num(g)),
+        (None, Some(g)) => format!(" (gamma = {})", umbra::display::num(g)),
         _ => String::new(),
     };
     outln!(
-        "{}{params}: {:.12e} bits{}, {}\n  {form}{}",
-        a.aperture,
-        value * f,
-        if per_pixel { " per pixel" } else { " in total" },
+        "{}{params}: {:.12e} bits{}, {}\n  {}{}",
+        r.aperture,
+        r.mi_bits,
+        if r.per_pixel { " per pixel" } else { " in total" },
         a.cond.convention_words(),
-        if f != 1.0 {
+        r.form,
+        if a.cond.mi_factor() != 1.0 {
             " (the formula is in the log-det convention; halved here)"
         } else {
             ""
         }
     );
-    if let Some(e) = error {
-        outln!("  quadrature error estimate {:.1e} bits", e * f);
+    if let Some(e) = r.error_estimate {
+        outln!("  quadrature error estimate {:.1e} bits", e);
     }
-    if let Some(n) = note {
+    if let Some(n) = &r.note {
         outln!("  note: {n}");
     }
     0
@@ -387,37 +275,26 @@ pub struct PstarArgs {
 }
 
 pub fn pstar(a: PstarArgs) -> i32 {
-    match limits::pstar(a.w, a.j) {
-        Ok(p) => {
-            // Each approximation is shown only at its own end (J <= W/10, W <= J/10).
-            let (lo, hi) = limits::pstar_approximations(a.w, a.j);
-            let lo = (a.j <= a.w / 10.0).then_some(lo);
-            let hi = (a.w <= a.j / 10.0).then_some(hi);
-            if a.json {
-                let (alo, ahi) = limits::pstar_approximations(a.w, a.j);
-                return print_json(&serde_json::json!({
-                    "w": a.w,
-                    "j": a.j,
-                    "p": p,
-                    "approximations": [
-                        {"form": "1/2 - J/(8W)", "applies_when": "J <= W/10", "applies": lo.is_some(),
-                         "value": lo, "value_outside_range": if lo.is_none() { Some(alo) } else { None }},
-                        {"form": "sqrt(W/J)", "applies_when": "W <= J/10", "applies": hi.is_some(),
-                         "value": hi, "value_outside_range": if hi.is_none() { Some(ahi) } else { None }}
-                    ]
-                }));
-            }
-            let show =
-                |v: Option<f64>, end: &str| v.map_or(format!("not applicable unless {end}"), |x| format!("{x:.9}"));
-            outln!(
-                "p* = {p:.9}   (W >> J: 1/2 - J/(8W) = {}; J >> W: sqrt(W/J) = {})",
-                show(lo, "J <= W/10"),
-                show(hi, "W <= J/10")
-            );
-            0
-        }
-        Err(e) => fail(e),
+    let r = match umbra::api::info::pstar(a.w, a.j) {
+        Ok(r) => r,
+        Err(e) => return fail(e),
+    };
+    if a.json {
+        return print_json(&r);
     }
+    let show = |x: &umbra::api::info::PstarApproximation| {
+        x.value
+            .map_or(format!("not applicable unless {}", x.applies_when), |v| {
+                format!("{v:.9}")
+            })
+    };
+    outln!(
+        "p* = {:.9}   (W >> J: 1/2 - J/(8W) = {}; J >> W: sqrt(W/J) = {})",
+        r.p,
+        show(&r.approximations[0]),
+        show(&r.approximations[1])
+    );
+    0
 }
 
 /// Check, before any long work, that the files a command writes into `dir` can be written.

@@ -89,14 +89,7 @@ pub fn run(a: Args) -> i32 {
     }
     if let Some(dir) = &a.save_npy {
         let two_d = s.geometry.dimension == 2;
-        let shape = |len: usize| -> Vec<usize> {
-            let side = (len as f64).sqrt().round() as usize;
-            if two_d && side * side == len {
-                vec![side, side]
-            } else {
-                vec![len]
-            }
-        };
+        let shape = |len: usize| umbra::sim::run::Traces::shape(len, two_d);
         for (name, v) in [
             ("scene.npy", &out.traces.scene),
             ("observation.npy", &out.traces.observation),

@@ -46,6 +46,19 @@ pub struct Traces {
     pub reconstruction: Vec<f64>,
 }
 
+impl Traces {
+    /// The array shape of a trace of `len` values: `[side, side]` for a 2D run whose trace is a
+    /// square, `[len]` otherwise (a 2D observation with a border is saved flat).
+    pub fn shape(len: usize, two_d: bool) -> Vec<usize> {
+        let side = (len as f64).sqrt().round() as usize;
+        if two_d && side * side == len {
+            vec![side, side]
+        } else {
+            vec![len]
+        }
+    }
+}
+
 /// Everything a run produces.
 pub struct Outcome {
     /// The plan (effects, operator).

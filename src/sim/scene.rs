@@ -230,14 +230,26 @@ fn bad(key: &str, value: impl std::fmt::Display, accepted: &str) -> SceneError {
 impl SceneFile {
     /// Parse and validate TOML text. `base` resolves relative file paths.
     pub fn parse(text: &str, base: &Path) -> Result<SceneFile, SceneError> {
-        let mut s: SceneFile = toml::from_str(text).map_err(|e| SceneError(format!("scene file: {e}")))?;
-        s.validate()?;
-        for p in [&mut s.occluder.file, &mut s.scene.image].into_iter().flatten() {
+        let s: SceneFile = toml::from_str(text).map_err(|e| SceneError(format!("scene file: {e}")))?;
+        s.finish(base)
+    }
+
+    /// Validate, and resolve relative file paths against `base`.
+    fn finish(mut self, base: &Path) -> Result<SceneFile, SceneError> {
+        self.validate()?;
+        for p in [&mut self.occluder.file, &mut self.scene.image].into_iter().flatten() {
             if p.is_relative() {
                 *p = base.join(&*p);
             }
         }
-        Ok(s)
+        Ok(self)
+    }
+
+    /// A scene from a JSON value with the scene file's tables and keys (what the Python package
+    /// passes for a dict), validated; `base` resolves relative file paths.
+    pub fn from_json(value: serde_json::Value, base: &Path) -> Result<SceneFile, SceneError> {
+        let s: SceneFile = serde_json::from_value(value).map_err(|e| SceneError(format!("scene: {e}")))?;
+        s.finish(base)
     }
 
     /// Read, parse and validate a scene file.
