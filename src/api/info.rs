@@ -319,3 +319,44 @@ pub fn pstar(w: f64, j: f64) -> Result<PstarReport, ApiError> {
         ],
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    // Hostile inputs found by review: an underflowing W + pJ once recursed without end, and
+    // p* lost its value when W/J overflowed.
+    #[test]
+    fn extreme_noise_is_refused_or_exact() {
+        let cond = Conditions {
+            w: 0.0,
+            j: 5e-324,
+            ..Conditions::at(10.0)
+        };
+        // p J = 5e-324 / 3 rounds to 0; at p = 3/4 it rounds to 5e-324 and the (huge) MI is
+        // computed exactly by ln1p_ratio's exponent split.
+        assert!(mi(MaskRef::seq(&[1.0, 1.0, 0.0, 1.0]), &cond).unwrap().mi_bits > 4000.0);
+        for cells in [vec![1.0, 0.0, 0.0], vec![1.0, 0.0, 0.0, 0.0, 0.0]] {
+            let e = mi(MaskRef::seq(&cells), &cond).unwrap_err().0;
+            assert!(e.contains("W + pJ"), "{e}");
+            assert!(mse(MaskRef::seq(&cells), &cond, 1.0).is_err());
+        }
+        let e = mi(
+            MaskRef {
+                cells: &[1.0, 0.0, 0.0, 0.0],
+                rows: 2,
+                cols: 2,
+            },
+            &cond,
+        )
+        .unwrap_err()
+        .0;
+        assert!(e.contains("W + pJ"), "{e}");
+        // p* = 1/(1 + sqrt(1 + J/W)) at ratios where the old form overflowed.
+        assert!((pstar(1e308, 1e-308).unwrap().p - 0.5).abs() < 1e-15);
+        let tiny = pstar(1e-300, 1e300).unwrap().p;
+        assert!((tiny / 1e-300 - 1.0).abs() < 1e-12, "{tiny}");
+        assert!((pstar(1.0, 1.0).unwrap().p - (2f64.sqrt() - 1.0)).abs() < 1e-15);
+        assert!(crate::families::arrays::construct_array("mura-2d", "2").is_err());
+    }
+}

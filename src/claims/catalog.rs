@@ -232,7 +232,7 @@ pub fn default_catalog_dir() -> PathBuf {
 pub fn load_catalog(dir: &Path) -> Result<Vec<Claim>, ClaimError> {
     let entries = std::fs::read_dir(dir).map_err(|e| {
         ClaimError::Io(format!(
-            "cannot read the catalogue {}: {e} (run from the repository root or pass --catalog DIR)",
+            "cannot read the catalogue {}: {e} (run from the repository root or name the catalogue directory: --catalog DIR, catalog= in Python)",
             dir.display()
         ))
     })?;

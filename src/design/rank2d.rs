@@ -101,7 +101,7 @@ pub fn rank_2d(rows: usize, cols: usize, model: &Model, opt: &Options) -> Result
         .ok_or_else(|| InfoError::Size(format!("{rows} x {cols}: at most {MAX_CELLS_2D} pixels")))?;
     if !matches!(model.prior, Prior::Iid) {
         return Err(InfoError::Size(
-            "a 2D design takes the IID prior (drop --beta): the exponential-decay prior orders 1D frequencies only"
+            "a 2D design takes the IID prior (give no beta): the exponential-decay prior orders 1D frequencies only"
                 .into(),
         ));
     }

@@ -84,6 +84,9 @@ pub fn construct_array(family: &str, arg: &str) -> Result<ArrayConstruction, Str
         }
         "mura-2d" => {
             let p = prime_arg(arg, "mura-2d")?;
+            if p == 2 {
+                return Err("mura-2d: p = 2 has no quadratic character; give an odd prime".into());
+            }
             if p > 4093 {
                 return Err(format!("mura-2d: p = {p} gives more than 4096 x 4096 cells"));
             }

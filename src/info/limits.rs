@@ -101,10 +101,14 @@ pub fn pstar(w: f64, j: f64) -> Result<f64, InfoError> {
     if j == 0.0 {
         return Ok(0.5);
     }
-    // 1/(1 + sqrt(1 + J/W)) = s/(s + sqrt(s^2 + 1)) with s = sqrt(W/J): no overflow or
-    // cancellation for any ratio.
+    // 1/(1 + sqrt(1 + J/W)) with s = sqrt(W/J): s/(s + sqrt(s^2 + 1)) for s <= 1 and
+    // 1/(1 + sqrt(1 + 1/s^2)) above, so that neither overflows nor cancels for any ratio.
     let s = w.sqrt() / j.sqrt();
-    Ok(s / (s + s.hypot(1.0)))
+    Ok(if s <= 1.0 {
+        s / (s + s.hypot(1.0))
+    } else {
+        1.0 / (1.0 + (1.0 / s).hypot(1.0))
+    })
 }
 
 /// The two approximations of (3.15): `1/2 - J/(8W)` (W >> J) and `sqrt(W/J)` (J >> W). Each

@@ -96,7 +96,7 @@ pub fn frequency_snrs(a: &[f64], model: &Model) -> Result<Vec<f64>, InfoError> {
     let p = check_mask(a)?;
     let n = a.len();
     let d = model.scene_spectrum(n)?;
-    let denom = n as f64 * model.noise.power(p);
+    let denom = n as f64 * noise_power(model, p)?;
     Ok(power_spectrum(a).iter().zip(&d).map(|(s, dk)| dk * s / denom).collect())
 }
 
@@ -128,7 +128,7 @@ pub fn mi_circulant(a: &[f64], model: &Model) -> Result<MiValue, InfoError> {
         super::model::Normalisation::Total => model.theta / n as f64,
         super::model::Normalisation::PerPixel => model.theta,
     };
-    let mi_bits = mi_half(&half, n, |k| d.as_ref().map_or(d_iid, |d| d[k]), model.noise.power(p));
+    let mi_bits = mi_half(&half, n, |k| d.as_ref().map_or(d_iid, |d| d[k]), noise_power(model, p)?);
     Ok(MiValue {
         n,
         p,
@@ -169,8 +169,27 @@ pub fn ln1p_ratio(a: f64, b: f64, c: f64) -> f64 {
     (m * 2f64.powi(e)).ln_1p()
 }
 
-/// `x = m 2^e` with `m` in `[1/2, 1)` for finite `x > 0` (subnormal `x` included).
+/// `W + pJ` of `model` at transmissivity `p`, refused unless positive and finite (with `W = 0`
+/// a tiny `J` times `p` can underflow to 0, which would make every SNR infinite).
+fn noise_power(model: &Model, p: f64) -> Result<f64, InfoError> {
+    let v = model.noise.power(p);
+    if v > 0.0 && v.is_finite() {
+        Ok(v)
+    } else {
+        Err(InfoError::Domain {
+            name: "W + pJ",
+            value: v,
+            accepted: "positive and finite (with W = 0, p J underflowed: give W > 0 or a larger J)",
+        })
+    }
+}
+
+/// `x = m 2^e` with `m` in `[1/2, 1)` for finite `x > 0` (subnormal `x` included); `(x, 0)`
+/// for zero, negative or non-finite `x`, which callers exclude.
 fn frexp(x: f64) -> (f64, i32) {
+    if !(x > 0.0 && x.is_finite()) {
+        return (x, 0);
+    }
     if x < f64::MIN_POSITIVE {
         let (m, e) = frexp(x * 2f64.powi(64));
         return (m, e - 64);
@@ -200,7 +219,7 @@ pub fn mse_circulant(a: &[f64], model: &Model, t: f64) -> Result<f64, InfoError>
     let p = check_mask(a)?;
     let n = a.len();
     let d = model.scene_spectrum(n)?;
-    let denom = n as f64 * model.noise.power(p);
+    let denom = n as f64 * noise_power(model, p)?;
     // Compensated, like the MI: n terms of similar size lose log2(n) ulps in a plain sum.
     Ok(super::accurate_sum(
         power_spectrum(a)
@@ -273,7 +292,7 @@ pub fn mi_circulant_2d(a: &[f64], rows: usize, cols: usize, model: &Model) -> Re
         )));
     }
     let d = iid_variance(model, n)?;
-    let denom = n as f64 * model.noise.power(p);
+    let denom = n as f64 * noise_power(model, p)?;
     let mi_bits = super::accurate_sum(
         power_spectrum_2d(a, rows, cols)
             .iter()
@@ -295,7 +314,7 @@ pub fn mse_circulant_2d(a: &[f64], rows: usize, cols: usize, model: &Model, t: f
     let p = check_mask(a)?;
     let n = rows * cols;
     let d = iid_variance(model, n)?;
-    let denom = n as f64 * model.noise.power(p);
+    let denom = n as f64 * noise_power(model, p)?;
     Ok(super::accurate_sum(
         power_spectrum_2d(a, rows, cols)
             .iter()

@@ -178,7 +178,7 @@ impl std::fmt::Display for MaskError {
             ),
             Self::NanCell { row, col, count } => write!(
                 f,
-                "cell (row {row}, column {col}) is NaN ({count} NaN cell{} in all): a rectangular mask has no NaN; for a hexagonal mask stored with NaN outside the hexagon, pass --hexagonal",
+                "cell (row {row}, column {col}) is NaN ({count} NaN cell{} in all): a rectangular mask has no NaN; for a hexagonal mask stored with NaN outside the hexagon, read it as hexagonal (--hexagonal; hexagonal=True in Python)",
                 if *count == 1 { "" } else { "s" }
             ),
             Self::BadToken { line, token } => {

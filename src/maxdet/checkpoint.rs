@@ -1,7 +1,7 @@
 //! Checkpoints of a long exhaustive search, written atomically, and the
 //! fingerprint that ties a checkpoint or shard output to one search.
 
-use super::exhaustive::{Best, SearchResult};
+use super::result::{Best, SearchResult};
 use super::SearchError;
 use serde::{Deserialize, Serialize};
 use std::path::Path;

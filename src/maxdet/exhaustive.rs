@@ -12,13 +12,12 @@
 
 use super::checkpoint::{self, Checkpoint};
 use super::necklace::{chunks, walk_chunk, Chunk, Visitor};
+pub use super::result::{exact_p, objectives, Best, SearchResult};
 use super::screen::Screen;
 use super::SearchError;
-use crate::exact::det::{CirculantDet, Multimodular};
 use num_bigint::BigInt;
-use num_traits::{Signed, ToPrimitive, Zero};
+use num_traits::{ToPrimitive, Zero};
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -31,45 +30,6 @@ pub const MAX_N: usize = 48;
 /// Measured screening rate on the project machine (words per second, 2 cores;
 /// see docs/performance.md), used only to estimate run times.
 pub const NOMINAL_RATE: f64 = 1.8e7;
-
-/// A maximum with its certificate.
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Eq)]
-pub struct Best {
-    /// The maximal `|det|`, decimal.
-    pub value: String,
-    /// The lexicographically least first row attaining it (in the problem's own alphabet: 0/1).
-    pub row: Vec<u8>,
-    /// Number of rotation classes attaining it.
-    pub classes: u64,
-    /// Weights (number of ones of the certifying rows) at which it is attained.
-    pub weights: BTreeSet<usize>,
-}
-
-impl Best {
-    fn value_big(&self) -> BigInt {
-        self.value.parse().unwrap_or_default()
-    }
-
-    /// Combine two partial bests: the larger value wins; equal values add classes.
-    pub fn combine(a: Option<Best>, b: Option<Best>) -> Option<Best> {
-        match (a, b) {
-            (None, x) | (x, None) => x,
-            (Some(a), Some(b)) => {
-                let (va, vb) = (a.value_big(), b.value_big());
-                Some(match va.cmp(&vb) {
-                    std::cmp::Ordering::Greater => a,
-                    std::cmp::Ordering::Less => b,
-                    std::cmp::Ordering::Equal => Best {
-                        value: a.value,
-                        row: a.row.min(b.row),
-                        classes: a.classes + b.classes,
-                        weights: a.weights.union(&b.weights).copied().collect(),
-                    },
-                })
-            }
-        }
-    }
-}
 
 /// Options of a search.
 #[derive(Debug, Clone)]
@@ -106,55 +66,9 @@ impl SearchOptions {
     }
 }
 
-/// Result of a search (or of one shard, or a partial result in a checkpoint).
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-pub struct SearchResult {
-    /// Order.
-    pub n: usize,
-    /// Shard `(K, N)`.
-    pub shard: (usize, usize),
-    /// Fingerprint of the search definition.
-    pub fingerprint: String,
-    /// Maximum for {0,1} circulants.
-    pub best01: Option<Best>,
-    /// Maximum for {+-1} circulants (row given as 0/1 with 0 -> +1, 1 -> -1).
-    pub best_pm: Option<Best>,
-    /// Chunks in this shard.
-    pub chunks: usize,
-    /// Chunks finished.
-    pub chunks_done: usize,
-    /// Words screened.
-    pub words: u64,
-    /// Words confirmed exactly.
-    pub exact_checks: u64,
-    /// Weight classes searched (others were excluded by the fixed-weight bound).
-    pub weights_searched: Vec<usize>,
-    /// Whether every chunk of the shard is done.
-    pub complete: bool,
-    /// Wall seconds spent (summed over resumptions).
-    pub seconds: f64,
-}
-
 /// `log` of the fixed-weight bound on `P`: `((n-1)/2) ln(k(n-k)/(n-1))`.
 fn ln_p_bound(n: usize, k: usize) -> f64 {
     (n as f64 - 1.0) / 2.0 * ((k * (n - k)) as f64 / (n - 1) as f64).ln()
-}
-
-/// Exact `P = |det circ(a)| / k` of a 0/1 row of weight `k` (0 for the zero row).
-pub fn exact_p(row: &[u8]) -> Result<BigInt, crate::exact::det::DetError> {
-    let r: Vec<i64> = row.iter().map(|&b| b as i64).collect();
-    let k: i64 = r.iter().sum();
-    if k == 0 {
-        return Ok(BigInt::zero());
-    }
-    Multimodular.det(&r).map(|d| d.abs() / BigInt::from(k))
-}
-
-/// The two objectives from `P` at weight `k`: `(n - k) P` and `|n - 2k| 2^(n-1) P`.
-pub fn objectives(n: usize, k: usize, p: &BigInt) -> (BigInt, BigInt) {
-    let v01 = p * BigInt::from(n - k);
-    let vpm = p * BigInt::from((n as i64 - 2 * k as i64).unsigned_abs()) * (BigInt::from(1u8) << (n - 1));
-    (v01, vpm)
 }
 
 fn to_f64_down(x: &BigInt) -> f64 {

@@ -8,7 +8,7 @@
 //! flip between two rows of exactly equal determinant is never taken; this is a
 //! heuristic, and every value it reports is recomputed exactly.
 
-use super::exhaustive::{exact_p, objectives};
+use super::result::{exact_p, objectives};
 use crate::exact::det::{CirculantDet, Multimodular};
 use num_bigint::BigInt;
 use num_traits::Signed;

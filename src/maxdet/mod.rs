@@ -14,6 +14,7 @@ pub mod gap;
 pub mod greedy;
 pub mod grey;
 pub mod necklace;
+pub mod result;
 pub mod satellites;
 pub mod screen;
 

@@ -231,11 +231,12 @@ impl SceneFile {
     /// Parse and validate TOML text. `base` resolves relative file paths.
     pub fn parse(text: &str, base: &Path) -> Result<SceneFile, SceneError> {
         let s: SceneFile = toml::from_str(text).map_err(|e| SceneError(format!("scene file: {e}")))?;
-        s.finish(base)
+        s.validated(base)
     }
 
-    /// Validate, and resolve relative file paths against `base`.
-    fn finish(mut self, base: &Path) -> Result<SceneFile, SceneError> {
+    /// Validate, and resolve relative file paths against `base` (for a scene deserialised by a
+    /// front end from its own values).
+    pub fn validated(mut self, base: &Path) -> Result<SceneFile, SceneError> {
         self.validate()?;
         for p in [&mut self.occluder.file, &mut self.scene.image].into_iter().flatten() {
             if p.is_relative() {
@@ -243,13 +244,6 @@ impl SceneFile {
             }
         }
         Ok(self)
-    }
-
-    /// A scene from a JSON value with the scene file's tables and keys (what the Python package
-    /// passes for a dict), validated; `base` resolves relative file paths.
-    pub fn from_json(value: serde_json::Value, base: &Path) -> Result<SceneFile, SceneError> {
-        let s: SceneFile = serde_json::from_value(value).map_err(|e| SceneError(format!("scene: {e}")))?;
-        s.finish(base)
     }
 
     /// Read, parse and validate a scene file.

@@ -1,0 +1,402 @@
+"""umbra: exact checks, information-theoretic evaluation and simulation of occluder-based
+(coded-aperture) imaging, after the thesis (A. B. Yedidia, *Analysis and Optimization of
+Occluder-Based Imaging*, MIT 2020).
+
+Every function takes numpy arrays or plain numbers and returns numpy arrays, Python ints and
+dicts whose keys are those of the command line's ``--json`` output (``docs/json.md`` in the
+repository). Bad input raises ``ValueError`` (or ``TypeError`` for a wrong kind of object) with
+umbra's message. Long computations release the GIL and stop at Ctrl-C.
+
+Conditions shared by ``mi``, ``mse``, ``limit`` and ``design`` (``docs/conventions.md``):
+
+- ``theta``: scene variance (> 0); ``w``: ambient noise power W (default 1); ``j``: scene
+  intensity J driving shot noise (default 0).
+- ``beta``: exponential-decay prior ``beta^(2k/n)`` in (0, 1); IID when ``None``.
+  ``exponent`` (``"2k/n"`` or ``"zero-to-one"``) and ``z`` (``"one"`` or ``"unit-mean"``)
+  choose its convention.
+- ``normalisation``: ``"per-pixel"`` (d_i = theta, default) or ``"total"`` (d_i = theta/n).
+- ``convention``: ``"log-det"`` (the thesis', log2 det(I + A Q A^T / sigma^2), default) or
+  ``"shannon"`` (half of it).
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Dict, List, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _umbra
+
+__all__ = [
+    "check_mask",
+    "det",
+    "det_method",
+    "construct",
+    "construction",
+    "mi",
+    "mse",
+    "limit",
+    "pstar",
+    "design",
+    "simulate",
+    "explain",
+    "verify",
+    "claim_ids",
+]
+
+__version__: str = _umbra.__version__
+
+ArrayLike = Any
+
+
+def _native(a: ArrayLike, what: str) -> np.ndarray:
+    """``a`` as a numpy array in native byte order (a big-endian array is converted; every
+    other layout is passed as it is and read through its strides). float16 and long double
+    arrays are converted to float64."""
+    if isinstance(a, np.ma.MaskedArray):
+        raise TypeError(
+            f"{what} is a masked array: its mask would be ignored; pass a.filled(value) "
+            "(or, for a hexagonal support, NaN outside it with hexagonal=True)"
+        )
+    arr = np.asarray(a)
+    if arr.dtype.kind not in "biuf":
+        raise TypeError(
+            f"{what} has dtype {arr.dtype}: give an array of bool, integer or float values"
+        )
+    if arr.dtype.kind == "f" and arr.dtype.itemsize not in (4, 8):
+        arr = arr.astype(np.float64)
+    if not arr.dtype.isnative:
+        arr = arr.astype(arr.dtype.newbyteorder("="))
+    return arr
+
+
+def _real(name: str, v: Any) -> float:
+    """``v`` as a float, or ValueError naming ``name`` (NaN and infinities are passed on, for
+    the library to refuse with the accepted range)."""
+    try:
+        return float(v)
+    except (TypeError, ValueError, OverflowError) as e:
+        raise ValueError(f"{name} = {v!r} is not a real number ({e})") from None
+
+
+def _whole(name: str, v: Any, lo: int, hi: int) -> int:
+    """``v`` as an int in ``[lo, hi]``, or ValueError naming ``name`` and the range."""
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
+        raise ValueError(f"{name} = {v!r}: a whole number from {lo} to {hi} is needed")
+    v = int(v)
+    if not lo <= v <= hi:
+        raise ValueError(f"{name} = {v}: a whole number from {lo} to {hi} is needed")
+    return v
+
+
+def _flag(name: str, v: Any) -> bool:
+    if not isinstance(v, (bool, np.bool_)):
+        raise ValueError(f"{name} = {v!r}: True or False is needed")
+    return bool(v)
+
+
+def _conditions(
+    theta: float,
+    w: float,
+    j: float,
+    beta: Optional[float],
+    normalisation: str,
+    convention: str,
+    exponent: str,
+    z: str,
+) -> Dict[str, Any]:
+    if theta is None:
+        raise ValueError("theta (the scene variance, > 0) is required")
+    return {
+        "theta": _real("theta", theta),
+        "w": _real("w", w),
+        "j": _real("j", j),
+        "beta": None if beta is None else _real("beta", beta),
+        "normalisation": normalisation,
+        "convention": convention,
+        "exponent": exponent,
+        "z": z,
+    }
+
+
+def check_mask(
+    array: ArrayLike, decoder: Optional[ArrayLike] = None, hexagonal: bool = False
+) -> Dict[str, Any]:
+    """The exact report of a 1D or 2D mask, as ``umbra mask check --json`` prints it.
+
+    ``array`` may have any bool, integer or float dtype, any memory order and either byte
+    order. Values in {0, 1} are the mask; values in {-1, +1} are mapped to 0/1 (and the
+    ``reading`` notes say so); an ``n x 1`` or ``1 x n`` array is a sequence. The report gives
+    the (v, k, lambda) difference-set test, the spectrum (min and max of |A_hat|^2, condition
+    number), the exact determinant (``report["det"]["value"]``, a Python int) and the Hadamard
+    ratio, the structure (shifted MURA, tiling of a base period, separable product, degenerate
+    masks) and the decoding sidelobes of the MURA and balanced decoders, with repairs
+    (thesis 3.2, 3.3, 3.17).
+
+    ``decoder``: your decoding array (same shape as the mask or as its base period), checked
+    by exact periodic cross-correlation: peak, sidelobes, offending shifts and single-cell
+    repairs. ``hexagonal=True``: NaN cells mark the outside of a hexagonal (HURA) support in
+    axial coordinates; the mask is checked on its lattice.
+
+    Raises ``ValueError`` for values other than 0/1 or -1/+1 (with the first bad cell's
+    position), NaN without ``hexagonal``, or an empty or 3D array.
+    """
+    a = _native(array, "the mask")
+    g = None if decoder is None else _native(decoder, "the decoder")
+    return _umbra.check_mask(a, g, _flag("hexagonal", hexagonal))
+
+
+def det(row: Union[ArrayLike, Sequence[int]], method: str = "auto") -> int:
+    """The exact determinant of the circulant matrix with first row ``row``, as a Python int.
+
+    ``method``: ``"auto"`` (closed form for 0/1 rows where it applies, Bareiss for short rows,
+    multimodular otherwise), ``"bareiss"`` (fraction-free elimination, n <= 2000),
+    ``"multimodular"`` (determinants modulo enough primes for Hadamard's bound, combined by the
+    Chinese remainder theorem: exact, not a float) or ``"closed-form"`` (0/1 difference sets).
+    Entries must be integers with |a_j| <= 2^40. ``det_method`` tells which method ran.
+    """
+    value, _ = _umbra.det(_row(row), str(method))
+    return value
+
+
+def det_method(row: Union[ArrayLike, Sequence[int]], method: str = "auto") -> str:
+    """The name of the method ``det(row, method)`` uses: ``"closed-form"``, ``"bareiss"`` or
+    ``"multimodular"`` (it computes the determinant to find out)."""
+    _, name = _umbra.det(_row(row), str(method))
+    return name
+
+
+def _row(row: Any) -> np.ndarray:
+    """A determinant's row as an integer array; Python ints are checked against the 2^40
+    bound before numpy would widen them to objects."""
+    if isinstance(row, (list, tuple)):
+        for i, x in enumerate(row):
+            if isinstance(x, (int, np.integer)) and not isinstance(x, bool) and abs(int(x)) > 2**40:
+                raise ValueError(f"row[{i}] = {x}: entries must be integers with |a_j| <= 2^40")
+    return _native(np.asarray(row), "the row")
+
+
+def construction(family: str, n: Union[int, str]) -> Dict[str, Any]:
+    """A family's mask with its provenance, as ``umbra construct --json`` prints it: keys
+    ``family``, ``n``, ``shape``, ``params``, ``claimed`` ((v, k, lambda) of a sequence family),
+    ``claim`` and ``cells``. See ``construct`` for the families."""
+    return _umbra.construct(str(family), str(n))
+
+
+def construct(family: str, n: Union[int, str]) -> np.ndarray:
+    """A mask of a family as a ``uint8`` array: shape ``(n,)`` for a sequence family
+    (``umbra families`` lists them: ``singer``, ``paley``, ``twin-prime``, ...), ``(rows, cols)``
+    for an array family: ``"mura"`` (prime p = 1 mod 4, 1D), ``"mura-2d"`` (prime p, p x p),
+    ``"ura-2d"`` (twin primes p, p + 2), ``"xor"`` / ``"xnor"`` with ``n = "FAM:N,FAM:M"``.
+
+    What the construction claims is in ``construction(family, n)``; check it with
+    ``check_mask`` rather than trusting it."""
+    c = construction(family, n)
+    rows, cols = c["shape"]
+    a = np.asarray(c["cells"], dtype=np.uint8)
+    return a if rows == 1 else a.reshape(rows, cols)
+
+
+def mi(
+    mask: ArrayLike,
+    theta: float,
+    w: float = 1.0,
+    j: float = 0.0,
+    beta: Optional[float] = None,
+    normalisation: str = "per-pixel",
+    convention: str = "log-det",
+    exponent: str = "2k/n",
+    z: str = "one",
+) -> Dict[str, Any]:
+    """The exact mutual information of a periodic mask (thesis 3.6, 3.17).
+
+    ``I = sum_k log2(1 + d_k |A_hat_k|^2 / (n (W + p J)))`` over the n DFT frequencies (2D
+    frequencies for a 2D mask, which takes the IID prior), with p the mean cell and
+    ``d_k = theta`` (per pixel) or ``theta/n`` (total), times ``beta^(2k/n)`` for the decay
+    prior. Computed by one FFT with a compensated sum (relative error about 1e-15,
+    ``docs/accuracy.md``). A C-ordered float64 array is read in place.
+
+    Returns a dict with ``n``, ``shape``, ``p``, ``convention``, ``mi_bits``,
+    ``mi_bits_per_pixel`` and ``model`` (the keys of ``umbra mi --json``). Cells must lie in
+    [0, 1].
+    """
+    cond = _conditions(theta, w, j, beta, normalisation, convention, exponent, z)
+    return _umbra.mi(_native(mask, "the mask"), cond)
+
+
+def mse(
+    mask: ArrayLike,
+    theta: float,
+    w: float = 1.0,
+    j: float = 0.0,
+    beta: Optional[float] = None,
+    normalisation: str = "per-pixel",
+    t: float = 1.0,
+    exponent: str = "2k/n",
+    z: str = "one",
+) -> Dict[str, Any]:
+    """The LMMSE reconstruction error of a periodic mask at exposure ``t`` (thesis 3.1):
+    ``sum_k 1 / (1/d_k + t |A_hat_k|^2 / (n (W + p J)))``, the trace of the posterior
+    covariance. Returns ``n``, ``shape``, ``p``, ``mse_total``, ``mse_per_pixel``, ``t`` and
+    ``model``."""
+    cond = _conditions(theta, w, j, beta, normalisation, "log-det", exponent, z)
+    return _umbra.mse(_native(mask, "the mask"), cond, float(t))
+
+
+def limit(
+    aperture: str,
+    theta: float,
+    w: float = 1.0,
+    j: float = 0.0,
+    beta: Optional[float] = None,
+    normalisation: str = "per-pixel",
+    convention: str = "log-det",
+    p: Optional[float] = None,
+    n: int = 1000,
+    exponent: str = "2k/n",
+    z: str = "one",
+) -> Dict[str, Any]:
+    """The closed-form n -> infinity MI of an aperture (thesis 3.6-3.8, 3.13), as
+    ``umbra limit --json`` prints it.
+
+    ``aperture``: ``"flat"`` (at ``p``, default 1/2), ``"onoff"`` (random on-off cells at ``p``,
+    default p*), ``"uniform"`` (random uniform cells), ``"pinhole"`` (exact at ``n``,
+    normalisation total) or ``"lens"`` (normalisation total). The dict has ``mi_bits``,
+    ``per_pixel``, the formula (``form``), ``gamma_p``, ``c`` and, for the correlated on-off
+    form, a quadrature ``error_estimate``.
+    """
+    cond = _conditions(theta, w, j, beta, normalisation, convention, exponent, z)
+    return _umbra.limit(str(aperture), cond, None if p is None else _real("p", p), _whole("n", n, 1, 2**62))
+
+
+def pstar(w: float, j: float) -> Dict[str, Any]:
+    """The transmissivity p* that maximises the limiting MI of random on-off masks
+    (thesis 3.7.2) at ambient noise ``w`` and scene intensity ``j``, with the two end
+    approximations 1/2 - J/(8W) (J <= W/10) and sqrt(W/J) (W <= J/10), each marked as applying
+    or not. Keys as ``umbra pstar --json``."""
+    return _umbra.pstar(float(w), float(j))
+
+
+def design(
+    n: Optional[int] = None,
+    theta: Optional[float] = None,
+    mask: Optional[ArrayLike] = None,
+    w: float = 1.0,
+    j: float = 0.0,
+    beta: Optional[float] = None,
+    normalisation: str = "per-pixel",
+    convention: str = "log-det",
+    t: float = 1.0,
+    p: Sequence[float] = (),
+    seed: int = 1,
+) -> Dict[str, Any]:
+    """Rank the candidate occluders for a sensor of ``n`` pixels, or for the shape of ``mask``
+    (your mask, 1D or 2D, ranked with them), by exact MI under the given conditions
+    (thesis 3.4-3.7, 3.13, 3.17, 4.1.2).
+
+    1D candidates: the best flat mask of the menu at every scale, flat masks near p = 1/2, 1/4,
+    1/8 (and every ``p`` asked for), the optimal pinhole, random on-off cells at p*, the edge
+    camera, the open aperture and a lens for reference. 2D (a 2D ``mask``, IID prior): the 2D
+    MURA or twin-prime URA of that shape, the best separable product of 1D menu masks and their
+    XOR, the optimal rectangular pinhole, random cells, the open aperture and a lens.
+
+    Returns the keys of ``umbra design --json`` (``candidates`` best first, ``recommended``,
+    ``effective_pixels``, ``shape``, ``notes``, ``convention``) plus ``recommended_mask``, the
+    recommended occluder as a ``uint8`` array of the sensor's shape (for the edge camera, a
+    non-repeating occluder, its 2n - 1 cells, the first n open). ``theta`` is required.
+    """
+    cond = _conditions(theta, w, j, beta, normalisation, convention, "2k/n", "one")
+    m = None if mask is None else _native(mask, "the mask")
+    ranking, best = _umbra.design(
+        None if n is None else _whole("n", n, 2, 65536),
+        m,
+        cond,
+        _real("t", t),
+        [_real("p", x) for x in p],
+        _whole("seed", seed, 0, 2**64 - 1),
+    )
+    rows, cols = ranking["shape"]
+    best = np.asarray(best) > 0.5
+    best = best.astype(np.uint8)
+    ranking["recommended_mask"] = best.reshape(rows, cols) if rows > 1 else best
+    return ranking
+
+
+def _plain(v: Any, key: str) -> Any:
+    """A scene dict's values as plain Python values: numpy scalars by ``.item()``, paths by
+    ``os.fspath``; keys must be strings."""
+    if isinstance(v, dict):
+        out = {}
+        for k, x in v.items():
+            if not isinstance(k, str):
+                raise TypeError(f"scene key {k!r} under {key or 'the top level'}: keys are strings")
+            out[k] = _plain(x, f"{key}.{k}" if key else k)
+        return out
+    if isinstance(v, (list, tuple)):
+        return [_plain(x, key) for x in v]
+    if isinstance(v, np.generic):
+        return v.item()
+    if isinstance(v, np.ndarray) and v.ndim == 0:
+        return v.item()
+    if isinstance(v, os.PathLike):
+        return os.fspath(v)
+    return v
+
+
+def _scene(scene: Union[str, "os.PathLike[str]", Dict[str, Any]]) -> Any:
+    if isinstance(scene, (str, os.PathLike)):
+        return os.fspath(scene)
+    if isinstance(scene, dict):
+        return _plain(scene, "")
+    raise TypeError(
+        "scene must be a path to a scene file or a dict with the scene file's tables "
+        "(occluder, scene, noise, run, geometry: docs/scenes.md)"
+    )
+
+
+def simulate(scene: Union[str, "os.PathLike[str]", Dict[str, Any]]) -> Dict[str, Any]:
+    """Run a scene end to end (thesis 1.3, 3.11-3.21): build the transfer operator for the
+    effects the scene calls for, sample scenes and noise, and reconstruct.
+
+    ``scene``: a scene file's path, or a dict with its tables and keys (``docs/scenes.md``;
+    relative file paths in a dict are taken from the current directory). Returns ``effects``
+    (each with ``present`` and ``reason``), ``report`` (operator, route, MSE per pixel with its
+    standard error, expected MSE, PSNR, MI; the keys of ``umbra simulate --json``), and the first
+    sample's ``scene``, ``observation`` and ``reconstruction`` as float64 arrays (2D runs as
+    square arrays)."""
+    return _umbra.simulate(_scene(scene))
+
+
+def explain(scene: Union[str, "os.PathLike[str]", Dict[str, Any]]) -> Dict[str, Any]:
+    """The plan of a scene without running it: every effect considered with the reason it is
+    present or not, the operator chosen and why that representation."""
+    return _umbra.explain(_scene(scene))
+
+
+def verify(
+    only: Optional[Union[str, Sequence[str]]] = None,
+    tier: str = "quick",
+    catalog: Optional[Union[str, "os.PathLike[str]"]] = None,
+) -> List[Dict[str, Any]]:
+    """Run the claims catalogue and return one dict per claim (the entries of
+    ``umbra verify --json``): ``id``, ``section``, ``verdict``, ``readings`` (every declared
+    reading with its verdict), ``summary``, ``evidence`` and whether it ``regression``-ed from
+    the expected verdict.
+
+    ``only``: a claim id or a list of them (``claim_ids()`` lists them). ``tier``: ``"quick"``
+    or ``"full"`` (heavy ranges; minutes). ``catalog``: a directory of claim files; the
+    catalogue compiled into this package by default."""
+    if only is None:
+        ids: List[str] = []
+    elif isinstance(only, str):
+        ids = [only]
+    else:
+        ids = [str(x) for x in only]
+    return _umbra.verify(ids, str(tier), None if catalog is None else os.fspath(catalog))
+
+
+def claim_ids() -> List[str]:
+    """The ids of the claims catalogue compiled into this package (one per checkable claim of
+    the thesis, ``theorems/<id>.toml`` in the repository), sorted; pass them to ``verify``."""
+    return _umbra.claim_ids()

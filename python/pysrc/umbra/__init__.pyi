@@ -1,0 +1,74 @@
+# Type stubs of the umbra package, for editors; the docstrings are in __init__.py (help()).
+import os
+from typing import Any, Dict, List, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+_Scene = Union[str, os.PathLike[str], Dict[str, Any]]
+
+def check_mask(
+    array: npt.ArrayLike, decoder: Optional[npt.ArrayLike] = ..., hexagonal: bool = ...
+) -> Dict[str, Any]: ...
+def det(row: Union[npt.ArrayLike, Sequence[int]], method: str = ...) -> int: ...
+def det_method(row: Union[npt.ArrayLike, Sequence[int]], method: str = ...) -> str: ...
+def construction(family: str, n: Union[int, str]) -> Dict[str, Any]: ...
+def construct(family: str, n: Union[int, str]) -> npt.NDArray[np.uint8]: ...
+def mi(
+    mask: npt.ArrayLike,
+    theta: float,
+    w: float = ...,
+    j: float = ...,
+    beta: Optional[float] = ...,
+    normalisation: str = ...,
+    convention: str = ...,
+    exponent: str = ...,
+    z: str = ...,
+) -> Dict[str, Any]: ...
+def mse(
+    mask: npt.ArrayLike,
+    theta: float,
+    w: float = ...,
+    j: float = ...,
+    beta: Optional[float] = ...,
+    normalisation: str = ...,
+    t: float = ...,
+    exponent: str = ...,
+    z: str = ...,
+) -> Dict[str, Any]: ...
+def limit(
+    aperture: str,
+    theta: float,
+    w: float = ...,
+    j: float = ...,
+    beta: Optional[float] = ...,
+    normalisation: str = ...,
+    convention: str = ...,
+    p: Optional[float] = ...,
+    n: int = ...,
+    exponent: str = ...,
+    z: str = ...,
+) -> Dict[str, Any]: ...
+def pstar(w: float, j: float) -> Dict[str, Any]: ...
+def design(
+    n: Optional[int] = ...,
+    theta: float = ...,
+    mask: Optional[npt.ArrayLike] = ...,
+    w: float = ...,
+    j: float = ...,
+    beta: Optional[float] = ...,
+    normalisation: str = ...,
+    convention: str = ...,
+    t: float = ...,
+    p: Sequence[float] = ...,
+    seed: int = ...,
+) -> Dict[str, Any]: ...
+def simulate(scene: _Scene) -> Dict[str, Any]: ...
+def explain(scene: _Scene) -> Dict[str, Any]: ...
+def verify(
+    only: Optional[Union[str, Sequence[str]]] = ...,
+    tier: str = ...,
+    catalog: Optional[Union[str, os.PathLike[str]]] = ...,
+) -> List[Dict[str, Any]]: ...
+def claim_ids() -> List[str]: ...

@@ -1,0 +1,450 @@
+//! The native half of the `umbra` Python package: thin calls into the umbra library's `api`
+//! layer, so every dict has the keys of the command line's `--json` output (`docs/json.md`).
+//!
+//! Conventions of this module:
+//! - Arrays arrive as numpy arrays of a native-endian numeric or bool dtype (the Python half,
+//!   `pysrc/umbra/__init__.py`, converts big-endian ones); they are read in place through
+//!   their strides, so Fortran-ordered and sliced arrays need no copy here.
+//! - Computations run without the GIL on a worker thread; the calling thread checks for
+//!   Ctrl-C every 50 ms and raises `KeyboardInterrupt` at once (the worker then finishes on its
+//!   own and its result is dropped).
+//! - Bad input raises `ValueError` with umbra's message; a panic (a bug) raises `RuntimeError`.
+
+use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use std::time::Duration;
+use umbra::api::{self, ApiError, Conditions};
+
+mod catalog {
+    include!(concat!(env!("OUT_DIR"), "/catalog.rs"));
+}
+
+fn value_error(e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// Run `f` without the GIL on a worker thread, polling for Ctrl-C; a panic becomes RuntimeError.
+fn interruptible<T: Send + 'static>(
+    py: Python<'_>,
+    f: impl FnOnce() -> Result<T, ApiError> + Send + 'static,
+) -> PyResult<T> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::Builder::new()
+        .name("umbra".into())
+        .spawn(move || {
+            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+            let _ = tx.send(r);
+        })
+        .map_err(|e| PyRuntimeError::new_err(format!("cannot start a worker thread: {e}")))?;
+    let mut rx = rx;
+    loop {
+        // The receiver moves into the GIL-free wait and back (it is Send but not Sync).
+        let (back, got) = py.detach(move || {
+            let got = rx.recv_timeout(Duration::from_millis(50));
+            (rx, got)
+        });
+        rx = back;
+        match got {
+            Ok(Ok(r)) => return r.map_err(value_error),
+            Ok(Err(panic)) => {
+                let msg = panic
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                    .unwrap_or_default();
+                return Err(PyRuntimeError::new_err(format!(
+                    "internal error in umbra (please report it): {msg}"
+                )));
+            }
+            Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                // KeyboardInterrupt (or whatever a signal handler raised) ends the wait.
+                py.check_signals()?;
+            }
+            Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+                return Err(PyRuntimeError::new_err("the worker thread ended without a result"))
+            }
+        }
+    }
+}
+
+/// A numpy array's values as f64, row-major, with its shape. Accepts bool and every integer
+/// and float dtype; reads through the strides (no copy of the input buffer).
+fn values_of(obj: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Vec<f64>)> {
+    macro_rules! try_dtype {
+        ($($t:ty),*) => {$(
+            if let Ok(a) = obj.cast::<PyArrayDyn<$t>>() {
+                let ro = a.try_readonly().map_err(|e| value_error(format!("the array cannot be read: {e}")))?;
+                let view = ro.as_array();
+                return Ok((view.shape().to_vec(), view.iter().map(|&x| x as f64).collect()));
+            }
+        )*};
+    }
+    try_dtype!(f64, f32, i64, i32, i16, i8, u64, u32, u16, u8);
+    if let Ok(a) = obj.cast::<PyArrayDyn<bool>>() {
+        let ro = a
+            .try_readonly()
+            .map_err(|e| value_error(format!("the array cannot be read: {e}")))?;
+        let view = ro.as_array();
+        return Ok((view.shape().to_vec(), view.iter().map(|&x| x as u8 as f64).collect()));
+    }
+    if let Ok(a) = obj.cast::<numpy::PyUntypedArray>() {
+        return Err(PyTypeError::new_err(format!(
+            "an array of dtype {} cannot be a mask: give bool, integer or float values",
+            a.dtype()
+        )));
+    }
+    Err(PyTypeError::new_err("expected a numpy array"))
+}
+
+/// `(rows, cols, one_dimensional)` of a 1D or 2D shape.
+fn matrix_shape(shape: &[usize], what: &str) -> PyResult<(usize, usize, bool)> {
+    match shape {
+        [n] => Ok((1, *n, true)),
+        [r, c] => Ok((*r, *c, false)),
+        s => Err(value_error(format!(
+            "{what} has {} dimensions (shape {s:?}): give a 1D or 2D array",
+            s.len()
+        ))),
+    }
+}
+
+fn array_input(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<api::mask::ArrayInput> {
+    let (shape, values) = values_of(obj)?;
+    let (rows, cols, one_dimensional) = matrix_shape(&shape, what)?;
+    Ok(api::mask::ArrayInput {
+        rows,
+        cols,
+        one_dimensional,
+        values,
+    })
+}
+
+fn to_py<'py, T: serde::Serialize>(py: Python<'py>, v: &T) -> PyResult<Bound<'py, PyAny>> {
+    let value = api::to_json(v).map_err(value_error)?;
+    pythonize::pythonize(py, &value).map_err(|e| PyRuntimeError::new_err(format!("cannot convert the result: {e}")))
+}
+
+/// Conditions from the wrapper's dict, read directly (not through JSON, where NaN would become
+/// null and a NaN `beta` would silently mean "no beta"); `model()` then checks every value.
+fn conditions(cond: &Bound<'_, PyAny>) -> PyResult<Conditions> {
+    let c: Conditions = pythonize::depythonize(cond).map_err(|e| value_error(format!("conditions: {e}")))?;
+    c.model().map_err(value_error)?;
+    Ok(c)
+}
+
+/// An exact integer as a Python int, through its bytes (Python's 4300-digit limit applies only
+/// to decimal strings).
+fn big_to_py<'py>(py: Python<'py>, v: &num_bigint::BigInt) -> PyResult<Bound<'py, PyAny>> {
+    let bytes = pyo3::types::PyBytes::new(py, &v.to_signed_bytes_le());
+    let kwargs = PyDict::new(py);
+    kwargs.set_item("signed", true)?;
+    py.get_type::<pyo3::types::PyInt>()
+        .call_method("from_bytes", (bytes, "little"), Some(&kwargs))
+}
+
+/// Replace every determinant's decimal `value` in a report by the exact Python int.
+fn exact_dets(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<()> {
+    if let Ok(d) = obj.cast::<PyDict>() {
+        for (k, v) in d.iter() {
+            if k.extract::<String>().is_ok_and(|k| k == "det") {
+                if let Ok(det) = v.cast::<PyDict>() {
+                    if let Some(s) = det.get_item("value")?.and_then(|x| x.extract::<String>().ok()) {
+                        let big: num_bigint::BigInt = s
+                            .parse()
+                            .map_err(|e| PyRuntimeError::new_err(format!("determinant {s:?}: {e}")))?;
+                        det.set_item("value", big_to_py(py, &big)?)?;
+                    }
+                    continue;
+                }
+            }
+            exact_dets(py, &v)?;
+        }
+    } else if let Ok(l) = obj.cast::<PyList>() {
+        for v in l.iter() {
+            exact_dets(py, &v)?;
+        }
+    }
+    Ok(())
+}
+
+/// A mask for the information engine, with values checked to lie in [0, 1] by the engine.
+/// f64 arrays in C order are used in place; others are converted.
+fn mi_mask(obj: &Bound<'_, PyAny>) -> PyResult<(usize, usize, Vec<f64>)> {
+    let (shape, values) = values_of(obj)?;
+    let (rows, cols, _) = matrix_shape(&shape, "the mask")?;
+    // An n x 1 or 1 x n array is a sequence, as `umbra mask check` reads it.
+    if rows == 1 || cols == 1 {
+        return Ok((1, values.len(), values));
+    }
+    Ok((rows, cols, values))
+}
+
+/// Call `f` on `mask` as a [`api::info::MaskRef`] without the GIL: a C-contiguous float64
+/// array is read where it lies (no copy); other arrays are converted to float64 first.
+fn with_mask<T: Send>(
+    py: Python<'_>,
+    mask: &Bound<'_, PyAny>,
+    f: impl FnOnce(api::info::MaskRef) -> Result<T, ApiError> + Send,
+) -> PyResult<T> {
+    // An n x 1 or 1 x n array is a sequence, as `umbra mask check` reads it.
+    let seq_or_2d = |rows: usize, cols: usize, len: usize| if rows == 1 || cols == 1 { (1, len) } else { (rows, cols) };
+    if let Ok(a) = mask.cast::<PyArrayDyn<f64>>() {
+        let ro = a.try_readonly().map_err(value_error)?;
+        if let Ok(cells) = ro.as_slice() {
+            let (rows, cols, _) = matrix_shape(ro.shape(), "the mask")?;
+            let (rows, cols) = seq_or_2d(rows, cols, cells.len());
+            return py
+                .detach(|| f(api::info::MaskRef { cells, rows, cols }))
+                .map_err(value_error);
+        }
+    }
+    let (shape, cells) = values_of(mask)?;
+    let (rows, cols, _) = matrix_shape(&shape, "the mask")?;
+    let (rows, cols) = seq_or_2d(rows, cols, cells.len());
+    py.detach(|| {
+        f(api::info::MaskRef {
+            cells: &cells,
+            rows,
+            cols,
+        })
+    })
+    .map_err(value_error)
+}
+
+/// MI of a periodic mask: see `umbra.mi`.
+#[pyfunction]
+fn mi<'py>(py: Python<'py>, mask: &Bound<'py, PyAny>, cond: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let cond = conditions(cond)?;
+    let r = with_mask(py, mask, |m| api::info::mi(m, &cond))?;
+    to_py(py, &r)
+}
+
+/// LMMSE error of a periodic mask: see `umbra.mse`.
+#[pyfunction]
+fn mse<'py>(
+    py: Python<'py>,
+    mask: &Bound<'py, PyAny>,
+    cond: &Bound<'py, PyAny>,
+    t: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    let cond = conditions(cond)?;
+    let r = with_mask(py, mask, |m| api::info::mse(m, &cond, t))?;
+    to_py(py, &r)
+}
+
+/// Closed-form limit: see `umbra.limit`.
+#[pyfunction]
+#[pyo3(signature = (aperture, cond, p, n))]
+fn limit<'py>(
+    py: Python<'py>,
+    aperture: &str,
+    cond: &Bound<'py, PyAny>,
+    p: Option<f64>,
+    n: usize,
+) -> PyResult<Bound<'py, PyAny>> {
+    let cond = conditions(cond)?;
+    let r = api::info::limit(aperture, &cond, p, n).map_err(value_error)?;
+    to_py(py, &r)
+}
+
+/// Optimal transmissivity: see `umbra.pstar`.
+#[pyfunction]
+fn pstar(py: Python<'_>, w: f64, j: f64) -> PyResult<Bound<'_, PyAny>> {
+    let r = api::info::pstar(w, j).map_err(value_error)?;
+    to_py(py, &r)
+}
+
+/// Exact mask report: see `umbra.check_mask`.
+#[pyfunction]
+#[pyo3(signature = (mask, decoder, hexagonal))]
+fn check_mask<'py>(
+    py: Python<'py>,
+    mask: &Bound<'py, PyAny>,
+    decoder: Option<&Bound<'py, PyAny>>,
+    hexagonal: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    let m = array_input(mask, "the mask")?;
+    let g = decoder.map(|d| array_input(d, "the decoder")).transpose()?;
+    let r = interruptible(py, move || api::mask::check(m, g, hexagonal, true))?;
+    let out = to_py(py, &r)?;
+    exact_dets(py, &out)?;
+    Ok(out)
+}
+
+/// Exact circulant determinant: see `umbra.det`.
+#[pyfunction]
+fn det<'py>(py: Python<'py>, row: &Bound<'py, PyAny>, method: String) -> PyResult<(Bound<'py, PyAny>, String)> {
+    let (shape, values) = values_of(row)?;
+    if shape.len() != 1 {
+        return Err(value_error(format!("the row must be 1D, not of shape {shape:?}")));
+    }
+    let mut ints = Vec::with_capacity(values.len());
+    for (i, v) in values.iter().enumerate() {
+        if v.fract() != 0.0 || !v.is_finite() || v.abs() > (1u64 << 40) as f64 {
+            return Err(value_error(format!(
+                "row[{i}] = {v}: entries must be integers with |a_j| <= 2^40"
+            )));
+        }
+        ints.push(*v as i64);
+    }
+    let (d, m) = interruptible(py, move || api::mask::det(&ints, &method, &|_, _| {}))?;
+    Ok((big_to_py(py, &d)?, m.name().to_string()))
+}
+
+/// A family's mask with its provenance: see `umbra.construct`.
+#[pyfunction]
+fn construct<'py>(py: Python<'py>, family: &str, arg: &str) -> PyResult<Bound<'py, PyAny>> {
+    let c = api::mask::construct(family, arg).map_err(value_error)?;
+    to_py(py, &c)
+}
+
+/// Ranked candidates: see `umbra.design`.
+#[pyfunction]
+#[pyo3(signature = (n, mask, cond, t, p, seed))]
+fn design<'py>(
+    py: Python<'py>,
+    n: Option<usize>,
+    mask: Option<&Bound<'py, PyAny>>,
+    cond: &Bound<'py, PyAny>,
+    t: f64,
+    p: Vec<f64>,
+    seed: u64,
+) -> PyResult<(Bound<'py, PyAny>, Vec<f64>)> {
+    let cond = conditions(cond)?;
+    let mut opt = umbra::design::rank::Options {
+        t,
+        p_requests: p,
+        seed,
+        ..Default::default()
+    };
+    let mut shape2d = None;
+    let n = match (n, mask) {
+        (Some(_), Some(_)) => return Err(value_error("give n or mask, not both (a mask sets n)")),
+        (None, None) => return Err(value_error("give n (the resolution) or mask (your mask, 1D or 2D)")),
+        (Some(n), None) => n,
+        (None, Some(m)) => {
+            let (rows, cols, cells) = mi_mask(m)?;
+            if rows > 1 {
+                shape2d = Some((rows, cols));
+            }
+            let len = cells.len();
+            opt.user_mask = Some(("the given array".into(), cells));
+            len
+        }
+    };
+    let r = interruptible(py, move || {
+        let model = cond.model()?;
+        let r = match shape2d {
+            Some((rows, cols)) => umbra::design::rank2d::rank_2d(rows, cols, &model, &opt)?,
+            None => umbra::design::rank::rank(n, &model, &opt)?,
+        };
+        Ok(r.in_convention(cond.convention()))
+    })?;
+    let best = r.candidates[r.recommended].mask.clone().unwrap_or_default();
+    Ok((to_py(py, &r)?, best))
+}
+
+fn scene_of(scene: &Bound<'_, PyAny>) -> PyResult<umbra::sim::scene::SceneFile> {
+    if let Ok(path) = scene.extract::<std::path::PathBuf>() {
+        return umbra::sim::scene::SceneFile::load(&path).map_err(value_error);
+    }
+    if scene.cast::<PyDict>().is_ok() {
+        // Read directly (a NaN stays a NaN for validation to refuse, rather than a null).
+        let s: umbra::sim::scene::SceneFile =
+            pythonize::depythonize(scene).map_err(|e| value_error(format!("scene: {e}")))?;
+        return s.validated(std::path::Path::new(".")).map_err(value_error);
+    }
+    Err(PyTypeError::new_err(
+        "scene must be a path to a scene file or a dict with the scene file's tables",
+    ))
+}
+
+/// The plan of a scene: see `umbra.explain`.
+#[pyfunction]
+fn explain<'py>(py: Python<'py>, scene: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let s = scene_of(scene)?;
+    let plan = umbra::sim::plan::plan(&s).map_err(value_error)?;
+    let d = PyDict::new(py);
+    d.set_item("effects", to_py(py, &plan.effects)?)?;
+    d.set_item("operator", plan.operator.kind())?;
+    d.set_item("representation", &plan.representation)?;
+    Ok(d.into_any())
+}
+
+/// Run a scene: see `umbra.simulate`.
+#[pyfunction]
+fn simulate<'py>(py: Python<'py>, scene: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let s = scene_of(scene)?;
+    let two_d = s.geometry.dimension == 2;
+    let out = interruptible(py, move || Ok(umbra::sim::run::run(&s)?))?;
+    let d = PyDict::new(py);
+    d.set_item("effects", to_py(py, &out.plan.effects)?)?;
+    d.set_item("report", to_py(py, &out.report)?)?;
+    for (name, v) in [
+        ("scene", &out.traces.scene),
+        ("observation", &out.traces.observation),
+        ("reconstruction", &out.traces.reconstruction),
+    ] {
+        let shape = umbra::sim::run::Traces::shape(v.len(), two_d);
+        let a = numpy::PyArray1::from_vec(py, v.clone()).reshape(shape)?;
+        d.set_item(name, a)?;
+    }
+    Ok(d.into_any())
+}
+
+/// Run the claims catalogue: see `umbra.verify`.
+#[pyfunction]
+#[pyo3(signature = (only, tier, catalog))]
+fn verify<'py>(
+    py: Python<'py>,
+    only: Vec<String>,
+    tier: String,
+    catalog: Option<std::path::PathBuf>,
+) -> PyResult<Bound<'py, PyList>> {
+    let results = interruptible(py, move || {
+        let mut claims = match &catalog {
+            Some(dir) => umbra::claims::load_catalog(dir)?,
+            None => umbra::claims::catalog::catalog_from_texts(catalog::CLAIMS)?,
+        };
+        if let Some(bad) = only.iter().find(|id| !claims.iter().any(|c| &c.id == *id)) {
+            return Err(umbra::claims::ClaimError::UnknownClaim(bad.clone()).into());
+        }
+        if !only.is_empty() {
+            claims.retain(|c| only.contains(&c.id));
+        }
+        umbra::claims::runner::validate(&claims, &tier)?;
+        Ok(umbra::claims::runner::run_claims(&claims, &tier, &|_, _, _| {})?)
+    })?;
+    let list = PyList::empty(py);
+    for r in &results {
+        list.append(to_py(py, r)?)?;
+    }
+    Ok(list)
+}
+
+/// The ids of the compiled-in catalogue, sorted.
+#[pyfunction]
+fn claim_ids() -> PyResult<Vec<String>> {
+    let claims = umbra::claims::catalog::catalog_from_texts(catalog::CLAIMS).map_err(value_error)?;
+    Ok(claims.into_iter().map(|c| c.id).collect())
+}
+
+#[pymodule]
+fn _umbra(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(mi, m)?)?;
+    m.add_function(wrap_pyfunction!(mse, m)?)?;
+    m.add_function(wrap_pyfunction!(limit, m)?)?;
+    m.add_function(wrap_pyfunction!(pstar, m)?)?;
+    m.add_function(wrap_pyfunction!(check_mask, m)?)?;
+    m.add_function(wrap_pyfunction!(det, m)?)?;
+    m.add_function(wrap_pyfunction!(construct, m)?)?;
+    m.add_function(wrap_pyfunction!(design, m)?)?;
+    m.add_function(wrap_pyfunction!(explain, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(verify, m)?)?;
+    m.add_function(wrap_pyfunction!(claim_ids, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
