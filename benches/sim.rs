@@ -1,6 +1,7 @@
 //! Simulator targets (issue 6): 1D circulant simulate + reconstruct at n ~ 10^6 under 1 s;
 //! a 512 x 512 2D circulant scene under 2 s; the separable 2D reconstruction at 64 x 64 at
-//! least 50 times faster than the dense tensor path.
+//! least 50 times faster than the dense tensor path; (issue 15) a 2D linear convolution of a
+//! 512 x 512 scene with a 256 x 256 occluder, forward plus adjoint, under 100 ms.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{DMatrix, DVector};
@@ -63,6 +64,23 @@ fn bench(c: &mut Criterion) {
             let chol = nalgebra::Cholesky::new(s).unwrap();
             qat * chol.solve(&DVector::from_column_slice(black_box(&y)))
         })
+    });
+    let (sr, mr) = (512usize, 256usize);
+    let mask: Vec<f64> = (0..mr * mr).map(|q| ((q * 7919) % 13 < 6) as u8 as f64).collect();
+    let conv = umbra::sim::operator::Operator::Conv2D(
+        umbra::sim::operator::Conv2D::new(
+            (sr, sr),
+            (mr, mr),
+            mask,
+            umbra::sim::operator::ConvOutput::Full,
+            1.0 / (mr * mr) as f64,
+        )
+        .unwrap(),
+    );
+    let x: Vec<f64> = (0..sr * sr).map(|q| (q % 17) as f64).collect();
+    let yv: Vec<f64> = (0..conv.rows()).map(|q| (q % 11) as f64).collect();
+    g.bench_function("conv2d_512_by_256_forward_and_adjoint", |b| {
+        b.iter(|| (conv.apply(black_box(&x)), conv.apply_t(black_box(&yv))))
     });
     g.finish();
 }

@@ -39,7 +39,24 @@ pub fn inverse(buf: &mut [Complex64]) {
     buf.iter_mut().for_each(|z| *z *= s);
 }
 
-/// Real vector to complex.
+/// The smallest `2^a 3^b 5^c >= n` (`n >= 1`): a length rustfft transforms fast, for padding.
+pub fn good_size(n: usize) -> usize {
+    let mut m = n.max(1);
+    loop {
+        let mut r = m;
+        for p in [2, 3, 5] {
+            while r % p == 0 {
+                r /= p;
+            }
+        }
+        if r == 1 {
+            return m;
+        }
+        m += 1;
+    }
+}
+
+/// `x` as complex numbers with zero imaginary parts.
 pub fn complex(x: &[f64]) -> Vec<Complex64> {
     x.iter().map(|&v| Complex64::new(v, 0.0)).collect()
 }

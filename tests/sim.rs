@@ -8,7 +8,7 @@ use std::path::Path;
 use std::process::Command;
 use umbra::info::mi::mi_circulant;
 use umbra::info::model::{Model, Noise, Normalisation};
-use umbra::sim::operator::Operator;
+use umbra::sim::operator::{Conv2D, ConvOutput, Operator};
 use umbra::sim::plan::{halfway_1d, plan, point_sampled};
 use umbra::sim::prior::ScenePrior;
 use umbra::sim::reconstruct::Reconstructor;
@@ -57,7 +57,41 @@ fn operators(n: usize, bits: &[bool]) -> Vec<Operator> {
             cols: n,
             mask: (0..n * n).map(|q| bits[q % bits.len()] as u8 as f64).collect(),
         },
+        Operator::Conv2D(
+            Conv2D::new(
+                (n, n + 1),
+                (2.min(n), 3),
+                cells(&bits[..2.min(n) * 3]),
+                ConvOutput::Full,
+                0.5,
+            )
+            .unwrap(),
+        ),
     ]
+}
+
+/// The full 2D linear convolution by its definition, `Y[i, j] = s sum_kl M[i - k, j - l] X[k, l]`.
+fn naive_conv(x: &[f64], (sr, sc): (usize, usize), m: &[f64], (mr, mc): (usize, usize), s: f64) -> Vec<f64> {
+    let (yr, yc) = (sr + mr - 1, sc + mc - 1);
+    let mut y = vec![0.0; yr * yc];
+    for k in 0..sr {
+        for l in 0..sc {
+            for a in 0..mr {
+                for b in 0..mc {
+                    y[(k + a) * yc + (l + b)] += s * m[a * mc + b] * x[k * sc + l];
+                }
+            }
+        }
+    }
+    y
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+fn norm(a: &[f64]) -> f64 {
+    dot(a, a).sqrt()
 }
 
 fn close(a: &[f64], b: &[f64], tol: f64) -> bool {
@@ -67,6 +101,61 @@ fn close(a: &[f64], b: &[f64], tol: f64) -> bool {
 
 proptest! {
     #![proptest_config(config())]
+
+    // The 2D linear convolution against its definition (independent of the FFT code), and
+    // both adjoints: <A x, y> = <x, A^T y> and, for the occluder, <A(m) x, y> = <m, B(x)^T y>.
+    #[test]
+    fn conv2d_matches_its_definition_and_both_adjoints_hold(
+        sr in 1usize..9, sc in 1usize..9, mr in 1usize..6, mc in 1usize..6, valid in any::<bool>(),
+        vals in proptest::collection::vec(-2.0f64..2.0, 300),
+        scale in 0.1f64..3.0,
+    ) {
+        let valid = valid && sr >= mr && sc >= mc;
+        let (m, m2) = (&vals[..mr * mc], &vals[100..100 + mr * mc]);
+        let x = &vals[30..30 + sr * sc];
+        let op = Conv2D::new((sr, sc), (mr, mc), m.to_vec(), if valid { ConvOutput::Valid } else { ConvOutput::Full }, scale).unwrap();
+        let full = naive_conv(x, (sr, sc), m, (mr, mc), scale);
+        let (yr, yc) = op.out_shape();
+        let expect: Vec<f64> = if valid {
+            (0..yr).flat_map(|i| (0..yc).map(move |j| (i + mr - 1, j + mc - 1))).map(|(i, j)| full[i * (sc + mc - 1) + j]).collect()
+        } else {
+            full
+        };
+        prop_assert!(close(&op.apply(x), &expect, 1e-12), "A x differs from the definition");
+        let full2 = naive_conv(x, (sr, sc), m2, (mr, mc), scale);
+        if !valid {
+            prop_assert!(close(&op.apply_occluder(m2, x), &full2, 1e-12), "A(m) x differs from the definition");
+        }
+        let y = &vals[150..150 + yr * yc];
+        let o = Operator::Conv2D(op);
+        for (lhs, rhs, what) in [
+            (dot(&o.apply(x), y), dot(x, &o.apply_t(y)), "A^T"),
+            (dot(&o.apply_occluder(m2, x).unwrap(), y), dot(m2, &o.occluder_adjoint(x, y).unwrap()), "occluder adjoint"),
+        ] {
+            let size = norm(&o.apply(x)).max(1e-300) * norm(y) + norm(m2) * norm(y) * norm(x);
+            prop_assert!((lhs - rhs).abs() <= 1e-12 * size, "{what}: {lhs} vs {rhs}");
+        }
+    }
+
+    // Every operator that is a convolution with an occluder: its own occluder gives its own
+    // product, and the occluder adjoint is the adjoint of m -> A(m) x.
+    #[test]
+    fn occluder_products_and_adjoints(
+        n in 2usize..14,
+        bits in proptest::collection::vec(any::<bool>(), 400),
+        xs in proptest::collection::vec(-3.0f64..3.0, 800),
+    ) {
+        for op in operators(n, &bits) {
+            let Some(len) = op.occluder_len() else { continue };
+            let x = &xs[..op.cols()];
+            let y = &xs[200..200 + op.rows()];
+            let m = &xs[500..500 + len];
+            let lhs = dot(&op.apply_occluder(m, x).unwrap(), y);
+            let rhs = dot(m, &op.occluder_adjoint(x, y).unwrap());
+            let size = norm(m) * norm(x) * norm(y) + 1e-300;
+            prop_assert!((lhs - rhs).abs() <= 1e-12 * size, "{}: occluder adjoint {lhs} vs {rhs}", op.kind());
+        }
+    }
 
     #[test]
     fn fast_products_equal_dense_and_are_linear(
@@ -310,6 +399,22 @@ fn every_reconstruction_route_agrees_with_the_dense_solve() {
         let want = mean + &q * a.transpose() * s.clone().cholesky().unwrap().solve(&r);
         let got = fast.solve(&y, 0.5).x_hat;
         assert!(close(&got, want.as_slice(), 1e-9), "{}", fast.route());
+        // The dense and conjugate-gradient routes of a 2D run take the 2D prior covariance too.
+        let dense = Operator::Dense(a.clone());
+        let direct = Reconstructor::new(&dense, &prior2, 0.01, Some(n)).unwrap();
+        assert_eq!(direct.route(), "dense Cholesky");
+        assert!(
+            close(&direct.solve(&y, 0.5).x_hat, want.as_slice(), 1e-9),
+            "2D dense route"
+        );
+        let cg2 = Reconstructor::Cg {
+            op: &p.operator,
+            prior: prior2.clone(),
+            sigma2: 0.01,
+            tol: 1e-12,
+            side: Some(n),
+        };
+        assert!(close(&cg2.solve(&y, 0.5).x_hat, want.as_slice(), 1e-8), "2D CG route");
         let mi_dense = (s.cholesky().unwrap().l().diagonal().iter().map(|v| v.ln()).sum::<f64>() * 2.0
             - (n * n) as f64 * 0.01f64.ln())
             / std::f64::consts::LN_2;
@@ -351,6 +456,7 @@ fn every_reconstruction_route_agrees_with_the_dense_solve() {
             prior: prior.clone(),
             sigma2: 1.0 / 300.0,
             tol: umbra::sim::reconstruct::CG_TOL,
+            side: None,
         };
         let want = d2.solve(&ys, 0.0).x_hat;
         close(&d.solve(&ys, 0.0).x_hat, &want, 1e-9) && close(&forced_cg.solve(&ys, 0.0).x_hat, &want, 1e-7)
@@ -375,7 +481,11 @@ fn every_example_scene_runs_and_beats_its_prior() {
             let out = umbra::sim::run::run(&s).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
             let r = &out.report;
             assert!(r.mse_per_pixel.0 < r.prior_variance_per_pixel, "{}: {r:?}", p.display());
-            assert!(r.mi_bits.is_some_and(|m| m > 0.0), "{}", p.display());
+            // MI where the route computes it; on the conjugate-gradient route, convergence instead.
+            match &r.cg {
+                Some(cg) => assert!(cg.converged && r.mi_bits.is_none(), "{}: {cg:?}", p.display()),
+                None => assert!(r.mi_bits.is_some_and(|m| m > 0.0), "{}", p.display()),
+            }
             count += 1;
         }
     }
@@ -623,4 +733,100 @@ fn npy_and_tiff_scenes_and_saved_arrays() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("row 1, column 3"));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Conjugate gradients reports its true residual and whether it converged; a run on the CG
+/// route carries that status in its report.
+#[test]
+fn conjugate_gradients_report_residual_and_convergence() {
+    use umbra::sim::reconstruct::conjugate_gradient;
+    let n = 40;
+    let a = nalgebra::DMatrix::from_fn(n, n, |i, j| 1.0 / (1.0 + (i as f64 - j as f64).abs()));
+    let s = &a * a.transpose() + nalgebra::DMatrix::identity(n, n) * 1e-3;
+    let b: Vec<f64> = (0..n).map(|i| (i as f64).sin()).collect();
+    let apply = |v: &[f64]| (&s * nalgebra::DVector::from_column_slice(v)).as_slice().to_vec();
+    let (x, st) = conjugate_gradient(apply, &b, 1e-10, 1000);
+    let res = nalgebra::DVector::from_column_slice(&b) - &s * nalgebra::DVector::from_column_slice(&x);
+    let rel = res.norm() / nalgebra::DVector::from_column_slice(&b).norm();
+    assert!(
+        (st.relative_residual - rel).abs() <= 1e-3 * rel + 1e-15,
+        "{st:?} vs {rel}"
+    );
+    assert!(
+        st.converged && st.iterations > 0 && st.relative_residual <= 1e-9,
+        "{st:?}"
+    );
+    // Two iterations cannot reach 1e-14 on this ill-conditioned system: reported, not hidden.
+    let (_, st) = conjugate_gradient(apply, &b, 1e-14, 2);
+    assert!(
+        !st.converged && st.iterations == 2 && st.relative_residual > 1e-13,
+        "{st:?}"
+    );
+    // A 1D off-halfway scene beyond the direct solver's size goes by CG and reports it.
+    let scene = SceneFile::parse(
+        "[occluder]\nkind = \"random\"\np = 0.5\nrepeat = false\n[noise]\ntheta = 10.0\n[run]\nn = 4000\nsamples = 1\n[geometry]\ndepth = 0.3\n",
+        Path::new("."),
+    )
+    .unwrap();
+    let out = umbra::sim::run::run(&scene).unwrap();
+    let cg = out.report.cg.expect("the CG route reports its status");
+    assert_eq!(out.report.route, "conjugate gradients");
+    assert!(cg.converged && cg.relative_residual <= 10.0 * cg.tolerance, "{cg:?}");
+}
+
+/// The 2D convolution windows the planner uses: at halfway they are the tensor operator of
+/// `tensor_entry` (non-repeating and repeating), and off halfway a rank-1 mask gives the
+/// Kronecker product of the two 1D stretched Toeplitz operators.
+#[test]
+fn convolution_windows_match_the_tensor_and_stretched_operators() {
+    use umbra::sim::plan::{conv_window_2d, tensor_entry};
+    for n in [2usize, 3, 5, 6] {
+        for repeat in [false, true] {
+            let side = if repeat { n } else { 2 * n - 1 };
+            let cells: Vec<f64> = (0..side * side)
+                .map(|q| ((q * 7 + q / 3) % 5 < 2) as u8 as f64)
+                .collect();
+            let d = conv_window_2d(&cells, n, repeat, n, n).unwrap().to_dense().unwrap();
+            // A repeating mask reads period cell (j - i - 1) mod n along each axis, as the
+            // planner's 2D circulant (and the 1D circulant) do; a finite one tensor_entry's cell.
+            let want = if repeat {
+                let m2: Vec<f64> = (0..n * n)
+                    .map(|q| cells[((q / n + n - 1) % n) * n + (q % n + n - 1) % n])
+                    .collect();
+                Operator::Circulant2D {
+                    rows: n,
+                    cols: n,
+                    mask: m2,
+                }
+                .to_dense()
+                .unwrap()
+            } else {
+                nalgebra::DMatrix::from_fn(n * n, n * n, |i, j| {
+                    tensor_entry(&cells, n, false, i, j) / (n * n) as f64
+                })
+            };
+            assert!((&d - &want).abs().max() < 1e-14, "n = {n}, repeat = {repeat}");
+        }
+        // Off halfway, a rank-1 non-repeating mask a b^T: the stretched 2D operator is U (x) V.
+        let l = 2 * n - 1;
+        let a: Vec<f64> = (0..l).map(|k| ((k * 5) % 3 != 0) as u8 as f64).collect();
+        let b: Vec<f64> = (0..l).map(|k| ((k * 3) % 4 < 2) as u8 as f64).collect();
+        let cells: Vec<f64> = a.iter().flat_map(|&x| b.iter().map(move |&y| x * y)).collect();
+        for ns in 1..2 * n {
+            let no = 2 * n - ns;
+            let d = conv_window_2d(&cells, n, false, ns, no).unwrap().to_dense().unwrap();
+            let t = |c: &[f64]| {
+                Operator::Toeplitz {
+                    rows: no,
+                    cols: ns,
+                    c: c.to_vec(),
+                    scale: 1.0 / ns as f64,
+                }
+                .to_dense()
+                .unwrap()
+            };
+            let want = t(&a).kronecker(&t(&b));
+            assert!((&d - &want).abs().max() < 1e-14, "n = {n}, ns = {ns}");
+        }
+    }
 }

@@ -274,6 +274,7 @@ pub fn measure_with(progress: &mut dyn FnMut(usize, &str)) -> Result<Vec<Table>,
             prior: prior.clone(),
             sigma2,
             tol,
+            side: None,
         };
         let (x, secs) = time(|| cg.solve(&y, 0.0).x_hat);
         let err = x.iter().zip(&direct).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt() / dref;

@@ -145,6 +145,15 @@ pub fn run(a: Args) -> i32 {
             outln!("PSNR            undefined (the first scene sample has one value, or its reconstruction is exact)")
         }
     }
+    if let Some(c) = &r.cg {
+        outln!(
+            "CG              {} in {} iterations (worst sample): relative residual {:.2e}, tolerance {:.0e}",
+            if c.converged { "converged" } else { "NOT converged" },
+            c.iterations,
+            c.relative_residual,
+            c.tolerance
+        );
+    }
     match r.mi_bits {
         Some(m) => outln!("MI              {m:.4} bits (thesis convention)"),
         None => outln!("MI              not computed on the conjugate-gradient route"),

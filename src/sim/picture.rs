@@ -147,8 +147,10 @@ pub fn line_panels(
     encode(rgb, w, h)
 }
 
-/// PNG bytes of `n x n` greyscale images side by side, each titled, all on the grey scale
-/// `levels` (black, white), with a colour bar labelled with the scale's ends.
+/// PNG bytes of square greyscale images side by side (panel `p` of `m_p^2` values is drawn as
+/// `m_p x m_p`, all panels at the display size of an `n x n` one, so a stretched scene and its
+/// observation line up), each titled, all on the grey scale `levels` (black, white), with a
+/// colour bar labelled with the scale's ends.
 pub fn image_panels(n: usize, panels: &[Panel], levels: (f64, f64)) -> Result<Vec<u8>, String> {
     crate::plot::ensure_font();
     let cell = (240 / n.max(1)).max(1) as i32;
@@ -180,11 +182,16 @@ pub fn image_panels(n: usize, panels: &[Panel], levels: (f64, f64)) -> Result<Ve
                 ))
                 .map_err(err)?;
             }
-            for (q, &v) in panel.values.iter().enumerate().take(n * n) {
-                let (r, c) = ((q / n) as i32, (q % n) as i32);
-                let (px, py) = (x0 + c * cell, top + r * cell);
-                root.draw(&Rectangle::new([(px, py), (px + cell, py + cell)], grey(v).filled()))
-                    .map_err(err)?;
+            let m = square_side(panel.values.len()).unwrap_or(n).max(1);
+            let at = |k: usize| (k as f64 * side as f64 / m as f64).round() as i32;
+            for (q, &v) in panel.values.iter().enumerate().take(m * m) {
+                let (r, c) = (q / m, q % m);
+                let (px, py) = (x0 + at(c), top + at(r));
+                root.draw(&Rectangle::new(
+                    [(px, py), (x0 + at(c + 1), top + at(r + 1))],
+                    grey(v).filled(),
+                ))
+                .map_err(err)?;
             }
             root.draw(&Rectangle::new([(x0 - 1, top - 1), (x0 + side, top + side)], BLACK))
                 .map_err(err)?;
@@ -211,6 +218,12 @@ pub fn image_panels(n: usize, panels: &[Panel], levels: (f64, f64)) -> Result<Ve
     encode(rgb, w, h)
 }
 
+/// `m` with `m^2 = len`, if `len` is a square.
+fn square_side(len: usize) -> Option<usize> {
+    let m = (len as f64).sqrt().round() as usize;
+    (m * m == len).then_some(m)
+}
+
 fn encode(rgb: Vec<u8>, w: u32, h: u32) -> Result<Vec<u8>, String> {
     let img = image::RgbImage::from_raw(w, h, rgb).ok_or("image buffer of the wrong size")?;
     let mut out = std::io::Cursor::new(Vec::new());
@@ -222,7 +235,7 @@ fn encode(rgb: Vec<u8>, w: u32, h: u32) -> Result<Vec<u8>, String> {
 pub fn run_picture(n: usize, two_d: bool, t: &super::run::Traces) -> Result<Vec<u8>, String> {
     let mse = mse_per_pixel(&t.reconstruction, &t.scene);
     let recon_title = format!("reconstruction: MSE {} per pixel", short(mse));
-    if two_d && t.scene.len() == n * n && t.observation.len() == n * n {
+    if two_d && square_side(t.scene.len()).is_some() && square_side(t.observation.len()).is_some() {
         // Scene and reconstruction share the scene's grey scale (one colour bar); the
         // observation, on a scale of its own, is mapped linearly onto it and its title gives its
         // own range.

@@ -232,6 +232,41 @@ pub fn tensor_entry<T: Copy>(cells: &[T], n: usize, repeat: bool, i: usize, j: u
     }
 }
 
+/// The 2D operator of a `side x side` mask (`side = n` repeating, `2n - 1` otherwise) seen from
+/// an `ns x ns` scene on an `no x no` sensor, `ns + no = 2n` (halfway: `ns = no = n`):
+/// `Y[i] = (1/ns^2) sum_j M[j - i + no - 1] X[j]` (2D indices; `M` periodically extended for a
+/// repeating mask), which is the window at `(ns - 1, ns - 1)` of the full linear convolution of
+/// `X` with the flipped `M`. Matches [`tensor_entry`] at halfway (tested).
+pub fn conv_window_2d(cells: &[f64], n: usize, repeat: bool, ns: usize, no: usize) -> Result<Operator, SceneError> {
+    let l = 2 * n - 1;
+    let side = if repeat { n } else { l };
+    // Flipped (and, when repeating, periodically extended) mask of side 2n - 1.
+    let m: Vec<f64> = (0..l * l)
+        .map(|q| {
+            let (a, b) = (l - 1 - q / l, l - 1 - q % l);
+            if repeat {
+                cells[(a % n) * side + b % n]
+            } else {
+                cells[a * side + b]
+            }
+        })
+        .collect();
+    let conv = super::operator::Conv2D::new(
+        (ns, ns),
+        (l, l),
+        m,
+        super::operator::ConvOutput::Window {
+            row: ns - 1,
+            col: ns - 1,
+            rows: no,
+            cols: no,
+        },
+        1.0 / (ns * ns) as f64,
+    )
+    .map_err(SceneError)?;
+    Ok(Operator::Conv2D(conv))
+}
+
 /// The halfway, paraxial 1D operator of `cells` (`n` repeating or `2n - 1`).
 pub fn halfway_1d(cells: &[f64], n: usize, repeat: bool) -> Operator {
     if repeat {
@@ -264,6 +299,39 @@ pub fn point_sampled(
         let (sj, xi) = (scene_pos(j, n), obs_pos(i, n));
         let g = distance.map_or(1.0, |d| falloff(sj, xi, d));
         o(cell(crossing(sj, xi, f), n)) * g / n as f64
+    }))
+}
+
+/// The point-sampled 2D operator of a `side x side` mask at fraction `f` of the way to the
+/// scene, with the near-field falloff of a Lambertian scene seen by a flat sensor at distance
+/// `D`: `(D^2 / (D^2 + |s - x|^2))^2` (the square of flatland's factor: inverse-square spreading
+/// and the two obliquity cosines; `docs/conventions.md`). Dense, `n^2 x n^2`: the falloff
+/// depends on `s - x` and the mask on `(1 - f) x + f s`, so no convolution represents it.
+pub fn point_sampled_2d(
+    cells: &[f64],
+    n: usize,
+    repeat: bool,
+    f: f64,
+    distance: Option<f64>,
+) -> Result<DMatrix<f64>, SceneError> {
+    check_dense(n * n, n * n).map_err(SceneError)?;
+    let side = if repeat { n } else { 2 * n - 1 };
+    let o = |a: usize, b: usize| {
+        if repeat {
+            cells[(a % n) * side + b % n]
+        } else {
+            cells[a * side + b]
+        }
+    };
+    Ok(DMatrix::from_fn(n * n, n * n, |i, j| {
+        let (s1, s2) = (scene_pos(j / n, n), scene_pos(j % n, n));
+        let (x1, x2) = (obs_pos(i / n, n), obs_pos(i % n, n));
+        let g = distance.map_or(1.0, |d| {
+            let d2 = d * d;
+            let r2 = (s1 - x1).powi(2) + (s2 - x2).powi(2);
+            (d2 / (d2 + r2)).powi(2)
+        });
+        o(cell(crossing(s1, x1, f), n), cell(crossing(s2, x2, f), n)) * g / (n * n) as f64
     }))
 }
 
@@ -313,8 +381,13 @@ pub fn plan(s: &SceneFile) -> Result<Plan, SceneError> {
         },
     ];
     if g.dimension == 2 {
-        if near || off || planes > 1 {
-            return Err(err("2D scenes are simulated halfway, paraxial and planar only: set geometry.depth = 0.5, a distance beyond the paraxial tolerance and no extra scene planes (or use dimension = 1)"));
+        if planes > 1 {
+            return Err(err(
+                "2D scenes are simulated with one scene plane (off halfway, non-repeating masks and near-field falloff are supported in 2D): remove geometry.extra_scene_distances, or use dimension = 1 for several planes",
+            ));
+        }
+        if off && !near && g.off_halfway != "stretched" {
+            return Err(err("2D scenes off halfway use the stretched representation: set geometry.off_halfway = \"stretched\" (point sampling is 1D only)"));
         }
         let cells = mask_2d(s)?;
         let side = if repeat { n } else { 2 * n - 1 };
@@ -329,7 +402,31 @@ pub fn plan(s: &SceneFile) -> Result<Plan, SceneError> {
                 "the 0/1 mask matrix has rank > 1".into()
             },
         });
-        let (operator, why) = if let Some((r, c)) = r1 {
+        let (ns, no) = if off && !near {
+            let ns = ((2 * n) as f64 * g.depth).round().clamp(1.0, (2 * n - 1) as f64) as usize;
+            (ns, 2 * n - ns)
+        } else {
+            (n, n)
+        };
+        let (operator, why) = if near {
+            (
+                Operator::Dense(point_sampled_2d(&cells, n, repeat, g.depth, Some(g.distance))?),
+                format!(
+                    "dense 2D point-sampled operator: the near-field falloff (D^2/(D^2 + r^2))^2 depends on the offset s - x while the mask is read at (1 - f) x + f s, so no convolution represents their product ({} x {} entries)",
+                    n * n,
+                    n * n
+                ),
+            )
+        } else if off {
+            (
+                conv_window_2d(&cells, n, repeat, ns, no)?,
+                format!(
+                    "stretched 2D convolution (3.11 along both axes): {no} x {no} observation of a {ns} x {ns} scene, a window of the linear convolution by padded 2D FFT; depth rounded to {ns}/{} = {:.6}",
+                    2 * n,
+                    ns as f64 / (2 * n) as f64
+                ),
+            )
+        } else if let Some((r, c)) = r1 {
             (
                 Operator::Separable {
                     u: Box::new(halfway_1d(&r, n, repeat)),
@@ -356,21 +453,17 @@ pub fn plan(s: &SceneFile) -> Result<Plan, SceneError> {
                 "2D circulant: diagonalised by the 2D FFT".into(),
             )
         } else {
-            check_dense(n * n, n * n).map_err(SceneError)?;
-            let a = DMatrix::from_fn(n * n, n * n, |i, j| {
-                tensor_entry(&cells, n, false, i, j) / (n * n) as f64
-            });
             (
-                Operator::Dense(a),
-                "dense: a non-repeating 2D mask of rank > 1 has no cheaper exact form here".into(),
+                conv_window_2d(&cells, n, false, n, n)?,
+                "2D linear convolution: a non-repeating 2D mask halfway is the central n x n window of the full convolution, by padded 2D FFT (no dense matrix)".into(),
             )
         };
         return Ok(Plan {
             effects,
             operator,
             representation: why,
-            n_scene: n,
-            n_obs: n,
+            n_scene: ns,
+            n_obs: no,
             planes: 1,
             p,
             n,

@@ -90,6 +90,16 @@ impl ScenePrior {
         b.iter().map(|z| z.re).collect()
     }
 
+    /// `Q v` for one `side x side` image (2D FFT with [`ScenePrior::spectrum_2d`]).
+    pub fn apply_2d(&self, v: &[f64], side: usize) -> Vec<f64> {
+        let d = self.spectrum_2d(side);
+        let mut b = fft::complex(v);
+        fft::forward_2d(&mut b, side, side);
+        b.iter_mut().zip(&d).for_each(|(z, dk)| *z *= dk);
+        fft::inverse_2d(&mut b, side, side);
+        b.iter().map(|z| z.re).collect()
+    }
+
     /// One sample of `planes` planes of `n` pixels (1D) or one `n x n` image (`two_d`), from
     /// stream `stream` of `seed`.
     pub fn sample(&self, n: usize, planes: usize, two_d: bool, seed: u64, stream: u64) -> Vec<f64> {

@@ -24,6 +24,23 @@ pub struct Solved {
     pub x_hat: Vec<f64>,
     /// Which route was used.
     pub route: &'static str,
+    /// How the conjugate-gradient route ended (`None` on the direct routes).
+    pub cg: Option<CgStatus>,
+}
+
+/// How a conjugate-gradient solve ended: iterations, the true relative residual
+/// `||b - S x|| / ||b||` (recomputed at the end, not the recursively updated one), the
+/// tolerance asked for, and whether the residual met it.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct CgStatus {
+    /// Iterations taken.
+    pub iterations: usize,
+    /// `||b - S x|| / ||b||` of the returned `x`.
+    pub relative_residual: f64,
+    /// The stopping tolerance.
+    pub tolerance: f64,
+    /// `relative_residual <= tolerance` (to a factor 10 allowing for the final recomputation).
+    pub converged: bool,
 }
 
 /// The operator's thesis-convention MI (bits) and expected squared error (sum over scene
@@ -87,6 +104,8 @@ pub enum Reconstructor<'a> {
         sigma2: f64,
         /// Relative residual at which to stop ([`CG_TOL`] by default).
         tol: f64,
+        /// Image side for 2D (`None` in 1D).
+        side: Option<usize>,
     },
 }
 
@@ -100,20 +119,43 @@ fn plane_sizes(op: &Operator) -> Vec<usize> {
     }
 }
 
-/// Apply the (block-diagonal, one block per plane) prior covariance.
-fn q_apply(prior: &ScenePrior, op: &Operator, v: &[f64]) -> Vec<f64> {
+/// Apply the (block-diagonal, one block per plane) prior covariance; a plane of `side^2`
+/// pixels in a 2D run (`side` given) takes the 2D covariance.
+fn q_apply(prior: &ScenePrior, op: &Operator, v: &[f64], side: Option<usize>) -> Vec<f64> {
     let mut out = Vec::with_capacity(v.len());
     let mut off = 0;
     for len in plane_sizes(op) {
-        out.extend(prior.apply(&v[off..off + len]));
+        let plane = &v[off..off + len];
+        match image_side(len, side) {
+            Some(s) => out.extend(prior.apply_2d(plane, s)),
+            None => out.extend(prior.apply(plane)),
+        }
         off += len;
     }
     out
 }
 
-/// The dense prior covariance of one plane of `n` pixels.
-fn q_dense(prior: &ScenePrior, n: usize) -> DMatrix<f64> {
-    crate::info::dense::circulant_from_spectrum(&prior.spectrum(n))
+/// The side of a plane of `len` pixels in a 2D run: the square root when it is a square.
+fn image_side(len: usize, side: Option<usize>) -> Option<usize> {
+    side?;
+    let s = (len as f64).sqrt().round() as usize;
+    (s * s == len).then_some(s)
+}
+
+/// The dense prior covariance of one plane of `n` pixels (1D), or of a `side x side` image in
+/// a 2D run: the block-circulant matrix of the 2D spectrum.
+fn q_dense(prior: &ScenePrior, n: usize, side: Option<usize>) -> DMatrix<f64> {
+    let Some(s) = image_side(n, side) else {
+        return crate::info::dense::circulant_from_spectrum(&prior.spectrum(n));
+    };
+    // Column 0 of Q is the inverse 2D DFT of the spectrum; Q[(i1, j1), (i2, j2)] depends on the
+    // differences modulo the side.
+    let mut c = fft::complex(&prior.spectrum_2d(s));
+    fft::inverse_2d(&mut c, s, s);
+    DMatrix::from_fn(n, n, |p, q| {
+        let (i1, j1, i2, j2) = (p / s, p % s, q / s, q % s);
+        c[((i1 + s - i2) % s) * s + (j1 + s - j2) % s].re
+    })
 }
 
 impl<'a> Reconstructor<'a> {
@@ -143,6 +185,7 @@ impl<'a> Reconstructor<'a> {
                         ..prior.clone()
                     },
                     u.cols(),
+                    None,
                 );
                 let theta = prior.variance;
                 let s1 = SymmetricEigen::new(&ud * &q1 * ud.transpose());
@@ -175,7 +218,7 @@ impl<'a> Reconstructor<'a> {
                 let mut q = DMatrix::zeros(op.cols(), op.cols());
                 let mut off = 0;
                 for len in sizes {
-                    q.view_mut((off, off), (len, len)).copy_from(&q_dense(prior, len));
+                    q.view_mut((off, off), (len, len)).copy_from(&q_dense(prior, len, side));
                     off += len;
                 }
                 let qat = &q * a.transpose();
@@ -200,6 +243,7 @@ impl<'a> Reconstructor<'a> {
                 prior: prior.clone(),
                 sigma2,
                 tol: CG_TOL,
+                side,
             }),
         }
     }
@@ -265,6 +309,7 @@ impl<'a> Reconstructor<'a> {
         let mean = vec![mu; op.cols()];
         let am = op.apply(&mean);
         let r: Vec<f64> = y.iter().zip(&am).map(|(a, b)| a - b).collect();
+        let mut cg = None;
         let x: Vec<f64> = match self {
             Self::Wiener { gains, side, .. } => {
                 let mut b = fft::complex(&r);
@@ -302,18 +347,26 @@ impl<'a> Reconstructor<'a> {
                 out
             }
             Self::Direct { qat, chol, .. } => (qat * chol.solve(&DVector::from_vec(r))).as_slice().to_vec(),
-            Self::Cg { op, prior, sigma2, tol } => {
+            Self::Cg {
+                op,
+                prior,
+                sigma2,
+                tol,
+                side,
+            } => {
                 let s = |v: &[f64]| -> Vec<f64> {
-                    let t = q_apply(prior, op, &op.apply_t(v));
+                    let t = q_apply(prior, op, &op.apply_t(v), *side);
                     op.apply(&t).iter().zip(v).map(|(a, b)| a + sigma2 * b).collect()
                 };
-                let w = conjugate_gradient(s, &r, *tol, 10 * op.rows().max(100));
-                q_apply(prior, op, &op.apply_t(&w))
+                let (w, status) = conjugate_gradient(s, &r, *tol, 10 * op.rows().max(100));
+                cg = Some(status);
+                q_apply(prior, op, &op.apply_t(&w), *side)
             }
         };
         Solved {
             x_hat: x.iter().map(|v| v + mu).collect(),
             route: self.route(),
+            cg,
         }
     }
 
@@ -324,18 +377,26 @@ impl<'a> Reconstructor<'a> {
     }
 }
 
-/// Conjugate gradients for the SPD map `s`: stops at relative residual `tol` or `max_iter`.
-pub fn conjugate_gradient(s: impl Fn(&[f64]) -> Vec<f64>, b: &[f64], tol: f64, max_iter: usize) -> Vec<f64> {
+/// Conjugate gradients for the SPD map `s`: stops at relative residual `tol` or `max_iter`,
+/// and reports how it ended ([`CgStatus`], one extra product to recompute the residual).
+pub fn conjugate_gradient(
+    s: impl Fn(&[f64]) -> Vec<f64>,
+    b: &[f64],
+    tol: f64,
+    max_iter: usize,
+) -> (Vec<f64>, CgStatus) {
     let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
     let mut x = vec![0.0; b.len()];
     let mut r = b.to_vec();
     let mut p = r.clone();
     let mut rr = dot(&r, &r);
     let stop = tol * tol * dot(b, b);
+    let mut iterations = 0;
     for _ in 0..max_iter {
         if rr <= stop {
             break;
         }
+        iterations += 1;
         let sp = s(&p);
         let alpha = rr / dot(&p, &sp);
         for i in 0..x.len() {
@@ -349,5 +410,21 @@ pub fn conjugate_gradient(s: impl Fn(&[f64]) -> Vec<f64>, b: &[f64], tol: f64, m
             p[i] = r[i] + beta * p[i];
         }
     }
-    x
+    let bb = dot(b, b);
+    let relative_residual = if bb == 0.0 {
+        0.0
+    } else {
+        let sx = s(&x);
+        let res: Vec<f64> = b.iter().zip(&sx).map(|(a, c)| a - c).collect();
+        (dot(&res, &res) / bb).sqrt()
+    };
+    (
+        x,
+        CgStatus {
+            iterations,
+            relative_residual,
+            tolerance: tol,
+            converged: relative_residual <= 10.0 * tol,
+        },
+    )
 }

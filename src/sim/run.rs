@@ -33,6 +33,9 @@ pub struct RunReport {
     pub mi_bits: Option<f64>,
     /// Noise variance per observation pixel.
     pub sigma2: f64,
+    /// On the conjugate-gradient route: the worst of the samples' solves (most iterations,
+    /// largest true relative residual, converged only if every solve did).
+    pub cg: Option<crate::sim::reconstruct::CgStatus>,
 }
 
 /// The first sample's vectors, for pictures.
@@ -203,10 +206,13 @@ pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Out
     let n = s.run.n;
     let two_d = s.geometry.dimension == 2;
     let theta = s.theta();
+    // A stretched scene pixel covers (n_s / n)^dim nominal pixels (thesis 3.11): its variance
+    // scales with its area (docs/conventions.md).
+    let stretch = pl.n_scene as f64 / n as f64;
     let prior = ScenePrior::new(
         &s.scene.prior,
         s.scene.beta,
-        theta * pl.n_scene as f64 / n as f64,
+        theta * if two_d { stretch * stretch } else { stretch },
         s.scene.mean,
     )
     .map_err(SceneError)?;
@@ -217,18 +223,19 @@ pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Out
         (pl.n_obs, n)
     };
     let sigma2 = (s.noise.w + pl.p * s.noise.j) * n_obs as f64 / (n_nom * n_nom) as f64;
-    let rec = Reconstructor::new(&pl.operator, &prior, sigma2, two_d.then_some(n)).map_err(SceneError)?;
+    let rec = Reconstructor::new(&pl.operator, &prior, sigma2, two_d.then_some(pl.n_scene)).map_err(SceneError)?;
     let done = match cp {
         Some(c) => load_checkpoint(c)?,
         None => vec![],
     };
     let image = match &s.scene.image {
-        Some(p) => Some(image_scene(p, n, two_d, &prior)?),
+        Some(p) => Some(image_scene(p, pl.n_scene, two_d, &prior)?),
         None => None,
     };
     let mut errs: Vec<f64> = done.clone();
     let mut first: Option<Traces> = None;
     let mut last_save = std::time::Instant::now();
+    let mut cg: Option<crate::sim::reconstruct::CgStatus> = None;
     for k in 0..s.run.samples {
         if k > 0 && k < done.len() {
             continue;
@@ -241,7 +248,19 @@ pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Out
         let ax = pl.operator.apply(&x);
         let z = noise(ax.len(), sigma2, s.run.seed, 2 * k as u64 + 2);
         let y: Vec<f64> = ax.iter().zip(&z).map(|(a, b)| a + b).collect();
-        let xh = rec.solve(&y, prior.mean).x_hat;
+        let solved = rec.solve(&y, prior.mean);
+        if let Some(st) = solved.cg {
+            cg = Some(match cg {
+                None => st,
+                Some(w) => crate::sim::reconstruct::CgStatus {
+                    iterations: w.iterations.max(st.iterations),
+                    relative_residual: w.relative_residual.max(st.relative_residual),
+                    tolerance: st.tolerance,
+                    converged: w.converged && st.converged,
+                },
+            });
+        }
+        let xh = solved.x_hat;
         let mse = xh.iter().zip(&x).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / x.len() as f64;
         if !mse.is_finite() {
             return Err(SceneError(
@@ -301,13 +320,14 @@ pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Out
         mse_per_pixel: (m, hw),
         expected_mse_per_pixel: figs.expected_sse.map(|e| e / pl.operator.cols() as f64),
         prior_variance_per_pixel: if two_d {
-            prior.spectrum_2d(n).iter().sum::<f64>() / (n * n) as f64
+            prior.spectrum_2d(pl.n_scene).iter().sum::<f64>() / (pl.n_scene * pl.n_scene) as f64
         } else {
             prior.spectrum(pl.n_scene).iter().sum::<f64>() / pl.n_scene as f64
         },
         psnr_db: (range > 0.0 && mse0 > 0.0).then(|| 10.0 * (range * range / mse0).log10()),
         mi_bits: figs.mi_bits,
         sigma2,
+        cg,
     };
     Ok(Outcome {
         plan: pl,

@@ -1,0 +1,202 @@
+//! 2D linear (non-periodic) convolution of a scene with an occluder: the shadow of a finite 2D
+//! occluder on a finite sensor (thesis 3.17 without the periodic extension; chapter 4's
+//! cameras). `Y = scale (M * X)` with output `Full` (`(sr + mr - 1) x (sc + mc - 1)`, every
+//! pixel the shadow touches) or `Valid` (`(sr - mr + 1) x (sc - mc + 1)`, the pixels that see
+//! the whole occluder). Products by zero-padded 2D FFT with the occluder's spectrum cached:
+//! exact to rounding (about `1e-15` of the largest output, relative).
+
+use rustfft::num_complex::Complex64;
+use serde::Serialize;
+
+use crate::fft;
+
+/// Which part of the full convolution is observed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ConvOutput {
+    /// Every pixel the shadow reaches: `(sr + mr - 1) x (sc + mc - 1)`.
+    Full,
+    /// Only pixels that see the whole occluder: `(sr - mr + 1) x (sc - mc + 1)`.
+    Valid,
+    /// A `rows x cols` window of the full output starting at `(row, col)` (the halfway and
+    /// stretched operators of a finite 2D mask are such windows).
+    Window {
+        /// First row in the full output.
+        row: usize,
+        /// First column.
+        col: usize,
+        /// Rows.
+        rows: usize,
+        /// Columns.
+        cols: usize,
+    },
+}
+
+/// The convolution with its cached padded spectrum.
+#[derive(Debug, Clone)]
+pub struct Conv2D {
+    /// Scene shape `(sr, sc)`.
+    pub scene: (usize, usize),
+    /// Occluder shape `(mr, mc)`.
+    pub occluder: (usize, usize),
+    /// Occluder, row-major.
+    pub mask: Vec<f64>,
+    /// Output part.
+    pub output: ConvOutput,
+    /// Overall factor.
+    pub scale: f64,
+    pad: (usize, usize),
+    spectrum: std::sync::Arc<Vec<Complex64>>,
+}
+
+impl Conv2D {
+    /// The convolution of an `sr x sc` scene with the `mr x mc` occluder `mask`; `Valid` needs
+    /// the scene at least as large as the occluder along both axes.
+    pub fn new(
+        scene: (usize, usize),
+        occluder: (usize, usize),
+        mask: Vec<f64>,
+        output: ConvOutput,
+        scale: f64,
+    ) -> Result<Conv2D, String> {
+        let ((sr, sc), (mr, mc)) = (scene, occluder);
+        if sr == 0 || sc == 0 || mr == 0 || mc == 0 {
+            return Err(format!(
+                "a 2D convolution needs non-empty shapes, got scene {sr} x {sc} and occluder {mr} x {mc}"
+            ));
+        }
+        if mask.len() != mr * mc {
+            return Err(format!("{} occluder cells do not fill {mr} x {mc}", mask.len()));
+        }
+        if output == ConvOutput::Valid && (sr < mr || sc < mc) {
+            return Err(format!(
+                "a valid convolution needs the scene ({sr} x {sc}) at least as large as the occluder ({mr} x {mc}); use the full output"
+            ));
+        }
+        if let ConvOutput::Window { row, col, rows, cols } = output {
+            if rows == 0 || cols == 0 || row + rows > sr + mr - 1 || col + cols > sc + mc - 1 {
+                return Err(format!(
+                    "a {rows} x {cols} window at ({row}, {col}) does not fit the full {} x {} output",
+                    sr + mr - 1,
+                    sc + mc - 1
+                ));
+            }
+        }
+        if !scale.is_finite() {
+            return Err(format!("scale = {scale}: a finite number is needed"));
+        }
+        let pad = (fft::good_size(sr + mr - 1), fft::good_size(sc + mc - 1));
+        let spectrum = std::sync::Arc::new(padded_spectrum(&mask, occluder, pad));
+        Ok(Conv2D {
+            scene,
+            occluder,
+            mask,
+            output,
+            scale,
+            pad,
+            spectrum,
+        })
+    }
+
+    /// Output shape.
+    pub fn out_shape(&self) -> (usize, usize) {
+        let ((sr, sc), (mr, mc)) = (self.scene, self.occluder);
+        match self.output {
+            ConvOutput::Full => (sr + mr - 1, sc + mc - 1),
+            ConvOutput::Valid => (sr - mr + 1, sc - mc + 1),
+            ConvOutput::Window { rows, cols, .. } => (rows, cols),
+        }
+    }
+
+    /// Where the output starts in the full convolution.
+    fn offset(&self) -> (usize, usize) {
+        match self.output {
+            ConvOutput::Full => (0, 0),
+            ConvOutput::Valid => (self.occluder.0 - 1, self.occluder.1 - 1),
+            ConvOutput::Window { row, col, .. } => (row, col),
+        }
+    }
+
+    /// `A x`.
+    pub fn apply(&self, x: &[f64]) -> Vec<f64> {
+        let mut buf = embed(x, self.scene, (0, 0), self.pad);
+        fft::forward_2d(&mut buf, self.pad.0, self.pad.1);
+        for (z, m) in buf.iter_mut().zip(self.spectrum.iter()) {
+            *z *= m;
+        }
+        fft::inverse_2d(&mut buf, self.pad.0, self.pad.1);
+        extract(&buf, self.pad, self.offset(), self.out_shape(), self.scale)
+    }
+
+    /// `A^T y`: the correlation of `y` (placed in the full frame) with the occluder.
+    pub fn apply_t(&self, y: &[f64]) -> Vec<f64> {
+        let mut buf = embed(y, self.out_shape(), self.offset(), self.pad);
+        fft::forward_2d(&mut buf, self.pad.0, self.pad.1);
+        for (z, m) in buf.iter_mut().zip(self.spectrum.iter()) {
+            *z *= m.conj();
+        }
+        fft::inverse_2d(&mut buf, self.pad.0, self.pad.1);
+        extract(&buf, self.pad, (0, 0), self.scene, self.scale)
+    }
+
+    /// `A(m) x` for another occluder `m` of the same shape (the observation is linear in `m`).
+    pub fn apply_occluder(&self, m: &[f64], x: &[f64]) -> Vec<f64> {
+        let other = Conv2D::new(self.scene, self.occluder, m.to_vec(), self.output, self.scale)
+            .expect("same shapes as a valid operator");
+        other.apply(x)
+    }
+
+    /// The adjoint of `m -> A(m) x` applied to `y`: `G[a, b] = scale sum_ij Y[i, j] X[i - a, j - b]`
+    /// (the full-frame `Y`), an `mr x mc` array.
+    pub fn occluder_adjoint(&self, x: &[f64], y: &[f64]) -> Vec<f64> {
+        let mut fy = embed(y, self.out_shape(), self.offset(), self.pad);
+        let mut fx = embed(x, self.scene, (0, 0), self.pad);
+        fft::forward_2d(&mut fy, self.pad.0, self.pad.1);
+        fft::forward_2d(&mut fx, self.pad.0, self.pad.1);
+        for (a, b) in fy.iter_mut().zip(&fx) {
+            *a *= b.conj();
+        }
+        fft::inverse_2d(&mut fy, self.pad.0, self.pad.1);
+        extract(&fy, self.pad, (0, 0), self.occluder, self.scale)
+    }
+
+    /// Cost of one product: two 2D FFTs of the padded size (the occluder's is cached).
+    pub fn cost(&self) -> super::Cost {
+        super::Cost::fft(self.pad.0 * self.pad.1, 2)
+    }
+}
+
+fn padded_spectrum(mask: &[f64], shape: (usize, usize), pad: (usize, usize)) -> Vec<Complex64> {
+    let mut buf = embed(mask, shape, (0, 0), pad);
+    fft::forward_2d(&mut buf, pad.0, pad.1);
+    buf
+}
+
+/// `a` (row-major `shape`) at `offset` in a zero `pad` frame.
+fn embed(a: &[f64], shape: (usize, usize), offset: (usize, usize), pad: (usize, usize)) -> Vec<Complex64> {
+    let mut buf = vec![Complex64::new(0.0, 0.0); pad.0 * pad.1];
+    for r in 0..shape.0 {
+        let row = &a[r * shape.1..(r + 1) * shape.1];
+        let base = (r + offset.0) * pad.1 + offset.1;
+        for (z, &v) in buf[base..base + shape.1].iter_mut().zip(row) {
+            z.re = v;
+        }
+    }
+    buf
+}
+
+/// The `shape` block at `offset` of a `pad` frame, real parts, times `scale`.
+fn extract(
+    buf: &[Complex64],
+    pad: (usize, usize),
+    offset: (usize, usize),
+    shape: (usize, usize),
+    scale: f64,
+) -> Vec<f64> {
+    let mut out = Vec::with_capacity(shape.0 * shape.1);
+    for r in 0..shape.0 {
+        let base = (r + offset.0) * pad.1 + offset.1;
+        out.extend(buf[base..base + shape.1].iter().map(|z| z.re * scale));
+    }
+    out
+}

@@ -1,0 +1,22 @@
+//! Any matrix: the representation of last resort (near-field falloff, point-sampled planes).
+
+use nalgebra::{DMatrix, DVector};
+
+/// `M x`, or `M^T x`.
+pub(super) fn apply(m: &DMatrix<f64>, x: &[f64], transpose: bool) -> Vec<f64> {
+    let v = DVector::from_column_slice(x);
+    if transpose {
+        m.tr_mul(&v).as_slice().to_vec()
+    } else {
+        (m * v).as_slice().to_vec()
+    }
+}
+
+/// Cost of one product: `2 r c` flops over the `8 r c` bytes of the matrix.
+pub(super) fn cost(m: &DMatrix<f64>) -> super::Cost {
+    let e = (m.nrows() * m.ncols()) as f64;
+    super::Cost {
+        flops: 2.0 * e,
+        bytes: 8.0 * e,
+    }
+}
