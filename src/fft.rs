@@ -74,19 +74,28 @@ pub fn inverse_2d(buf: &mut [Complex64], rows: usize, cols: usize) {
 }
 
 fn transform_2d(buf: &mut [Complex64], rows: usize, cols: usize, inv: bool) {
-    let pr = plan(cols, inv);
-    for r in buf.chunks_mut(cols) {
-        pr.process(r);
+    if buf.is_empty() {
+        return;
     }
+    // Every row in one call (rustfft takes a buffer of many rows).
+    plan(cols, inv).process(buf);
+    // Columns, eight at a time: gathering adjacent columns reads whole cache lines, and one
+    // call transforms all eight.
+    const W: usize = 8;
     let pc = plan(rows, inv);
-    let mut col = vec![Complex64::new(0.0, 0.0); rows];
-    for c in 0..cols {
+    let mut block = vec![Complex64::new(0.0, 0.0); rows * W];
+    for c0 in (0..cols).step_by(W) {
+        let w = W.min(cols - c0);
         for r in 0..rows {
-            col[r] = buf[r * cols + c];
+            for k in 0..w {
+                block[k * rows + r] = buf[r * cols + c0 + k];
+            }
         }
-        pc.process(&mut col);
+        pc.process(&mut block[..w * rows]);
         for r in 0..rows {
-            buf[r * cols + c] = col[r];
+            for k in 0..w {
+                buf[r * cols + c0 + k] = block[k * rows + r];
+            }
         }
     }
 }

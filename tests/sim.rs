@@ -830,3 +830,88 @@ fn convolution_windows_match_the_tensor_and_stretched_operators() {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    // For random valid scenes: exactly one rule is chosen; it is never costlier than another
+    // accepted fast candidate; a dense one is chosen only when no fast one was accepted; and
+    // every accepted candidate of the chosen shape is the same linear map (all are exact).
+    #[test]
+    fn the_planner_keeps_the_cheapest_exact_candidate(
+        two_d in any::<bool>(),
+        repeat in any::<bool>(),
+        n in 2usize..7,
+        depth_choice in 0usize..3,
+        near in any::<bool>(),
+        planes in 1usize..3,
+        point in any::<bool>(),
+        seed in 0u64..1000,
+    ) {
+        let depth = [0.5, 0.3, 0.62][depth_choice];
+        let mut text = format!(
+            "[occluder]\nkind = \"random\"\np = 0.5\nrepeat = {repeat}\n[noise]\ntheta = 10.0\n[run]\nn = {n}\nseed = {seed}\n[geometry]\ndimension = {}\ndepth = {depth}\ndistance = {}\noff_halfway = \"{}\"\n",
+            if two_d { 2 } else { 1 },
+            if near { 1.5 } else { 1e6 },
+            if point && !two_d { "point-sampled" } else { "stretched" },
+        );
+        if planes == 2 && !two_d {
+            text.push_str("extra_scene_distances = [3000000.0]\n");
+        }
+        let s = SceneFile::parse(&text, Path::new(".")).unwrap();
+        let p = match plan(&s) {
+            Ok(p) => p,
+            // A tiny random mask may come out all closed: a scene the simulator refuses.
+            Err(e) if e.0.contains("blocks every cell") => return Ok(()),
+            Err(e) => return Err(TestCaseError::fail(e.0)),
+        };
+        let chosen: Vec<_> = p.rules.iter().filter(|r| r.chosen).collect();
+        prop_assert_eq!(chosen.len(), 1);
+        let c = chosen[0];
+        for r in p.rules.iter().filter(|r| r.accepted) {
+            if !r.dense {
+                prop_assert!(!c.dense, "dense {} chosen although {} (fast) applies", c.rule, r.rule);
+                prop_assert!(c.cost.unwrap().flops <= r.cost.unwrap().flops, "{} costlier than {}", c.rule, r.rule);
+            }
+        }
+        let all = umbra::sim::plan::every_proposal(&s).unwrap();
+        let reference = p.operator.to_dense().unwrap();
+        for (name, _, prop) in &all {
+            if prop.operator.rows() == p.operator.rows() && prop.operator.cols() == p.operator.cols() {
+                let d = prop.operator.to_dense().unwrap();
+                let gap = (&d - &reference).abs().max();
+                prop_assert!(gap < 1e-12, "{name} differs from the chosen {} by {gap}", c.rule);
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    // Any window of the full convolution (the padding is the smallest period with no
+    // wrap-around into the window, scene or occluder): against the definition, and adjoints.
+    #[test]
+    fn conv2d_windows_match_the_definition(
+        sr in 1usize..8, sc in 1usize..8, mr in 1usize..7, mc in 1usize..7,
+        a in 0.0f64..1.0, b in 0.0f64..1.0, c in 0.0f64..1.0, d in 0.0f64..1.0,
+        vals in proptest::collection::vec(-2.0f64..2.0, 400),
+    ) {
+        let (fr, fc) = (sr + mr - 1, sc + mc - 1);
+        let row = ((fr - 1) as f64 * a) as usize;
+        let col = ((fc - 1) as f64 * b) as usize;
+        let rows = 1 + ((fr - row - 1) as f64 * c) as usize;
+        let cols = 1 + ((fc - col - 1) as f64 * d) as usize;
+        let (m, x) = (&vals[..mr * mc], &vals[50..50 + sr * sc]);
+        let op = Conv2D::new((sr, sc), (mr, mc), m.to_vec(), ConvOutput::Window { row, col, rows, cols }, 0.7).unwrap();
+        let full = naive_conv(x, (sr, sc), m, (mr, mc), 0.7);
+        let want: Vec<f64> = (0..rows).flat_map(|i| (0..cols).map(move |j| (i + row) * fc + j + col)).map(|q| full[q]).collect();
+        prop_assert!(close(&op.apply(x), &want, 1e-12), "window ({row}, {col}) {rows} x {cols}");
+        let y = &vals[150..150 + rows * cols];
+        let m2 = &vals[300..300 + mr * mc];
+        let o = Operator::Conv2D(op);
+        let size = norm(x) * norm(y) * (norm(m) + norm(m2)) + 1e-300;
+        prop_assert!((dot(&o.apply(x), y) - dot(x, &o.apply_t(y))).abs() <= 1e-12 * size);
+        prop_assert!((dot(&o.apply_occluder(m2, x).unwrap(), y) - dot(m2, &o.occluder_adjoint(x, y).unwrap())).abs() <= 1e-12 * size);
+    }
+}

@@ -368,6 +368,7 @@ fn explain<'py>(py: Python<'py>, scene: &Bound<'py, PyAny>) -> PyResult<Bound<'p
     let plan = umbra::sim::plan::plan(&s).map_err(value_error)?;
     let d = PyDict::new(py);
     d.set_item("effects", to_py(py, &plan.effects)?)?;
+    d.set_item("rules", to_py(py, &plan.rules)?)?;
     d.set_item("operator", plan.operator.kind())?;
     d.set_item("representation", &plan.representation)?;
     Ok(d.into_any())
@@ -381,6 +382,7 @@ fn simulate<'py>(py: Python<'py>, scene: &Bound<'py, PyAny>) -> PyResult<Bound<'
     let out = interruptible(py, move || Ok(umbra::sim::run::run(&s)?))?;
     let d = PyDict::new(py);
     d.set_item("effects", to_py(py, &out.plan.effects)?)?;
+    d.set_item("rules", to_py(py, &out.plan.rules)?)?;
     d.set_item("report", to_py(py, &out.report)?)?;
     for (name, v) in [
         ("scene", &out.traces.scene),

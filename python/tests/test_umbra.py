@@ -315,6 +315,7 @@ def test_simulate_a_file_and_the_same_scene_as_a_dict():
     assert f["scene"].dtype == np.float64 and f["observation"].ndim == 1
     e = umbra.explain(REPO / "examples" / "off-halfway.toml")
     assert any(x["name"] == "off halfway" and x["present"] for x in e["effects"])
+    assert [r["rule"] for r in e["rules"] if r["chosen"]] == ["stretched Toeplitz"]
     two = umbra.simulate(REPO / "examples" / "xor-2d.toml")
     assert two["scene"].ndim == 2
     with pytest.raises(ValueError, match="unknown field|theta"):
@@ -378,7 +379,7 @@ def test_results_equal_the_cli_json(tmp_path):
     ) | {"recommended_mask": None}
     sim = umbra.simulate(REPO / "examples" / "flat-halfway.toml")
     cli = cli_json("simulate", "examples/flat-halfway.toml", "--json")
-    assert sim["report"] == cli["report"] and sim["effects"] == cli["effects"]
+    assert sim["report"] == cli["report"] and sim["effects"] == cli["effects"] and sim["rules"] == cli["rules"]
     (v,) = umbra.verify("pinhole-mi")
     cli = cli_json("verify", "--only", "pinhole-mi", "--json")
     assert strip_times(v) == strip_times(cli[0])

@@ -78,8 +78,40 @@ pub fn run(a: Args) -> i32 {
         for e in &out.plan.effects {
             outln!("  [{}] {}: {}", if e.present { "x" } else { " " }, e.name, e.reason);
         }
+        outln!("rules (the cheapest accepted fast representation is chosen; dense only when no fast one applies):");
+        for r in &out.plan.rules {
+            let cost = r.cost.map_or(String::new(), |c| {
+                format!(
+                    ", {:.2e} flops and {:.2e} bytes per product{}",
+                    c.flops,
+                    c.bytes,
+                    if r.dense { ", dense" } else { "" }
+                )
+            });
+            outln!(
+                "  {} {:<26} {}: {}{cost}",
+                if r.chosen {
+                    "=>"
+                } else if r.accepted {
+                    " +"
+                } else {
+                    " -"
+                },
+                r.rule,
+                r.handles,
+                r.reason
+            );
+        }
         outln!("operator: {} ({})", out.plan.operator.kind(), out.plan.representation);
-        outln!("reconstruction: {}", out.report.route);
+        let sp = &out.report.solver;
+        outln!(
+            "reconstruction: {} ({}; setup {:.2e} flops, {:.2e} flops {})",
+            sp.route,
+            sp.reason,
+            sp.setup_flops,
+            sp.solve_flops,
+            sp.solve_unit
+        );
     }
     if let Some(p) = &a.png {
         if let Err(e) = umbra::sim::picture::write(p, s.run.n, s.geometry.dimension == 2, &out.traces) {
@@ -110,10 +142,12 @@ pub fn run(a: Args) -> i32 {
         #[derive(serde::Serialize)]
         struct J<'a> {
             effects: &'a [umbra::sim::plan::Effect],
+            rules: &'a [umbra::sim::plan::RuleReport],
             report: &'a umbra::sim::run::RunReport,
         }
         return print_json(&J {
             effects: &out.plan.effects,
+            rules: &out.plan.rules,
             report: &out.report,
         });
     }

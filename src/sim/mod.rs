@@ -12,10 +12,12 @@
 //! - [`run`]: sample, observe, reconstruct, measure; [`picture`]: PNG and SVG output.
 
 pub mod averaged;
+pub mod builders;
 pub mod compare;
 pub mod geometry;
 pub mod glass;
 pub mod layers;
+pub mod occluder;
 pub mod operator;
 pub mod picture;
 pub mod plan;

@@ -1,14 +1,20 @@
-//! From a scene file to the cheapest exact operator (thesis 1.3, 3.11, 3.12, 3.16, 3.18):
-//! decide which effects the geometry calls for, say why, and build the operator.
+//! The planner (thesis 1.3, 3.11, 3.12, 3.16-3.18): decide which effects a scene calls for,
+//! then ask every rule of [`RULES`] for a representation. A rule states the effect it handles
+//! and either proposes an exact operator with its [`Cost`] or refuses with its reason; the
+//! planner keeps the cheapest proposal that is not dense, and a dense one only when no fast
+//! representation applies. `umbra simulate --explain` prints every rule, accepted or refused,
+//! with its reason and cost, and the solver the reconstruction will use with its own cost.
+//!
+//! The occluder's cells come from [`super::occluder`]; the operators from [`super::builders`].
 
-use super::geometry::{cell, crossing, falloff, obs_pos, paraxial_error, scene_pos};
-use super::operator::{check_dense, Operator};
+use super::geometry::paraxial_error;
+use super::operator::{check_dense, Cost, Operator};
 use super::scene::{SceneError, SceneFile};
-use crate::families::Family;
 use nalgebra::DMatrix;
-use rand::{RngExt, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
+
+pub use super::builders::{conv_window_2d, halfway_1d, point_sampled, point_sampled_2d, rank_one, tensor_entry};
+pub use super::occluder::{mask_1d, mask_2d};
 
 /// One effect and whether it is simulated.
 #[derive(Debug, Clone, Serialize)]
@@ -44,298 +50,731 @@ pub struct Plan {
     pub mask: Vec<f64>,
     /// Side of the mask (its length in 1D).
     pub mask_side: usize,
+    /// Every rule the planner asked, in order, with its answer.
+    pub rules: Vec<RuleReport>,
+}
+
+/// One rule's answer for a scene.
+#[derive(Debug, Clone, Serialize)]
+pub struct RuleReport {
+    /// The rule.
+    pub rule: &'static str,
+    /// The effect or case it handles.
+    pub handles: &'static str,
+    /// Whether it proposed a representation.
+    pub accepted: bool,
+    /// Why it accepted or refused.
+    pub reason: String,
+    /// The cost of one product of its operator (accepted rules).
+    pub cost: Option<Cost>,
+    /// Whether the proposal is dense.
+    pub dense: bool,
+    /// Whether the planner chose it.
+    pub chosen: bool,
 }
 
 fn err(s: impl Into<String>) -> SceneError {
     SceneError(s.into())
 }
 
-/// The 1D occluder cells: `n` (repeating) or `2n - 1`.
-pub fn mask_1d(s: &SceneFile) -> Result<Vec<f64>, SceneError> {
-    let n = s.run.n;
-    let o = &s.occluder;
-    let len = if o.repeat { n } else { 2 * n - 1 };
-    let what = if o.repeat {
-        format!("a repeating mask has one period of n = {n} cells")
+/// What the rules see: the scene and the effects decided once.
+pub struct Situation<'a> {
+    /// The scene.
+    pub s: &'a SceneFile,
+    /// Nominal resolution.
+    pub n: usize,
+    /// A repeating mask.
+    pub repeat: bool,
+    /// Near-field falloff above the tolerance.
+    pub near: bool,
+    /// Occluder off halfway.
+    pub off: bool,
+    /// Scene planes.
+    pub planes: usize,
+    /// 2D scene.
+    pub two_d: bool,
+    /// The occluder cells (1D: `n` or `2n - 1`; 2D: row-major square of side `side`).
+    pub cells: &'a [f64],
+    /// Side of the 2D mask (`n` or `2n - 1`; the length in 1D).
+    pub side: usize,
+    /// The rank-1 factors of a 2D mask.
+    pub rank1: Option<(Vec<f64>, Vec<f64>)>,
+}
+
+/// What an accepting rule proposes: the operator with its scene and observation pixels (per
+/// side in 2D) and why it is exact.
+pub struct Proposal {
+    /// The operator.
+    pub operator: Operator,
+    /// Why this representation is exact here.
+    pub why: String,
+    /// Scene pixels (per plane; per side in 2D).
+    pub n_scene: usize,
+    /// Observation pixels (per side in 2D).
+    pub n_obs: usize,
+}
+
+/// A rule's answer: a proposal (built only if chosen) with its cost, or a refusal.
+pub enum Answer<'a> {
+    /// The rule applies: the cost of one product, whether it is dense, and the builder.
+    Accept {
+        /// Why it applies.
+        reason: String,
+        /// Cost of one product.
+        cost: Cost,
+        /// A dense matrix.
+        dense: bool,
+        /// Builds the proposal.
+        build: Box<dyn FnOnce() -> Result<Proposal, SceneError> + 'a>,
+    },
+    /// The rule does not apply, and why.
+    Refuse(String),
+}
+
+/// One rule of the planner.
+pub struct Rule {
+    /// Name.
+    pub name: &'static str,
+    /// The effect or case it handles.
+    pub handles: &'static str,
+    /// Its answer for a situation.
+    pub answer: for<'a> fn(&'a Situation<'a>) -> Answer<'a>,
+}
+
+fn refuse(why: impl Into<String>) -> Answer<'static> {
+    Answer::Refuse(why.into())
+}
+
+fn dense_cost(r: usize, c: usize) -> Cost {
+    let e = r as f64 * c as f64;
+    Cost {
+        flops: 2.0 * e,
+        bytes: 8.0 * e,
+    }
+}
+
+fn one_d_planar(t: &Situation) -> Option<String> {
+    if t.two_d {
+        Some("a 1D representation; the scene is 2D".into())
+    } else if t.s.glass.is_some() {
+        Some("the scene has flat glass".into())
+    } else if !t.s.extra_layer.is_empty() {
+        Some("the occluder has extra layers".into())
+    } else if t.planes > 1 {
+        Some(format!("{} scene planes", t.planes))
     } else {
-        format!("a non-repeating mask has 2n - 1 = {len} cells")
-    };
-    let cells: Vec<f64> = match o.kind.as_str() {
-        "family" => {
-            let name = o.family.as_deref().unwrap_or("");
-            let f = Family::parse(name).ok_or_else(|| {
-                err(format!(
-                    "occluder.family = {name:?} is not a known family (see `umbra families`)"
-                ))
-            })?;
-            let c = f.construct(len as u64).map_err(|e| {
-                err(format!(
-                    "occluder.family: {e} ({what}; `umbra families --below N` lists lengths)"
-                ))
-            })?;
-            c.seq.iter().map(|&x| x as f64).collect()
-        }
-        "seq" | "file" => {
-            let m = if o.kind == "seq" {
-                crate::mask::parse_seq(o.seq.as_deref().unwrap_or(""))
-            } else {
-                crate::mask::read_mask_file(&o.file.clone().unwrap_or_default())
-            }
-            .map_err(|e| err(format!("occluder.{}: {e}", o.kind)))?;
-            if s.geometry.dimension == 1 && !m.is_1d() {
-                return Err(err(format!(
-                    "occluder.{}: a {} x {} mask given for a 1D scene",
-                    o.kind, m.rows, m.cols
-                )));
-            }
-            m.cells.iter().map(|&x| x as f64).collect()
-        }
-        "edge" => (0..len)
-            .map(|c| {
-                if o.repeat {
-                    (c < n.div_ceil(2)) as u8 as f64
-                } else {
-                    (c < n) as u8 as f64
-                }
-            })
-            .collect(),
-        "pinhole" => (0..len)
-            .map(|c| {
-                if o.repeat {
-                    (c == 0) as u8 as f64
-                } else {
-                    (c == n - 1) as u8 as f64
-                }
-            })
-            .collect(),
-        "box" => {
-            let m = o.open_cells.unwrap_or(1);
-            if m == 0 || m > len {
-                return Err(err(format!(
-                    "occluder.open_cells = {m} is not accepted: between 1 and {len} ({what})"
-                )));
-            }
-            let start = if o.repeat {
-                0
-            } else {
-                (n - 1).saturating_sub((m - 1) / 2)
+        None
+    }
+}
+
+fn two_d_paraxial(t: &Situation) -> Option<String> {
+    if !t.two_d {
+        Some("a 2D representation; the scene is 1D".into())
+    } else if t.near {
+        Some("near-field falloff breaks convolution structure".into())
+    } else {
+        None
+    }
+}
+
+/// The rules, in the order they are asked (and listed by `--explain`).
+pub const RULES: &[Rule] = &[
+    Rule {
+        name: "glass",
+        handles: "flat glass (3.21)",
+        answer: |t| {
+            let Some(gl) = &t.s.glass else {
+                return refuse("no [glass] table");
             };
-            (0..len).map(|c| (c >= start && c < start + m) as u8 as f64).collect()
-        }
-        "open" => vec![1.0; len],
-        "random" => {
-            let mut rng = ChaCha8Rng::seed_from_u64(s.run.seed);
-            rng.set_stream(0);
-            let p = o.p.unwrap_or(0.5);
-            (0..len).map(|_| (rng.random::<f64>() < p) as u8 as f64).collect()
-        }
-        k => return Err(err(format!("occluder.kind = {k:?} has no 1D form"))),
-    };
-    if cells.len() != len {
-        return Err(err(format!(
-            "occluder.{}: {} cells given, but {what}",
-            o.kind,
-            cells.len()
-        )));
-    }
-    if cells.iter().all(|&x| x == 0.0) {
-        return Err(err("the occluder blocks every cell: no light reaches the observation"));
-    }
-    Ok(cells)
-}
-
-/// The 2D occluder cells (row-major square of side `n` or `2n - 1`).
-fn mask_2d(s: &SceneFile) -> Result<Vec<f64>, SceneError> {
-    let n = s.run.n;
-    let o = &s.occluder;
-    let side = if o.repeat { n } else { 2 * n - 1 };
-    let outer = |r: &[f64], c: &[f64]| -> Vec<f64> { r.iter().flat_map(|&a| c.iter().map(move |&b| a * b)).collect() };
-    let oned = || {
-        let mut t = s.clone();
-        t.geometry.dimension = 1;
-        if t.occluder.kind == "doorway" {
-            t.occluder.kind = "edge".into();
-        }
-        mask_1d(&t)
-    };
-    let cells = match o.kind.as_str() {
-        "family" => {
-            let r = oned()?;
-            let b: Vec<u8> = r.iter().map(|&x| x as u8).collect();
-            crate::families::xor2d::xor_outer(&b, &b)
-                .iter()
-                .map(|&x| x as f64)
-                .collect()
-        }
-        "file" => {
-            let m = crate::mask::read_mask_file(&o.file.clone().unwrap_or_default())
-                .map_err(|e| err(format!("occluder.file: {e}")))?;
-            if m.rows != side || m.cols != side {
-                return Err(err(format!(
-                    "occluder.file: a {} x {} mask, but this scene needs {side} x {side}",
-                    m.rows, m.cols
-                )));
+            if t.two_d {
+                return refuse("glass is simulated in 1D");
             }
-            m.cells.iter().map(|&x| x as f64).collect()
-        }
-        "random" => {
-            let mut rng = ChaCha8Rng::seed_from_u64(s.run.seed);
-            rng.set_stream(0);
-            let p = o.p.unwrap_or(0.5);
-            (0..side * side)
-                .map(|_| (rng.random::<f64>() < p) as u8 as f64)
-                .collect()
-        }
-        "edge" => {
-            let r = oned()?;
-            outer(&r, &vec![1.0; side])
-        }
-        _ => {
-            let r = oned()?;
-            outer(&r, &r)
-        }
-    };
-    if cells.iter().all(|&x| x == 0.0) {
-        return Err(err("the occluder blocks every cell: no light reaches the observation"));
-    }
-    Ok(cells)
-}
-
-/// `M = r c^T` when the 0/1 (or any) matrix `m` (side `k`) has rank at most 1: every nonzero
-/// row is a multiple of the first nonzero row. Exact for 0/1 entries.
-pub fn rank_one(m: &[f64], k: usize) -> Option<(Vec<f64>, Vec<f64>)> {
-    let first = (0..k).find(|&i| m[i * k..(i + 1) * k].iter().any(|&x| x != 0.0))?;
-    let base = &m[first * k..(first + 1) * k];
-    let piv = base.iter().position(|&x| x != 0.0)?;
-    let mut r = vec![0.0; k];
-    for i in 0..k {
-        let row = &m[i * k..(i + 1) * k];
-        let f = row[piv] / base[piv];
-        if row.iter().zip(base).any(|(a, b)| (a - f * b).abs() > 1e-12) {
-            return None;
-        }
-        r[i] = f;
-    }
-    Some((r, base.to_vec()))
-}
-
-/// Entry `(i, j)` of the halfway 2D transfer tensor (unnormalised), observation pixel
-/// `i = (i1, i2)`, scene pixel `j = (j1, j2)` (row-major): the mask cell
-/// `(j1 - i1 + n - 1, j2 - i2 + n - 1)` of a `(2n - 1)`-square mask, or
-/// `((j1 - i1) mod n, (j2 - i2) mod n)` of a repeating `n`-square one (thesis 3.17, 3.18).
-pub fn tensor_entry<T: Copy>(cells: &[T], n: usize, repeat: bool, i: usize, j: usize) -> T {
-    let (i1, i2, j1, j2) = (i / n, i % n, j / n, j % n);
-    if repeat {
-        cells[((j1 + n - i1) % n) * n + (j2 + n - i2) % n]
-    } else {
-        cells[(j1 + n - 1 - i1) * (2 * n - 1) + (j2 + n - 1 - i2)]
-    }
-}
-
-/// The 2D operator of a `side x side` mask (`side = n` repeating, `2n - 1` otherwise) seen from
-/// an `ns x ns` scene on an `no x no` sensor, `ns + no = 2n` (halfway: `ns = no = n`):
-/// `Y[i] = (1/ns^2) sum_j M[j - i + no - 1] X[j]` (2D indices; `M` periodically extended for a
-/// repeating mask), which is the window at `(ns - 1, ns - 1)` of the full linear convolution of
-/// `X` with the flipped `M`. Matches [`tensor_entry`] at halfway (tested).
-pub fn conv_window_2d(cells: &[f64], n: usize, repeat: bool, ns: usize, no: usize) -> Result<Operator, SceneError> {
-    let l = 2 * n - 1;
-    let side = if repeat { n } else { l };
-    // Flipped (and, when repeating, periodically extended) mask of side 2n - 1.
-    let m: Vec<f64> = (0..l * l)
-        .map(|q| {
-            let (a, b) = (l - 1 - q / l, l - 1 - q % l);
-            if repeat {
-                cells[(a % n) * side + b % n]
-            } else {
-                cells[a * side + b]
+            let n = t.n;
+            Answer::Accept {
+                reason: format!("glass of thickness {} and index {}", gl.thickness, gl.index),
+                cost: dense_cost(n, n),
+                dense: true,
+                build: Box::new(move || {
+                    check_dense(n, n).map_err(SceneError)?;
+                    let frame: Vec<bool> = t.cells.iter().map(|&c| c > 0.5).collect();
+                    let a = super::glass::glass_operator(&frame, n, 1.0, t.s.geometry.distance, gl.thickness, gl.index);
+                    Ok(Proposal {
+                        operator: Operator::Dense(a),
+                        why: "dense: refraction moves light by non-integer pixel offsets (shared linearly), with near-field falloff (3.21)".into(),
+                        n_scene: n,
+                        n_obs: n,
+                    })
+                }),
             }
-        })
-        .collect();
-    let conv = super::operator::Conv2D::new(
-        (ns, ns),
-        (l, l),
-        m,
-        super::operator::ConvOutput::Window {
-            row: ns - 1,
-            col: ns - 1,
-            rows: no,
-            cols: no,
         },
-        1.0 / (ns * ns) as f64,
-    )
-    .map_err(SceneError)?;
-    Ok(Operator::Conv2D(conv))
+    },
+    Rule {
+        name: "layered occluder",
+        handles: "non-planar occluder (3.16)",
+        answer: |t| {
+            if t.s.extra_layer.is_empty() {
+                return refuse("no [[extra_layer]]");
+            }
+            if t.two_d || t.s.glass.is_some() {
+                return refuse("layered occluders are simulated in 1D without glass");
+            }
+            if t.near {
+                return refuse("[[extra_layer]] occluders are simulated under the paraxial approximation: increase geometry.distance");
+            }
+            let n = t.n;
+            Answer::Accept {
+                reason: format!("{} extra layer(s)", t.s.extra_layer.len()),
+                cost: dense_cost(n, n * t.planes),
+                dense: true,
+                build: Box::new(move || {
+                    use super::layers::{layered_operator, Grid, Layer};
+                    let g = &t.s.geometry;
+                    let mut layers = vec![Layer {
+                        height: g.depth * g.distance,
+                        cells: t.cells.to_vec(),
+                        grid: Grid::Mask { n, repeat: t.repeat },
+                    }];
+                    for l in &t.s.extra_layer {
+                        layers.push(Layer {
+                            height: l.depth * g.distance,
+                            cells: l.seq.chars().map(|c| (c == '1') as u8 as f64).collect(),
+                            grid: Grid::Even,
+                        });
+                    }
+                    let distances: Vec<f64> = std::iter::once(g.distance)
+                        .chain(g.extra_scene_distances.iter().copied())
+                        .collect();
+                    Ok(Proposal {
+                        operator: layered_operator(&layers, &distances, n).map_err(SceneError)?,
+                        why: "a sum over scene planes of dense point-sampled blocks, each ray's transmission the product over the layers it crosses (3.16)".into(),
+                        n_scene: n,
+                        n_obs: n,
+                    })
+                }),
+            }
+        },
+    },
+    Rule {
+        name: "depth stack",
+        handles: "several scene planes (3.16)",
+        answer: |t| {
+            if t.planes == 1 {
+                return refuse("one scene plane");
+            }
+            if t.two_d || t.s.glass.is_some() || !t.s.extra_layer.is_empty() {
+                return refuse("handled by another rule (2D, glass or layers)");
+            }
+            let n = t.n;
+            let g = &t.s.geometry;
+            let h = g.depth * g.distance;
+            // One part per plane: halfway and paraxial planes are fast, the others dense.
+            let parts: Vec<(f64, bool)> = std::iter::once(g.distance)
+                .chain(g.extra_scene_distances.iter().copied())
+                .map(|d| (h / d, paraxial_error(d) > g.paraxial_tolerance))
+                .collect();
+            let fast = |&(f, pnear): &(f64, bool)| (f - 0.5).abs() <= 1e-12 && !pnear;
+            let cost = parts.iter().fold(Cost { flops: 0.0, bytes: 0.0 }, |a, p| {
+                let c = if fast(p) { Cost::fft(4 * n, 3) } else { dense_cost(n, n) };
+                Cost {
+                    flops: a.flops + c.flops,
+                    bytes: a.bytes.max(c.bytes),
+                }
+            });
+            let dense = parts.iter().any(|p| !fast(p));
+            Answer::Accept {
+                reason: format!("{} scene planes", t.planes),
+                cost,
+                dense,
+                build: Box::new(move || {
+                    let mut ops = vec![];
+                    for (d, (f, pnear)) in std::iter::once(g.distance)
+                        .chain(g.extra_scene_distances.iter().copied())
+                        .zip(&parts)
+                    {
+                        ops.push(if fast(&(*f, *pnear)) {
+                            halfway_1d(t.cells, n, t.repeat)
+                        } else {
+                            Operator::Dense(point_sampled(t.cells, n, t.repeat, *f, pnear.then_some(d))?)
+                        });
+                    }
+                    Ok(Proposal {
+                        operator: Operator::Stack(ops),
+                        why: format!("a sum over {} scene planes, each point-sampled (an exact structured form only for a plane with the occluder halfway)", t.planes),
+                        n_scene: n,
+                        n_obs: n,
+                    })
+                }),
+            }
+        },
+    },
+    Rule {
+        name: "near-field dense",
+        handles: "near-field falloff, 1D (3.12)",
+        answer: |t| {
+            if let Some(why) = one_d_planar(t) {
+                return refuse(why);
+            }
+            if !t.near {
+                return refuse("paraxial: the falloff is within the tolerance");
+            }
+            let n = t.n;
+            Answer::Accept {
+                reason: "the falloff multiplies the occlusion matrix elementwise".into(),
+                cost: dense_cost(n, n),
+                dense: true,
+                build: Box::new(move || {
+                    Ok(Proposal {
+                        operator: Operator::Dense(point_sampled(t.cells, n, t.repeat, t.s.geometry.depth, Some(t.s.geometry.distance))?),
+                        why: "dense: the near-field falloff multiplies the occlusion matrix elementwise (3.12), which breaks Toeplitz structure".into(),
+                        n_scene: n,
+                        n_obs: n,
+                    })
+                }),
+            }
+        },
+    },
+    Rule {
+        name: "stretched Toeplitz",
+        handles: "off halfway, 1D, stretched (3.11)",
+        answer: |t| {
+            if let Some(why) = one_d_planar(t) {
+                return refuse(why);
+            }
+            if t.near || !t.off || t.s.geometry.off_halfway != "stretched" {
+                return refuse(if t.near {
+                    "near field".to_string()
+                } else if !t.off {
+                    "the occluder is halfway".to_string()
+                } else {
+                    "geometry.off_halfway = \"point-sampled\"".to_string()
+                });
+            }
+            let n = t.n;
+            let ns = ((2 * n) as f64 * t.s.geometry.depth)
+                .round()
+                .clamp(1.0, (2 * n - 1) as f64) as usize;
+            let no = 2 * n - ns;
+            Answer::Accept {
+                reason: format!("depth {}: {no} observation x {ns} scene pixels", t.s.geometry.depth),
+                cost: Cost::fft((no + 2 * ns - 2).next_power_of_two(), 3),
+                dense: false,
+                build: Box::new(move || {
+                    let c: Vec<f64> = (0..2 * n - 1)
+                        .map(|k| if t.repeat { t.cells[k % n] } else { t.cells[k] })
+                        .collect();
+                    Ok(Proposal {
+                        operator: Operator::Toeplitz { rows: no, cols: ns, c, scale: 1.0 / ns as f64 },
+                        why: format!(
+                            "stretched rectangular Toeplitz (3.11): {no} observation x {ns} scene pixels, exact and binary; depth rounded to {ns}/{} = {:.6}",
+                            2 * n,
+                            ns as f64 / (2 * n) as f64
+                        ),
+                        n_scene: ns,
+                        n_obs: no,
+                    })
+                }),
+            }
+        },
+    },
+    Rule {
+        name: "point-sampled dense",
+        handles: "any planar paraxial 1D scene (exact at halfway; the point-sampled model off halfway)",
+        answer: |t| {
+            if let Some(why) = one_d_planar(t) {
+                return refuse(why);
+            }
+            if t.near {
+                return refuse("near field: the near-field rule");
+            }
+            if t.off && t.s.geometry.off_halfway == "stretched" {
+                return refuse("off halfway the scene asks for the stretched representation");
+            }
+            let n = t.n;
+            Answer::Accept {
+                reason: format!("point sampling at depth {}", t.s.geometry.depth),
+                cost: dense_cost(n, n),
+                dense: true,
+                build: Box::new(move || {
+                    Ok(Proposal {
+                        operator: Operator::Dense(point_sampled(t.cells, n, t.repeat, t.s.geometry.depth, None)?),
+                        why: "dense: point-sampled square operator off halfway (geometry.off_halfway = \"point-sampled\")".into(),
+                        n_scene: n,
+                        n_obs: n,
+                    })
+                }),
+            }
+        },
+    },
+    Rule {
+        name: "circulant",
+        handles: "a repeating 1D mask halfway (3.6)",
+        answer: |t| {
+            if let Some(why) = one_d_planar(t) {
+                return refuse(why);
+            }
+            if t.near || t.off || !t.repeat {
+                return refuse(if t.near {
+                    "near field"
+                } else if t.off {
+                    "off halfway"
+                } else {
+                    "the mask does not repeat"
+                });
+            }
+            let n = t.n;
+            Answer::Accept {
+                reason: "one period repeats, halfway, paraxial".into(),
+                cost: Cost::fft(n, 3),
+                dense: false,
+                build: Box::new(move || {
+                    Ok(Proposal {
+                        operator: halfway_1d(t.cells, n, true),
+                        why: "circulant: a repeating mask halfway under the paraxial approximation is diagonalised by the FFT".into(),
+                        n_scene: n,
+                        n_obs: n,
+                    })
+                }),
+            }
+        },
+    },
+    Rule {
+        name: "halfway Toeplitz",
+        handles: "a finite 1D mask halfway (3.11)",
+        answer: |t| {
+            if let Some(why) = one_d_planar(t) {
+                return refuse(why);
+            }
+            if t.near || t.off || t.repeat {
+                return refuse(if t.near {
+                    "near field"
+                } else if t.off {
+                    "off halfway"
+                } else {
+                    "the mask repeats: the circulant rule"
+                });
+            }
+            let n = t.n;
+            Answer::Accept {
+                reason: "2n - 1 finite cells, halfway, paraxial".into(),
+                cost: Cost::fft((3 * n - 2).next_power_of_two(), 3),
+                dense: false,
+                build: Box::new(move || {
+                    Ok(Proposal {
+                        operator: halfway_1d(t.cells, n, false),
+                        why: "Toeplitz: a non-repeating mask halfway; products by FFT embedding".into(),
+                        n_scene: n,
+                        n_obs: n,
+                    })
+                }),
+            }
+        },
+    },
+    Rule {
+        name: "2D near-field dense",
+        handles: "near-field falloff, 2D (3.12)",
+        answer: |t| {
+            if !t.two_d {
+                return refuse("a 2D representation; the scene is 1D");
+            }
+            if !t.near {
+                return refuse("paraxial: the falloff is within the tolerance");
+            }
+            let n = t.n;
+            Answer::Accept {
+                reason: "the falloff depends on s - x, the mask on (1 - f) x + f s".into(),
+                cost: dense_cost(n * n, n * n),
+                dense: true,
+                build: Box::new(move || {
+                    Ok(Proposal {
+                        operator: Operator::Dense(point_sampled_2d(t.cells, n, t.repeat, t.s.geometry.depth, Some(t.s.geometry.distance))?),
+                        why: format!(
+                            "dense 2D point-sampled operator: the near-field falloff (D^2/(D^2 + r^2))^2 depends on the offset s - x while the mask is read at (1 - f) x + f s, so no convolution represents their product ({} x {} entries)",
+                            n * n,
+                            n * n
+                        ),
+                        n_scene: n,
+                        n_obs: n,
+                    })
+                }),
+            }
+        },
+    },
+    Rule {
+        name: "2D stretched convolution",
+        handles: "off halfway, 2D (3.11 along both axes)",
+        answer: |t| {
+            if let Some(why) = two_d_paraxial(t) {
+                return refuse(why);
+            }
+            if !t.off {
+                return refuse("the occluder is halfway");
+            }
+            let n = t.n;
+            let ns = ((2 * n) as f64 * t.s.geometry.depth)
+                .round()
+                .clamp(1.0, (2 * n - 1) as f64) as usize;
+            let no = 2 * n - ns;
+            let pad = crate::fft::good_size(ns + 2 * n - 2);
+            Answer::Accept {
+                reason: format!(
+                    "depth {}: {no} x {no} observation of a {ns} x {ns} scene",
+                    t.s.geometry.depth
+                ),
+                cost: Cost::fft(pad * pad, 2),
+                dense: false,
+                build: Box::new(move || {
+                    Ok(Proposal {
+                        operator: conv_window_2d(t.cells, n, t.repeat, ns, no)?,
+                        why: format!(
+                            "stretched 2D convolution (3.11 along both axes): {no} x {no} observation of a {ns} x {ns} scene, a window of the linear convolution by padded 2D FFT; depth rounded to {ns}/{} = {:.6}",
+                            2 * n,
+                            ns as f64 / (2 * n) as f64
+                        ),
+                        n_scene: ns,
+                        n_obs: no,
+                    })
+                }),
+            }
+        },
+    },
+    Rule {
+        name: "separable",
+        handles: "a rank-1 2D mask halfway (3.18)",
+        answer: |t| {
+            if let Some(why) = two_d_paraxial(t) {
+                return refuse(why);
+            }
+            if t.off {
+                return refuse("off halfway");
+            }
+            let Some((r, c)) = t.rank1.clone() else {
+                return refuse("the mask matrix has rank > 1");
+            };
+            let n = t.n;
+            let one = if t.repeat {
+                Cost::fft(n, 3)
+            } else {
+                Cost::fft((3 * n - 2).next_power_of_two(), 3)
+            };
+            Answer::Accept {
+                reason: "the 0/1 mask matrix has rank 1".into(),
+                cost: Cost {
+                    flops: 2.0 * n as f64 * one.flops,
+                    bytes: one.bytes + 8.0 * (n * n) as f64,
+                },
+                dense: false,
+                build: Box::new(move || {
+                    Ok(Proposal {
+                        operator: Operator::Separable {
+                            u: Box::new(halfway_1d(&r, n, t.repeat)),
+                            v: Box::new(halfway_1d(&c, n, t.repeat)),
+                        },
+                        why: format!(
+                            "separable: two {} flatland operators, O(n^2 log n) per product",
+                            if t.repeat { "circulant" } else { "Toeplitz" }
+                        ),
+                        n_scene: n,
+                        n_obs: n,
+                    })
+                }),
+            }
+        },
+    },
+    Rule {
+        name: "2D circulant",
+        handles: "a repeating 2D mask halfway (3.17)",
+        answer: |t| {
+            if let Some(why) = two_d_paraxial(t) {
+                return refuse(why);
+            }
+            if t.off || !t.repeat {
+                return refuse(if t.off {
+                    "off halfway"
+                } else {
+                    "the mask does not repeat"
+                });
+            }
+            let n = t.n;
+            Answer::Accept {
+                reason: "one period repeats, halfway, paraxial".into(),
+                cost: Cost::fft(n * n, 3),
+                dense: false,
+                build: Box::new(move || {
+                    let m2: Vec<f64> = (0..n * n)
+                        .map(|q| t.cells[((q / n + n - 1) % n) * n + (q % n + n - 1) % n])
+                        .collect();
+                    Ok(Proposal {
+                        operator: Operator::Circulant2D {
+                            rows: n,
+                            cols: n,
+                            mask: m2,
+                        },
+                        why: "2D circulant: diagonalised by the 2D FFT".into(),
+                        n_scene: n,
+                        n_obs: n,
+                    })
+                }),
+            }
+        },
+    },
+    Rule {
+        name: "2D convolution window",
+        handles: "any 2D mask halfway (3.17)",
+        answer: |t| {
+            if let Some(why) = two_d_paraxial(t) {
+                return refuse(why);
+            }
+            if t.off {
+                return refuse("off halfway: the stretched rule");
+            }
+            let n = t.n;
+            let pad = crate::fft::good_size(3 * n - 2);
+            Answer::Accept {
+                reason: "the central n x n window of a linear convolution".into(),
+                cost: Cost::fft(pad * pad, 2),
+                dense: false,
+                build: Box::new(move || {
+                    Ok(Proposal {
+                        operator: conv_window_2d(t.cells, n, t.repeat, n, n)?,
+                        why: "2D linear convolution: a 2D mask halfway is the central n x n window of the full convolution, by padded 2D FFT (no dense matrix)".into(),
+                        n_scene: n,
+                        n_obs: n,
+                    })
+                }),
+            }
+        },
+    },
+    Rule {
+        name: "2D dense tensor",
+        handles: "any 2D mask halfway, as a matrix (3.17)",
+        answer: |t| {
+            if let Some(why) = two_d_paraxial(t) {
+                return refuse(why);
+            }
+            if t.off {
+                return refuse("off halfway");
+            }
+            let n = t.n;
+            if let Err(e) = check_dense(n * n, n * n) {
+                return refuse(e);
+            }
+            Answer::Accept {
+                reason: format!("{} x {} entries fit", n * n, n * n),
+                cost: dense_cost(n * n, n * n),
+                dense: true,
+                build: Box::new(move || {
+                    let a = DMatrix::from_fn(n * n, n * n, |i, j| {
+                        let v = if t.repeat {
+                            // The period cell (j - i - 1) mod n along each axis, as the circulants read it.
+                            let (i1, i2, j1, j2) = (i / n, i % n, j / n, j % n);
+                            t.cells[((j1 + 2 * n - 1 - i1) % n) * n + (j2 + 2 * n - 1 - i2) % n]
+                        } else {
+                            tensor_entry(t.cells, n, false, i, j)
+                        };
+                        v / (n * n) as f64
+                    });
+                    Ok(Proposal {
+                        operator: Operator::Dense(a),
+                        why: "dense: the 2D tensor operator".into(),
+                        n_scene: n,
+                        n_obs: n,
+                    })
+                }),
+            }
+        },
+    },
+];
+
+/// The occluder cells, their side and rank-1 factors, and the effects they add (2D: the
+/// rank-1 test; 1D: glass and layers), with the 2D refusals that no rule can lift.
+#[allow(clippy::type_complexity)]
+fn cells_and_effects(
+    s: &SceneFile,
+    effects: &mut Vec<Effect>,
+) -> Result<(Vec<f64>, usize, Option<(Vec<f64>, Vec<f64>)>), SceneError> {
+    let g = &s.geometry;
+    let n = s.run.n;
+    let repeat = s.occluder.repeat;
+    let near = paraxial_error(g.distance) > g.paraxial_tolerance;
+    let off = (g.depth - 0.5).abs() > 1e-12;
+    let planes = 1 + g.extra_scene_distances.len();
+    let two_d = g.dimension == 2;
+    Ok(if two_d {
+        if planes > 1 {
+            return Err(err(
+                "2D scenes are simulated with one scene plane (off halfway, non-repeating masks and near-field falloff are supported in 2D): remove geometry.extra_scene_distances, or use dimension = 1 for several planes",
+            ));
+        }
+        if off && !near && g.off_halfway != "stretched" {
+            return Err(err("2D scenes off halfway use the stretched representation: set geometry.off_halfway = \"stretched\" (point sampling is 1D only)"));
+        }
+        let cells = mask_2d(s)?;
+        let side = if repeat { n } else { 2 * n - 1 };
+        let r1 = rank_one(&cells, side);
+        effects.push(Effect {
+            name: "separable (rank-1 mask)",
+            present: r1.is_some(),
+            reason: if r1.is_some() {
+                "the 0/1 mask matrix has rank 1: A X = U X V^T (3.18)".into()
+            } else {
+                "the 0/1 mask matrix has rank > 1".into()
+            },
+        });
+        (cells, side, r1)
+    } else {
+        let cells = mask_1d(s)?;
+        let len = cells.len();
+        effects.push(Effect {
+            name: "flat glass",
+            present: s.glass.is_some(),
+            reason: match &s.glass {
+                Some(gl) => format!(
+                    "open cells are glass of thickness {} and index {}: rays are displaced by Snell's law, none blocked",
+                    gl.thickness, gl.index
+                ),
+                None => "no [glass] table".into(),
+            },
+        });
+        if s.glass.is_none() {
+            effects.push(Effect {
+                name: "non-planar occluder",
+                present: !s.extra_layer.is_empty(),
+                reason: format!("{} extra occluding layer(s)", s.extra_layer.len()),
+            });
+        }
+        (cells, len, None)
+    })
 }
 
-/// The halfway, paraxial 1D operator of `cells` (`n` repeating or `2n - 1`).
-pub fn halfway_1d(cells: &[f64], n: usize, repeat: bool) -> Operator {
-    if repeat {
-        // c = j - i + n - 1 reads period cell (j - i - 1) mod n: first row r_j = s[(j - 1) mod n].
-        Operator::Circulant {
-            row: (0..n).map(|j| cells[(j + n - 1) % n]).collect(),
-        }
-    } else {
-        Operator::Toeplitz {
-            rows: n,
-            cols: n,
-            c: cells.to_vec(),
-            scale: 1.0 / n as f64,
+/// Every accepted rule's proposal for `s`, built (for tests: all must be the same linear map
+/// where their shapes agree), with the rule's name and whether it is dense.
+pub fn every_proposal(s: &SceneFile) -> Result<Vec<(&'static str, bool, Proposal)>, SceneError> {
+    let g = &s.geometry;
+    let mut effects = vec![];
+    let (cells, side, rank1) = cells_and_effects(s, &mut effects)?;
+    let t = Situation {
+        s,
+        n: s.run.n,
+        repeat: s.occluder.repeat,
+        near: paraxial_error(g.distance) > g.paraxial_tolerance,
+        off: (g.depth - 0.5).abs() > 1e-12,
+        planes: 1 + g.extra_scene_distances.len(),
+        two_d: g.dimension == 2,
+        cells: &cells,
+        side,
+        rank1,
+    };
+    let mut out = vec![];
+    for r in RULES {
+        if let Answer::Accept { dense, build, .. } = (r.answer)(&t) {
+            out.push((r.name, dense, build()?));
         }
     }
+    Ok(out)
 }
 
-/// Point-sampled square operator at fraction `f`, with near-field falloff at `distance` when
-/// `near` (3.12: the elementwise product of the occlusion and falloff matrices).
-pub fn point_sampled(
-    cells: &[f64],
-    n: usize,
-    repeat: bool,
-    f: f64,
-    distance: Option<f64>,
-) -> Result<DMatrix<f64>, SceneError> {
-    check_dense(n, n).map_err(SceneError)?;
-    let o = |c: usize| if repeat { cells[c % n] } else { cells[c] };
-    Ok(DMatrix::from_fn(n, n, |i, j| {
-        let (sj, xi) = (scene_pos(j, n), obs_pos(i, n));
-        let g = distance.map_or(1.0, |d| falloff(sj, xi, d));
-        o(cell(crossing(sj, xi, f), n)) * g / n as f64
-    }))
-}
-
-/// The point-sampled 2D operator of a `side x side` mask at fraction `f` of the way to the
-/// scene, with the near-field falloff of a Lambertian scene seen by a flat sensor at distance
-/// `D`: `(D^2 / (D^2 + |s - x|^2))^2` (the square of flatland's factor: inverse-square spreading
-/// and the two obliquity cosines; `docs/conventions.md`). Dense, `n^2 x n^2`: the falloff
-/// depends on `s - x` and the mask on `(1 - f) x + f s`, so no convolution represents it.
-pub fn point_sampled_2d(
-    cells: &[f64],
-    n: usize,
-    repeat: bool,
-    f: f64,
-    distance: Option<f64>,
-) -> Result<DMatrix<f64>, SceneError> {
-    check_dense(n * n, n * n).map_err(SceneError)?;
-    let side = if repeat { n } else { 2 * n - 1 };
-    let o = |a: usize, b: usize| {
-        if repeat {
-            cells[(a % n) * side + b % n]
-        } else {
-            cells[a * side + b]
-        }
-    };
-    Ok(DMatrix::from_fn(n * n, n * n, |i, j| {
-        let (s1, s2) = (scene_pos(j / n, n), scene_pos(j % n, n));
-        let (x1, x2) = (obs_pos(i / n, n), obs_pos(i % n, n));
-        let g = distance.map_or(1.0, |d| {
-            let d2 = d * d;
-            let r2 = (s1 - x1).powi(2) + (s2 - x2).powi(2);
-            (d2 / (d2 + r2)).powi(2)
-        });
-        o(cell(crossing(s1, x1, f), n), cell(crossing(s2, x2, f), n)) * g / (n * n) as f64
-    }))
-}
-
-/// Decide the effects and build the operator.
+/// Decide the effects, ask every rule, and build the chosen operator: the cheapest accepted
+/// proposal that is not dense, or the cheapest dense one when no fast one applies.
 pub fn plan(s: &SceneFile) -> Result<Plan, SceneError> {
     let g = &s.geometry;
     let n = s.run.n;
@@ -344,10 +783,11 @@ pub fn plan(s: &SceneFile) -> Result<Plan, SceneError> {
     let near = par > g.paraxial_tolerance;
     let off = (g.depth - 0.5).abs() > 1e-12;
     let planes = 1 + g.extra_scene_distances.len();
+    let two_d = g.dimension == 2;
     let mut effects = vec![
         Effect {
             name: "2D",
-            present: g.dimension == 2,
+            present: two_d,
             reason: format!("geometry.dimension = {}", g.dimension),
         },
         Effect {
@@ -380,236 +820,85 @@ pub fn plan(s: &SceneFile) -> Result<Plan, SceneError> {
             reason: format!("{planes} scene plane(s)"),
         },
     ];
-    if g.dimension == 2 {
-        if planes > 1 {
-            return Err(err(
-                "2D scenes are simulated with one scene plane (off halfway, non-repeating masks and near-field falloff are supported in 2D): remove geometry.extra_scene_distances, or use dimension = 1 for several planes",
-            ));
+    let (cells, side, rank1) = cells_and_effects(s, &mut effects)?;
+    let t = Situation {
+        s,
+        n,
+        repeat,
+        near,
+        off,
+        planes,
+        two_d,
+        cells: &cells,
+        side,
+        rank1,
+    };
+    let mut reports = Vec::with_capacity(RULES.len());
+    let mut builders = Vec::new();
+    for r in RULES {
+        match (r.answer)(&t) {
+            Answer::Accept {
+                reason,
+                cost,
+                dense,
+                build,
+            } => {
+                reports.push(RuleReport {
+                    rule: r.name,
+                    handles: r.handles,
+                    accepted: true,
+                    reason,
+                    cost: Some(cost),
+                    dense,
+                    chosen: false,
+                });
+                builders.push((reports.len() - 1, cost, dense, build));
+            }
+            Answer::Refuse(reason) => reports.push(RuleReport {
+                rule: r.name,
+                handles: r.handles,
+                accepted: false,
+                reason,
+                cost: None,
+                dense: false,
+                chosen: false,
+            }),
         }
-        if off && !near && g.off_halfway != "stretched" {
-            return Err(err("2D scenes off halfway use the stretched representation: set geometry.off_halfway = \"stretched\" (point sampling is 1D only)"));
-        }
-        let cells = mask_2d(s)?;
-        let side = if repeat { n } else { 2 * n - 1 };
-        let p = cells.iter().sum::<f64>() / cells.len() as f64;
-        let r1 = rank_one(&cells, side);
-        effects.push(Effect {
-            name: "separable (rank-1 mask)",
-            present: r1.is_some(),
-            reason: if r1.is_some() {
-                "the 0/1 mask matrix has rank 1: A X = U X V^T (3.18)".into()
-            } else {
-                "the 0/1 mask matrix has rank > 1".into()
-            },
-        });
-        let (ns, no) = if off && !near {
-            let ns = ((2 * n) as f64 * g.depth).round().clamp(1.0, (2 * n - 1) as f64) as usize;
-            (ns, 2 * n - ns)
-        } else {
-            (n, n)
-        };
-        let (operator, why) = if near {
-            (
-                Operator::Dense(point_sampled_2d(&cells, n, repeat, g.depth, Some(g.distance))?),
-                format!(
-                    "dense 2D point-sampled operator: the near-field falloff (D^2/(D^2 + r^2))^2 depends on the offset s - x while the mask is read at (1 - f) x + f s, so no convolution represents their product ({} x {} entries)",
-                    n * n,
-                    n * n
-                ),
-            )
-        } else if off {
-            (
-                conv_window_2d(&cells, n, repeat, ns, no)?,
-                format!(
-                    "stretched 2D convolution (3.11 along both axes): {no} x {no} observation of a {ns} x {ns} scene, a window of the linear convolution by padded 2D FFT; depth rounded to {ns}/{} = {:.6}",
-                    2 * n,
-                    ns as f64 / (2 * n) as f64
-                ),
-            )
-        } else if let Some((r, c)) = r1 {
-            (
-                Operator::Separable {
-                    u: Box::new(halfway_1d(&r, n, repeat)),
-                    v: Box::new(halfway_1d(&c, n, repeat)),
-                },
-                format!(
-                    "separable: two {} flatland operators, O(n^2 log n) per product",
-                    if repeat { "circulant" } else { "Toeplitz" }
-                ),
-            )
-        } else if repeat {
-            let m2: Vec<f64> = (0..n * n)
-                .map(|q| {
-                    let (k, l) = (q / n, q % n);
-                    cells[((k + n - 1) % n) * n + (l + n - 1) % n]
-                })
-                .collect();
-            (
-                Operator::Circulant2D {
-                    rows: n,
-                    cols: n,
-                    mask: m2,
-                },
-                "2D circulant: diagonalised by the 2D FFT".into(),
-            )
-        } else {
-            (
-                conv_window_2d(&cells, n, false, n, n)?,
-                "2D linear convolution: a non-repeating 2D mask halfway is the central n x n window of the full convolution, by padded 2D FFT (no dense matrix)".into(),
-            )
-        };
-        return Ok(Plan {
-            effects,
-            operator,
-            representation: why,
-            n_scene: ns,
-            n_obs: no,
-            planes: 1,
-            p,
-            n,
-            mask: cells,
-            mask_side: side,
-        });
     }
-    let cells = mask_1d(s)?;
-    let p = cells.iter().sum::<f64>() / cells.len() as f64;
-    let dist = near.then_some(g.distance);
-    effects.push(Effect {
-        name: "flat glass",
-        present: s.glass.is_some(),
-        reason: match &s.glass {
-            Some(gl) => format!(
-                "open cells are glass of thickness {} and index {}: rays are displaced by Snell's law, none blocked",
-                gl.thickness, gl.index
-            ),
-            None => "no [glass] table".into(),
-        },
-    });
-    if let Some(gl) = &s.glass {
-        check_dense(n, n).map_err(SceneError)?;
-        let frame: Vec<bool> = cells.iter().map(|&c| c > 0.5).collect();
-        let a = super::glass::glass_operator(&frame, n, 1.0, g.distance, gl.thickness, gl.index);
-        return Ok(Plan {
-            effects,
-            operator: Operator::Dense(a),
-            representation: "dense: refraction moves light by non-integer pixel offsets (shared linearly), with near-field falloff (3.21)".into(),
-            n_scene: n,
-            n_obs: n,
-            planes: 1,
-            p: 1.0,
-            n,
-            mask_side: cells.len(),
-            mask: cells,
-        });
-    }
-    effects.push(Effect {
-        name: "non-planar occluder",
-        present: !s.extra_layer.is_empty(),
-        reason: format!("{} extra occluding layer(s)", s.extra_layer.len()),
-    });
-    if !s.extra_layer.is_empty() {
-        use super::layers::{layered_operator, Grid, Layer};
-        let mut layers = vec![Layer {
-            height: g.depth * g.distance,
-            cells: cells.clone(),
-            grid: Grid::Mask { n, repeat },
-        }];
-        for l in &s.extra_layer {
-            layers.push(Layer {
-                height: l.depth * g.distance,
-                cells: l.seq.chars().map(|c| (c == '1') as u8 as f64).collect(),
-                grid: Grid::Even,
-            });
-        }
-        let distances: Vec<f64> = std::iter::once(g.distance)
-            .chain(g.extra_scene_distances.iter().copied())
-            .collect();
-        if near {
-            return Err(err(
-                "[[extra_layer]] occluders are simulated under the paraxial approximation: increase geometry.distance",
-            ));
-        }
-        let op = layered_operator(&layers, &distances, n).map_err(SceneError)?;
-        return Ok(Plan {
-            effects,
-            operator: op,
-            representation: "a sum over scene planes of dense point-sampled blocks, each ray's transmission the product over the layers it crosses (3.16)".into(),
-            n_scene: n,
-            n_obs: n,
-            planes,
-            p,
-            n,
-            mask_side: cells.len(),
-            mask: cells,
-        });
-    }
-    let (operator, why, ns, no) = if planes > 1 {
-        let h = g.depth * g.distance;
-        let mut parts = vec![];
-        for &d in std::iter::once(&g.distance).chain(&g.extra_scene_distances) {
-            let f = h / d;
-            let pnear = paraxial_error(d) > g.paraxial_tolerance;
-            parts.push(if (f - 0.5).abs() <= 1e-12 && !pnear {
-                halfway_1d(&cells, n, repeat)
-            } else {
-                Operator::Dense(point_sampled(&cells, n, repeat, f, pnear.then_some(d))?)
-            });
-        }
-        (
-            Operator::Stack(parts),
-            format!("a sum over {planes} scene planes, each point-sampled (an exact structured form only for a plane with the occluder halfway)"),
-            n,
-            n,
-        )
-    } else if near {
-        (
-            Operator::Dense(point_sampled(&cells, n, repeat, g.depth, dist)?),
-            "dense: the near-field falloff multiplies the occlusion matrix elementwise (3.12), which breaks Toeplitz structure".into(),
-            n,
-            n,
-        )
-    } else if off && g.off_halfway == "stretched" {
-        let ns = ((2 * n) as f64 * g.depth).round().clamp(1.0, (2 * n - 1) as f64) as usize;
-        let no = 2 * n - ns;
-        let c: Vec<f64> = (0..2 * n - 1)
-            .map(|k| if repeat { cells[k % n] } else { cells[k] })
-            .collect();
-        (
-            Operator::Toeplitz { rows: no, cols: ns, c, scale: 1.0 / ns as f64 },
-            format!(
-                "stretched rectangular Toeplitz (3.11): {no} observation x {ns} scene pixels, exact and binary; depth rounded to {ns}/{} = {:.6}",
-                2 * n,
-                ns as f64 / (2 * n) as f64
-            ),
-            ns,
-            no,
-        )
-    } else if off {
-        (
-            Operator::Dense(point_sampled(&cells, n, repeat, g.depth, None)?),
-            "dense: point-sampled square operator off halfway (geometry.off_halfway = \"point-sampled\")".into(),
-            n,
-            n,
-        )
+    // Fast first, then by flops, then by rule order.
+    let best = builders
+        .iter()
+        .enumerate()
+        .min_by(|(_, a), (_, b)| a.2.cmp(&b.2).then(a.1.flops.total_cmp(&b.1.flops)).then(a.0.cmp(&b.0)))
+        .map(|(k, _)| k);
+    let Some(k) = best else {
+        let why: Vec<String> = reports.iter().map(|r| format!("{}: {}", r.rule, r.reason)).collect();
+        return Err(err(format!(
+            "no representation applies to this scene ({})",
+            why.join("; ")
+        )));
+    };
+    let (idx, _, _, build) = builders.swap_remove(k);
+    reports[idx].chosen = true;
+    let prop = build()?;
+    drop(builders);
+    drop(t);
+    let p = if s.glass.is_some() && !two_d {
+        1.0
     } else {
-        let op = halfway_1d(&cells, n, repeat);
-        let why = if repeat {
-            "circulant: a repeating mask halfway under the paraxial approximation is diagonalised by the FFT"
-        } else {
-            "Toeplitz: a non-repeating mask halfway; products by FFT embedding"
-        };
-        (op, why.to_string(), n, n)
+        cells.iter().sum::<f64>() / cells.len() as f64
     };
     Ok(Plan {
         effects,
-        operator,
-        representation: why,
-        n_scene: ns,
-        n_obs: no,
-        planes,
+        operator: prop.operator,
+        representation: prop.why,
+        n_scene: prop.n_scene,
+        n_obs: prop.n_obs,
+        planes: if two_d { 1 } else { planes },
         p,
         n,
-        mask_side: cells.len(),
+        mask_side: side,
         mask: cells,
+        rules: reports,
     })
 }

@@ -9,7 +9,7 @@
 //! - larger: conjugate gradients on `A Q A^T + sigma^2 I` (relative residual [`CG_TOL`]; MI and
 //!   expected error not computed).
 
-use super::operator::Operator;
+use super::operator::{Cost, Operator};
 use super::prior::ScenePrior;
 use crate::fft;
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
@@ -26,6 +26,21 @@ pub struct Solved {
     pub route: &'static str,
     /// How the conjugate-gradient route ended (`None` on the direct routes).
     pub cg: Option<CgStatus>,
+}
+
+/// The solver chosen for an operator, with its cost in flops.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct SolverPlan {
+    /// The route.
+    pub route: &'static str,
+    /// Why this route.
+    pub reason: &'static str,
+    /// Flops to prepare (factorisations), once per run.
+    pub setup_flops: f64,
+    /// Flops per solve (or per iteration: `solve_unit`).
+    pub solve_flops: f64,
+    /// `per solve` or `per iteration`.
+    pub solve_unit: &'static str,
 }
 
 /// How a conjugate-gradient solve ended: iterations, the true relative residual
@@ -282,6 +297,51 @@ impl<'a> Reconstructor<'a> {
     }
 
     /// Which route.
+    /// The solver's place in the plan: its route, why, and its cost (setup once, then per
+    /// solve; for conjugate gradients per iteration, as the count depends on the conditioning).
+    pub fn solver_plan(&self) -> SolverPlan {
+        let op = self.op();
+        let (m, c) = (op.rows() as f64, op.cols() as f64);
+        let product = op.cost().flops;
+        let (reason, setup, solve, unit) = match self {
+            Self::Wiener { .. } => (
+                "the operator is diagonalised by the FFT: one gain per frequency",
+                Cost::fft(op.cols(), 1).flops,
+                Cost::fft(op.cols(), 2).flops,
+                "per solve",
+            ),
+            Self::Kron { e1, .. } => {
+                let k = e1.nrows() as f64;
+                (
+                    "a separable operator with an equal-sized pair of factors: two k x k eigendecompositions",
+                    2.0 * 9.0 * k * k * k,
+                    4.0 * 2.0 * k * k * k,
+                    "per solve",
+                )
+            }
+            Self::Direct { .. } => (
+                "at most 3000 observations: A Q A^T + sigma^2 I factorised once",
+                2.0 * m * c * c + 2.0 * m * m * c + m * m * m / 3.0,
+                2.0 * m * m + 2.0 * m * c,
+                "per solve",
+            ),
+            Self::Cg { .. } => (
+                "too large to factorise and not diagonalised by a transform: matrix-free iterations",
+                0.0,
+                2.0 * product + 2.0 * Cost::fft(op.cols(), 2).flops,
+                "per iteration",
+            ),
+        };
+        SolverPlan {
+            route: self.route(),
+            reason,
+            setup_flops: setup,
+            solve_flops: solve,
+            solve_unit: unit,
+        }
+    }
+
+    /// The route's name.
     pub fn route(&self) -> &'static str {
         match self {
             Self::Wiener { side: None, .. } => "per-frequency Wiener gains (FFT)",

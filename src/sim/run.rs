@@ -36,6 +36,8 @@ pub struct RunReport {
     /// On the conjugate-gradient route: the worst of the samples' solves (most iterations,
     /// largest true relative residual, converged only if every solve did).
     pub cg: Option<crate::sim::reconstruct::CgStatus>,
+    /// The solver's route, reason and cost.
+    pub solver: crate::sim::reconstruct::SolverPlan,
 }
 
 /// The first sample's vectors, for pictures.
@@ -328,6 +330,7 @@ pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Out
         mi_bits: figs.mi_bits,
         sigma2,
         cg,
+        solver: rec.solver_plan(),
     };
     Ok(Outcome {
         plan: pl,

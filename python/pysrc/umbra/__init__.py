@@ -370,7 +370,8 @@ def simulate(scene: Union[str, "os.PathLike[str]", Dict[str, Any]]) -> Dict[str,
 
 def explain(scene: Union[str, "os.PathLike[str]", Dict[str, Any]]) -> Dict[str, Any]:
     """The plan of a scene without running it: every effect considered with the reason it is
-    present or not, the operator chosen and why that representation."""
+    present or not, every planner rule (accepted or refused, its reason, the cost of one
+    product, whether chosen), the operator chosen and why that representation."""
     return _umbra.explain(_scene(scene))
 
 
