@@ -1,7 +1,9 @@
 //! Simulator targets (issue 6): 1D circulant simulate + reconstruct at n ~ 10^6 under 1 s;
 //! a 512 x 512 2D circulant scene under 2 s; the separable 2D reconstruction at 64 x 64 at
 //! least 50 times faster than the dense tensor path; (issue 15) a 2D linear convolution of a
-//! 512 x 512 scene with a 256 x 256 occluder, forward plus adjoint, under 100 ms.
+//! 512 x 512 scene with a 256 x 256 occluder, forward plus adjoint, under 100 ms; and a 2D
+//! off-halfway LMMSE reconstruction of a 256 x 256 scene by conjugate gradients under 2 s (its
+//! residual and iteration count are printed before the timing).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{DMatrix, DVector};
@@ -10,7 +12,7 @@ use std::path::Path;
 use std::time::Duration;
 use umbra::sim::prior::ScenePrior;
 use umbra::sim::reconstruct::Reconstructor;
-use umbra::sim::scene::SceneFile;
+use umbra::sim::scene::{OccluderSpec, SceneFile};
 
 fn scene(text: &str) -> SceneFile {
     SceneFile::parse(text, Path::new(".")).unwrap()
@@ -34,7 +36,7 @@ fn bench(c: &mut Criterion) {
     // Separable (doorway) reconstruction at 64 x 64: Kronecker route against the dense tensor.
     let door = scene("[geometry]\ndimension = 2\n[occluder]\nkind = \"doorway\"\nrepeat = false\n[scene]\nprior = \"exp-decay\"\nbeta = 0.05\n[noise]\nsnr_db = 20.0\n[run]\nn = 64\n");
     let pl = umbra::sim::plan::plan(&door).unwrap();
-    let prior = ScenePrior::new("exp-decay", Some(0.05), door.theta(), 0.0).unwrap();
+    let prior = ScenePrior::new(umbra::sim::scene::PriorKind::ExpDecay, Some(0.05), door.theta(), 0.0).unwrap();
     let sigma2 = 1.0 / (64.0 * 64.0);
     let x = prior.sample(64, 1, true, 1, 1);
     let y = pl.operator.apply(&x);
@@ -81,6 +83,24 @@ fn bench(c: &mut Criterion) {
     let yv: Vec<f64> = (0..conv.rows()).map(|q| (q % 11) as f64).collect();
     g.bench_function("conv2d_512_by_256_forward_and_adjoint", |b| {
         b.iter(|| (conv.apply(black_box(&x)), conv.apply_t(black_box(&yv))))
+    });
+    // Off halfway in 2D: depth 0.4 at n = 320 stretches the scene to 256 x 256 (seen on a
+    // 384 x 384 sensor) through a random non-repeating 639 x 639 mask; matrix-free CG.
+    let off = SceneFile::builder(OccluderSpec::random(0.5).repeating(false), 320)
+        .dimension(2)
+        .depth(0.4)
+        .snr_db(20.0)
+        .build()
+        .unwrap();
+    let first = umbra::sim::run::run(&off).unwrap();
+    let cg = first.report.cg.expect("the off-halfway 2D scene is solved by CG");
+    eprintln!(
+        "offhalfway_2d_256_cg_run: scene {0} x {0}, {1} CG iterations, relative residual {2:.2e} (tolerance {3:.0e}), converged {4}",
+        first.plan.n_scene, cg.iterations, cg.relative_residual, cg.tolerance, cg.converged
+    );
+    assert!(cg.converged && first.plan.n_scene == 256);
+    g.bench_function("offhalfway_2d_256_cg_run", |b| {
+        b.iter(|| umbra::sim::run::run(black_box(&off)).unwrap())
     });
     g.finish();
 }

@@ -61,10 +61,31 @@ pub const PALETTE: [RGBColor; 10] = [
     RGBColor(23, 190, 207),
 ];
 
+/// What the plotting layer refuses or fails at.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlotError {
+    /// Nothing drawable in the data.
+    #[error("{0}")]
+    Data(String),
+    /// The drawing backend or the image encoder failed.
+    #[error("drawing failed: {0}")]
+    Draw(String),
+    /// The picture could not be written.
+    #[error("{0}")]
+    Write(String),
+}
+
+impl PlotError {
+    /// A backend error, as a [`PlotError::Draw`].
+    pub fn draw(e: impl std::fmt::Display) -> PlotError {
+        PlotError::Draw(e.to_string())
+    }
+}
+
 /// Render a line chart to SVG text; a y range wider than a factor 100 is drawn on a
 /// logarithmic scale. Later series are drawn on top. The legend sits in its own column right of
 /// the plot, so it never covers a curve; error bars are drawn where a series has them.
-pub fn log_line_chart(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> Result<String, String> {
+pub fn log_line_chart(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> Result<String, PlotError> {
     ensure_font();
     let bars = |s: &Series, i: usize| s.error.as_ref().and_then(|e| e.get(i)).copied().unwrap_or(0.0);
     let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
@@ -81,7 +102,7 @@ pub fn log_line_chart(title: &str, x_label: &str, y_label: &str, series: &[Serie
         }
     }
     if !x0.is_finite() || !y0.is_finite() {
-        return Err("no positive finite points to plot".into());
+        return Err(PlotError::Data("no positive finite points to plot".into()));
     }
     if x1 == x0 {
         x1 = x0 + 1.0;
@@ -102,7 +123,7 @@ pub fn log_line_chart(title: &str, x_label: &str, y_label: &str, series: &[Serie
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (760 + legend_width, 500)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        root.fill(&WHITE).map_err(PlotError::draw)?;
         let (plot_area, legend_area) = root.split_horizontally(760);
         let mut chart = ChartBuilder::on(&plot_area)
             .caption(title, ("sans-serif", 20))
@@ -110,7 +131,7 @@ pub fn log_line_chart(title: &str, x_label: &str, y_label: &str, series: &[Serie
             .x_label_area_size(40)
             .y_label_area_size(70)
             .build_cartesian_2d(x0..x1, ylo..yhi)
-            .map_err(|e| e.to_string())?;
+            .map_err(PlotError::draw)?;
         chart
             .configure_mesh()
             .x_desc(x_label)
@@ -118,7 +139,7 @@ pub fn log_line_chart(title: &str, x_label: &str, y_label: &str, series: &[Serie
             .y_label_formatter(&|y| if log_y { format!("1e{y:.0}") } else { format!("{y:.2}") })
             .x_label_formatter(&|x| if narrow_x { format!("{x:.2}") } else { format!("{x:.0}") })
             .draw()
-            .map_err(|e| e.to_string())?;
+            .map_err(PlotError::draw)?;
         for (i, s) in series.iter().enumerate() {
             let c = PALETTE[s.colour.unwrap_or(i) % PALETTE.len()];
             let kept: Vec<(usize, (f64, f64))> = s
@@ -132,14 +153,14 @@ pub fn log_line_chart(title: &str, x_label: &str, y_label: &str, series: &[Serie
             if s.dashed {
                 chart
                     .draw_series(DashedLineSeries::new(p.clone(), 8, 5, c.stroke_width(2)))
-                    .map_err(|e| e.to_string())?;
+                    .map_err(PlotError::draw)?;
             } else {
                 chart
                     .draw_series(LineSeries::new(p.clone(), c.stroke_width(2)))
-                    .map_err(|e| e.to_string())?;
+                    .map_err(PlotError::draw)?;
                 chart
                     .draw_series(p.iter().map(|&q| Circle::new(q, 3, c.filled())))
-                    .map_err(|e| e.to_string())?;
+                    .map_err(PlotError::draw)?;
             }
             if s.error.is_some() {
                 let cap = (x1 - x0) * 0.006;
@@ -156,7 +177,7 @@ pub fn log_line_chart(title: &str, x_label: &str, y_label: &str, series: &[Serie
                     ] {
                         chart
                             .draw_series(std::iter::once(PathElement::new(seg, c.stroke_width(1))))
-                            .map_err(|e| e.to_string())?;
+                            .map_err(PlotError::draw)?;
                     }
                 }
             }
@@ -169,17 +190,17 @@ pub fn log_line_chart(title: &str, x_label: &str, y_label: &str, series: &[Serie
             if s.dashed {
                 legend_area
                     .draw(&DashedPathElement::new(line, 6, 4, c.stroke_width(2)))
-                    .map_err(|e| e.to_string())?;
+                    .map_err(PlotError::draw)?;
             } else {
                 legend_area
                     .draw(&PathElement::new(line, c.stroke_width(2)))
-                    .map_err(|e| e.to_string())?;
+                    .map_err(PlotError::draw)?;
             }
             legend_area
                 .draw(&Text::new(s.name.clone(), (44, y - 7), ("sans-serif", 13)))
-                .map_err(|e| e.to_string())?;
+                .map_err(PlotError::draw)?;
         }
-        root.present().map_err(|e| e.to_string())?;
+        root.present().map_err(PlotError::draw)?;
     }
     Ok(svg)
 }
@@ -192,9 +213,11 @@ pub fn bar_chart(
     x_label: &str,
     bars: &[(String, f64)],
     highlight: Option<usize>,
-) -> Result<String, String> {
+) -> Result<String, PlotError> {
     if bars.is_empty() || bars.iter().any(|b| !(b.1.is_finite() && b.1 >= 0.0)) {
-        return Err("a bar chart needs at least one bar, each finite and >= 0".into());
+        return Err(PlotError::Data(
+            "a bar chart needs at least one bar, each finite and >= 0".into(),
+        ));
     }
     ensure_font();
     let xmax = bars.iter().map(|b| b.1).fold(0.0, f64::max).max(1e-300) * 1.02;
@@ -203,21 +226,21 @@ pub fn bar_chart(
     {
         let height = (80 + 34 * bars.len()) as u32;
         let root = SVGBackend::with_string(&mut svg, (900, height)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        root.fill(&WHITE).map_err(PlotError::draw)?;
         let mut chart = ChartBuilder::on(&root)
             .caption(title, ("sans-serif", 20))
             .margin(15)
             .x_label_area_size(40)
             .y_label_area_size(10)
             .build_cartesian_2d(0.0..xmax, 0.0..k)
-            .map_err(|e| e.to_string())?;
+            .map_err(PlotError::draw)?;
         chart
             .configure_mesh()
             .disable_y_mesh()
             .disable_y_axis()
             .x_desc(x_label)
             .draw()
-            .map_err(|e| e.to_string())?;
+            .map_err(PlotError::draw)?;
         for (i, (name, v)) in bars.iter().enumerate() {
             let y = k - i as f64;
             let style = if highlight == Some(i) {
@@ -230,14 +253,14 @@ pub fn bar_chart(
                     [(0.0, y - 0.85), (*v, y - 0.15)],
                     style,
                 )))
-                .map_err(|e| e.to_string())?;
+                .map_err(PlotError::draw)?;
             if highlight == Some(i) {
                 chart
                     .draw_series(std::iter::once(Rectangle::new(
                         [(0.0, y - 0.85), (*v, y - 0.15)],
                         BLACK.stroke_width(2),
                     )))
-                    .map_err(|e| e.to_string())?;
+                    .map_err(PlotError::draw)?;
             }
             chart
                 .draw_series(std::iter::once(Text::new(
@@ -245,9 +268,9 @@ pub fn bar_chart(
                     (xmax * 0.01, y - 0.35),
                     ("sans-serif", 14),
                 )))
-                .map_err(|e| e.to_string())?;
+                .map_err(PlotError::draw)?;
         }
-        root.present().map_err(|e| e.to_string())?;
+        root.present().map_err(PlotError::draw)?;
     }
     Ok(svg)
 }
@@ -262,10 +285,12 @@ pub fn heat_map(
     xs: &[f64],
     ys: &[f64],
     grid: &[Vec<usize>],
-) -> Result<String, String> {
+) -> Result<String, PlotError> {
     ensure_font();
     if xs.len() < 2 || ys.len() < 2 || grid.len() != ys.len() || grid.iter().any(|r| r.len() != xs.len()) {
-        return Err("a heat map needs at least 2 x 2 cells and a grid of ys.len() rows of xs.len() values".into());
+        return Err(PlotError::Data(
+            "a heat map needs at least 2 x 2 cells and a grid of ys.len() rows of xs.len() values".into(),
+        ));
     }
     let mut levels: Vec<usize> = grid.iter().flatten().copied().collect();
     levels.sort_unstable();
@@ -278,7 +303,7 @@ pub fn heat_map(
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (900, 600)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        root.fill(&WHITE).map_err(PlotError::draw)?;
         let (left, right) = root.split_horizontally(740);
         let mut chart = ChartBuilder::on(&left)
             .caption(title, ("sans-serif", 18))
@@ -289,14 +314,14 @@ pub fn heat_map(
                 xs[0] - dx / 2.0..xs[xs.len() - 1] + dx / 2.0,
                 ys[0] - dy / 2.0..ys[ys.len() - 1] + dy / 2.0,
             )
-            .map_err(|e| e.to_string())?;
+            .map_err(PlotError::draw)?;
         chart
             .configure_mesh()
             .disable_mesh()
             .x_desc(x_label)
             .y_desc(y_label)
             .draw()
-            .map_err(|e| e.to_string())?;
+            .map_err(PlotError::draw)?;
         for (i, row) in grid.iter().enumerate() {
             chart
                 .draw_series(row.iter().enumerate().map(|(j, &v)| {
@@ -308,18 +333,18 @@ pub fn heat_map(
                         colour(v).filled(),
                     )
                 }))
-                .map_err(|e| e.to_string())?;
+                .map_err(PlotError::draw)?;
         }
         for (k, &l) in levels.iter().enumerate() {
             let y = 60 + 24 * k as i32;
             right
                 .draw(&Rectangle::new([(10, y), (30, y + 18)], colour(l).filled()))
-                .map_err(|e| e.to_string())?;
+                .map_err(PlotError::draw)?;
             right
                 .draw(&Text::new(format!("{l}"), (36, y + 2), ("sans-serif", 14)))
-                .map_err(|e| e.to_string())?;
+                .map_err(PlotError::draw)?;
         }
-        root.present().map_err(|e| e.to_string())?;
+        root.present().map_err(PlotError::draw)?;
     }
     Ok(svg)
 }

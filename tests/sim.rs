@@ -9,9 +9,10 @@ use std::process::Command;
 use umbra::info::mi::mi_circulant;
 use umbra::info::model::{Model, Noise, Normalisation};
 use umbra::sim::operator::{Conv2D, ConvOutput, Operator};
-use umbra::sim::plan::{halfway_1d, plan, point_sampled};
+use umbra::sim::plan::{halfway_1d, plan, point_sampled, Occluder};
 use umbra::sim::prior::ScenePrior;
 use umbra::sim::reconstruct::Reconstructor;
+use umbra::sim::scene::PriorKind;
 use umbra::sim::scene::SceneFile;
 
 fn config() -> ProptestConfig {
@@ -35,22 +36,22 @@ fn operators(n: usize, bits: &[bool]) -> Vec<Operator> {
     let c1 = cells(&bits[..n]);
     let k = 1 + bits.iter().filter(|&&b| b).count() % (2 * n - 1);
     vec![
-        halfway_1d(&c1, n, true),
-        halfway_1d(&c2, n, false),
+        halfway_1d(&Occluder::line(c1.to_vec(), n, true).unwrap()),
+        halfway_1d(&Occluder::line(c2.to_vec(), n, false).unwrap()),
         Operator::Toeplitz {
             rows: 2 * n - k,
             cols: k,
             c: c2.clone(),
             scale: 1.0 / k as f64,
         },
-        Operator::Dense(point_sampled(&c2, n, false, 0.37, Some(0.8)).unwrap()),
+        Operator::Dense(point_sampled(&Occluder::line(c2.to_vec(), n, false).unwrap(), 0.37, Some(0.8)).unwrap()),
         Operator::Stack(vec![
-            halfway_1d(&c1, n, true),
-            Operator::Dense(point_sampled(&c2, n, false, 0.3, None).unwrap()),
+            halfway_1d(&Occluder::line(c1.to_vec(), n, true).unwrap()),
+            Operator::Dense(point_sampled(&Occluder::line(c2.to_vec(), n, false).unwrap(), 0.3, None).unwrap()),
         ]),
         Operator::Separable {
-            u: Box::new(halfway_1d(&c1, n, true)),
-            v: Box::new(halfway_1d(&c2, n, false)),
+            u: Box::new(halfway_1d(&Occluder::line(c1.to_vec(), n, true).unwrap())),
+            v: Box::new(halfway_1d(&Occluder::line(c2.to_vec(), n, false).unwrap())),
         },
         Operator::Circulant2D {
             rows: n,
@@ -186,23 +187,23 @@ proptest! {
         let c2 = cells(&bits[..2 * n - 1]);
         // Depth 1/2 point-sampled is exactly the circulant / Toeplitz operator.
         for (c, repeat) in [(&c1, true), (&c2, false)] {
-            let half = halfway_1d(c, n, repeat).to_dense().unwrap();
-            let ps = point_sampled(c, n, repeat, 0.5, None).unwrap();
+            let half = halfway_1d(&Occluder::line(c.to_vec(), n, repeat).unwrap()).to_dense().unwrap();
+            let ps = point_sampled(&Occluder::line(c.to_vec(), n, repeat).unwrap(), 0.5, None).unwrap();
             prop_assert!((&half - &ps).abs().max() == 0.0, "depth 1/2 is not the halfway operator");
             // Near field with the distance going to infinity tends to the paraxial operator,
             // with the stated bound 1/(1 + D^2) on the relative departure.
             for d in [10.0, 1e3, 1e6] {
-                let nf = point_sampled(c, n, repeat, 0.5, Some(d)).unwrap();
+                let nf = point_sampled(&Occluder::line(c.to_vec(), n, repeat).unwrap(), 0.5, Some(d)).unwrap();
                 let bound = umbra::sim::geometry::paraxial_error(d) / n as f64;
                 prop_assert!((&nf - &half).abs().max() <= bound * (1.0 + 1e-12));
             }
         }
         // One plane of a multi-plane stack is the planar operator.
-        let one = Operator::Stack(vec![halfway_1d(&c1, n, true)]);
-        prop_assert!((one.to_dense().unwrap() - halfway_1d(&c1, n, true).to_dense().unwrap()).abs().max() < 1e-14);
+        let one = Operator::Stack(vec![halfway_1d(&Occluder::line(c1.to_vec(), n, true).unwrap())]);
+        prop_assert!((one.to_dense().unwrap() - halfway_1d(&Occluder::line(c1.to_vec(), n, true).unwrap()).to_dense().unwrap()).abs().max() < 1e-14);
         // The stretched operator at depth 1/2 (k = n) is the square halfway Toeplitz operator.
         let st = Operator::Toeplitz { rows: n, cols: n, c: c2.clone(), scale: 1.0 / n as f64 };
-        prop_assert_eq!(st.to_dense().unwrap(), halfway_1d(&c2, n, false).to_dense().unwrap());
+        prop_assert_eq!(st.to_dense().unwrap(), halfway_1d(&Occluder::line(c2.to_vec(), n, false).unwrap()).to_dense().unwrap());
     }
 
     #[test]
@@ -213,8 +214,8 @@ proptest! {
         beta in 0.01f64..0.99,
     ) {
         let c1 = cells(&bits[..n]);
-        let op = halfway_1d(&c1, n, true);
-        let prior = ScenePrior::new("exp-decay", Some(beta), theta, 0.0).unwrap();
+        let op = halfway_1d(&Occluder::line(c1.to_vec(), n, true).unwrap());
+        let prior = ScenePrior::new(PriorKind::ExpDecay, Some(beta), theta, 0.0).unwrap();
         let sigma2 = 1.0 / n as f64;
         let rec = Reconstructor::new(&op, &prior, sigma2, None).unwrap();
         let model = Model::new(theta, Noise::new(1.0, 0.0).unwrap(), prior.prior, Normalisation::PerPixel).unwrap();
@@ -329,7 +330,7 @@ fn bad_scene_files_name_the_key() {
     assert!(e.contains("singer") && e.contains("umbra families"), "{e}");
     // A dense operator too large for memory is refused with its size, before anything is built.
     let e = umbra::sim::operator::check_dense(1 << 16, 1 << 16).unwrap_err();
-    assert!(e.contains("GiB"), "{e}");
+    assert!(e.to_string().contains("GiB"), "{e}");
     let big = format!(
         "[geometry]\ndistance = 0.5\n{}",
         BASE.replace("n = 63", "n = 20000")
@@ -370,7 +371,7 @@ proptest! {
 
 #[test]
 fn every_reconstruction_route_agrees_with_the_dense_solve() {
-    let prior2 = ScenePrior::new("exp-decay", Some(0.2), 30.0, 0.5).unwrap();
+    let prior2 = ScenePrior::new(PriorKind::ExpDecay, Some(0.2), 30.0, 0.5).unwrap();
     let n = 7;
     let door = plan(&scene("[geometry]\ndimension = 2\n[occluder]\nkind = \"doorway\"\nrepeat = false\n[noise]\ntheta = 1.0\n[run]\nn = 7\n")).unwrap();
     let xor = plan(&scene("[geometry]\ndimension = 2\n[occluder]\nkind = \"family\"\nfamily = \"singer\"\n[noise]\ntheta = 1.0\n[run]\nn = 7\n")).unwrap();
@@ -422,7 +423,7 @@ fn every_reconstruction_route_agrees_with_the_dense_solve() {
         assert!((mi - mi_dense).abs() < 1e-8 * mi_dense, "{mi} vs {mi_dense}");
     }
     // Conjugate gradients (forced by size) against the dense route on a Toeplitz operator.
-    let prior = ScenePrior::new("exp-decay", Some(0.3), 10.0, 0.0).unwrap();
+    let prior = ScenePrior::new(PriorKind::ExpDecay, Some(0.3), 10.0, 0.0).unwrap();
     let random_cells = |len: usize, seed: u64| -> Vec<f64> {
         use rand::{RngExt, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
@@ -503,7 +504,12 @@ fn glass_frames_and_image_scenes_run() {
     assert!(matches!(p.operator, Operator::Dense(_)));
     assert!(p.effects.iter().any(|e| e.name == "flat glass" && e.present));
     // All light is kept: every column sums as for the open near-field aperture.
-    let open = point_sampled(&vec![1.0; 63], 32, false, 0.5, Some(1.0)).unwrap();
+    let open = point_sampled(
+        &Occluder::line(vec![1.0; 63].to_vec(), 32, false).unwrap(),
+        0.5,
+        Some(1.0),
+    )
+    .unwrap();
     let a = p.operator.to_dense().unwrap();
     for j in 0..32 {
         assert!((a.column(j).sum() - open.column(j).sum()).abs() < 1e-12);
@@ -552,7 +558,7 @@ proptest! {
         use umbra::sim::layers::{layered_operator, Grid, Layer};
         let cells = if repeat { cells(&bits[..n]) } else { cells(&bits[..2 * n - 1]) };
         let main = Layer { height: depth * 3.0, cells: cells.clone(), grid: Grid::Mask { n, repeat } };
-        let planar = point_sampled(&cells, n, repeat, depth, None).unwrap();
+        let planar = point_sampled(&Occluder::line(cells.to_vec(), n, repeat).unwrap(), depth, None).unwrap();
         let one = layered_operator(std::slice::from_ref(&main), &[3.0], n).unwrap().to_dense().unwrap();
         prop_assert!((&one - &planar).abs().max() < 1e-12);
         // An all-open extra layer changes nothing; an opaque one blocks everything it covers.
@@ -786,7 +792,10 @@ fn convolution_windows_match_the_tensor_and_stretched_operators() {
             let cells: Vec<f64> = (0..side * side)
                 .map(|q| ((q * 7 + q / 3) % 5 < 2) as u8 as f64)
                 .collect();
-            let d = conv_window_2d(&cells, n, repeat, n, n).unwrap().to_dense().unwrap();
+            let d = conv_window_2d(&Occluder::square(cells.to_vec(), n, repeat).unwrap(), n, n)
+                .unwrap()
+                .to_dense()
+                .unwrap();
             // A repeating mask reads period cell (j - i - 1) mod n along each axis, as the
             // planner's 2D circulant (and the 1D circulant) do; a finite one tensor_entry's cell.
             let want = if repeat {
@@ -814,7 +823,10 @@ fn convolution_windows_match_the_tensor_and_stretched_operators() {
         let cells: Vec<f64> = a.iter().flat_map(|&x| b.iter().map(move |&y| x * y)).collect();
         for ns in 1..2 * n {
             let no = 2 * n - ns;
-            let d = conv_window_2d(&cells, n, false, ns, no).unwrap().to_dense().unwrap();
+            let d = conv_window_2d(&Occluder::square(cells.to_vec(), n, false).unwrap(), ns, no)
+                .unwrap()
+                .to_dense()
+                .unwrap();
             let t = |c: &[f64]| {
                 Operator::Toeplitz {
                     rows: no,
@@ -914,4 +926,82 @@ proptest! {
         prop_assert!((dot(&o.apply(x), y) - dot(x, &o.apply_t(y))).abs() <= 1e-12 * size);
         prop_assert!((dot(&o.apply_occluder(m2, x).unwrap(), y) - dot(m2, &o.occluder_adjoint(x, y).unwrap())).abs() <= 1e-12 * size);
     }
+}
+
+/// A scene built as a value is the scene its TOML text describes (every field, through the
+/// serialised form), and runs to the same numbers.
+#[test]
+fn scenes_built_as_values_are_the_scenes_their_files_describe() {
+    use umbra::sim::scene::{OccluderSpec, OffHalfway};
+    let text = "[geometry]\ndimension = 2\ndepth = 0.4\noff_halfway = \"stretched\"\n[occluder]\nkind = \"random\"\np = 0.3\nrepeat = false\n[scene]\nprior = \"exp-decay\"\nbeta = 0.2\nmean = 0.5\n[noise]\nw = 2.0\nj = 1.0\nsnr_db = 15.0\n[run]\nn = 12\nseed = 9\nsamples = 2\n";
+    let parsed = scene(text);
+    let built = SceneFile::builder(OccluderSpec::random(0.3).repeating(false), 12)
+        .dimension(2)
+        .depth(0.4)
+        .off_halfway(OffHalfway::Stretched)
+        .exp_decay(0.2)
+        .mean(0.5)
+        .noise(2.0, 1.0)
+        .snr_db(15.0)
+        .seed(9)
+        .samples(2)
+        .build()
+        .unwrap();
+    assert_eq!(
+        serde_json::to_value(&parsed).unwrap(),
+        serde_json::to_value(&built).unwrap()
+    );
+    let (a, b) = (
+        umbra::sim::run::run(&parsed).unwrap(),
+        umbra::sim::run::run(&built).unwrap(),
+    );
+    assert_eq!(a.report.mse_per_pixel.0.to_bits(), b.report.mse_per_pixel.0.to_bits());
+    // A builder validates like the parser: p outside (0, 1) is refused with the key.
+    let e = SceneFile::builder(OccluderSpec::random(1.5), 12)
+        .build()
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("occluder.p"), "{e}");
+}
+
+/// Settings that are words are enums: an unknown word is refused with the words accepted.
+#[test]
+fn word_settings_refuse_unknown_words_naming_the_accepted_ones() {
+    for (text, bad, good) in [
+        ("[occluder]\nkind = \"fmaily\"\n", "fmaily", "family"),
+        (
+            "[occluder]\nkind = \"open\"\n[scene]\nprior = \"gauss\"\n",
+            "gauss",
+            "exp-decay",
+        ),
+        (
+            "[occluder]\nkind = \"open\"\n[geometry]\noff_halfway = \"sampled\"\n",
+            "sampled",
+            "point-sampled",
+        ),
+    ] {
+        let e = SceneFile::parse(&format!("{text}[noise]\ntheta = 1.0\n[run]\nn = 8\n"), Path::new("."))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(bad) && e.contains(good), "{e}");
+    }
+    use umbra::sim::scene::{OccluderKind, PriorKind};
+    assert_eq!(OccluderKind::WORDS.len(), 9);
+    assert_eq!(PriorKind::ExpDecay.to_string(), "exp-decay");
+}
+
+/// The occluder value refuses cells that do not fit its resolution.
+#[test]
+fn an_occluder_value_has_the_cells_its_resolution_needs() {
+    assert!(Occluder::line(vec![1.0; 7], 7, true).is_ok());
+    assert!(Occluder::line(vec![1.0; 13], 7, false).is_ok());
+    let e = Occluder::line(vec![1.0; 8], 7, true).unwrap_err().to_string();
+    assert!(e.contains("7 cells") && e.contains('8'), "{e}");
+    assert!(Occluder::square(vec![1.0; 49], 7, true).is_ok());
+    assert!(Occluder::square(vec![1.0; 48], 7, true).is_err());
+    assert!(Occluder::line(vec![f64::NAN; 7], 7, true).is_err());
+    let o = Occluder::square((0..9).map(f64::from).collect(), 3, true).unwrap();
+    // Periodic extension: cell (a, b) of the extended 5 x 5 mask is cell (a mod 3, b mod 3).
+    assert_eq!(o.cell_2d(4, 3), o.cells()[3]);
+    assert_eq!(o.side(), 3);
 }

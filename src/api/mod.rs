@@ -41,6 +41,9 @@ from_error!(
     crate::sim::scene::SceneError,
     crate::claims::ClaimError,
     crate::exact::det::DetError,
+    crate::families::FamilyError,
+    crate::maxdet::SearchError,
+    crate::plot::PlotError,
     serde_json::Error
 );
 

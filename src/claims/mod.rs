@@ -186,5 +186,8 @@ check_error_from!(
     crate::maxdet::SearchError,
     crate::mask::MaskError,
     crate::numtheory::NumberTheoryError,
-    String
+    crate::families::FamilyError,
+    crate::sim::scene::SceneError,
+    crate::sim::operator::OperatorError,
+    crate::plot::PlotError
 );

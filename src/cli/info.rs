@@ -466,7 +466,7 @@ fn effective_pixel_figure(dir: &std::path::Path, md: &mut String) -> Result<(), 
     use std::fmt::Write;
     use umbra::design::menu::{effective_pixel_map, singer_menu};
     let n = 1023;
-    let menu = singer_menu(n)?;
+    let menu = singer_menu(n).map_err(|e| e.to_string())?;
     let (lt, lb): (Vec<f64>, Vec<f64>) = (
         (0..25).map(|i| -2.0 + 8.0 * i as f64 / 24.0).collect(),
         (0..24).map(|i| -3.0 + 3.0 * (i as f64 + 0.5) / 24.0).collect(),
@@ -481,7 +481,8 @@ fn effective_pixel_figure(dir: &std::path::Path, md: &mut String) -> Result<(), 
         &lb,
         &lt,
         &grid,
-    )?;
+    )
+    .map_err(|e| e.to_string())?;
     let path = dir.join("fig3-6.svg");
     umbra::io::atomic_write(&path, svg.as_bytes()).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     eprintln!("wrote {}", path.display());
@@ -508,11 +509,8 @@ fn reconstruction_figures(dir: &std::path::Path, md: &mut String) -> Result<(), 
     use std::fmt::Write;
     use umbra::sim::compare::{candidates, compare};
     let model = umbra::design::design_model(10.0, 0.1, 0.0).map_err(|e| e.to_string())?;
-    for (fig, geom, n, family) in [
-        ("3-14", "", 127usize, "singer"),
-        ("3-15", "dimension = 2", 63, "singer"),
-    ] {
-        let m_opt = if geom.is_empty() {
+    for (fig, geom, n, family) in [("3-14", 1u8, 127usize, "singer"), ("3-15", 2, 63, "singer")] {
+        let m_opt = if geom == 1 {
             umbra::design::pinhole::optimal_box(n, &model)
                 .map_err(|e| e.to_string())?
                 .0
@@ -520,7 +518,7 @@ fn reconstruction_figures(dir: &std::path::Path, md: &mut String) -> Result<(), 
             (n / 8).max(1)
         };
         let mut cands = candidates(family, m_opt);
-        if !geom.is_empty() {
+        if geom == 2 {
             cands[3].0 = format!("square box ({m_opt} x {m_opt} cells)");
         }
         let res = compare(geom, &cands, n, 10.0, 0.1, 40, 5).map_err(|e| e.to_string())?;
@@ -528,15 +526,16 @@ fn reconstruction_figures(dir: &std::path::Path, md: &mut String) -> Result<(), 
             .iter()
             .map(|c| (c.name.clone(), c.first.reconstruction.as_slice()))
             .collect();
-        let png = umbra::sim::picture::compare(n, !geom.is_empty(), &res[0].first.scene, &recons)?;
+        let png =
+            umbra::sim::picture::compare(n, geom == 2, &res[0].first.scene, &recons).map_err(|e| e.to_string())?;
         let path = dir.join(format!("fig{fig}.png"));
         umbra::io::atomic_write(&path, &png).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         eprintln!("wrote {}", path.display());
         let _ = write!(
             md,
             "\n## Fig {fig}: reconstructions, {}, 10 dB, beta = 0.1\n\n`fig{fig}.png`: {} then the reconstructions through {}, each titled with its MSE per pixel on that scene. MSE per pixel over 40 seeds x 5 scenes, 95% intervals:\n\n| occluder | MSE | +- 95% | MI (bits) |\n|---|---|---|---|\n",
-            if geom.is_empty() { format!("n = {n}") } else { format!("{n} x {n}") },
-            if geom.is_empty() { "top panel the scene (seed 1)" } else { "left the scene (seed 1)" },
+            if geom == 1 { format!("n = {n}") } else { format!("{n} x {n}") },
+            if geom == 1 { "top panel the scene (seed 1)" } else { "left the scene (seed 1)" },
             res.iter().map(|c| c.name.clone()).collect::<Vec<_>>().join(", ")
         );
         for c in &res {

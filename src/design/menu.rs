@@ -64,16 +64,16 @@ pub struct MenuEntry {
 
 /// The thesis' menu at `n = 2^K - 1` (3.5): the open aperture (scale 1) and the Singer masks at
 /// every scale `2^k - 1 <= n`, stretched to `n`.
-pub fn singer_menu(n: usize) -> Result<Vec<MenuEntry>, String> {
+pub fn singer_menu(n: usize) -> Result<Vec<MenuEntry>, crate::families::ConditionError> {
     singer_menu_to(n, n)
 }
 
 /// The open aperture and the Singer masks at every scale `2^k - 1 <= top`, stretched to `n`.
-pub fn singer_menu_to(top: usize, n: usize) -> Result<Vec<MenuEntry>, String> {
+pub fn singer_menu_to(top: usize, n: usize) -> Result<Vec<MenuEntry>, crate::families::ConditionError> {
     let mut out = vec![open_entry(n)];
     let mut m = 3;
     while m <= top {
-        let c = Family::Singer.construct(m as u64).map_err(|e| e.to_string())?;
+        let c = Family::Singer.construct(m as u64)?;
         out.push(entry(&c.seq, m, Family::Singer.name(), n));
         m = 2 * m + 1;
     }

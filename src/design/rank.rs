@@ -193,7 +193,7 @@ pub fn rank(n: usize, model: &Model, opt: &Options) -> Result<Ranking, InfoError
     }
     // The menu (3.4): Singer masks at n = 2^K - 1 as in the thesis, flat ~1/2 families otherwise.
     let menu = if (n + 1).is_power_of_two() && n >= 3 {
-        singer_menu(n).map_err(InfoError::Size)?
+        singer_menu(n).map_err(|e| InfoError::Size(e.to_string()))?
     } else {
         half_menu(n)
     };

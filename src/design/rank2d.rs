@@ -128,7 +128,8 @@ pub fn rank_2d(rows: usize, cols: usize, model: &Model, opt: &Options) -> Result
     }
     // Known 2D families at this exact shape.
     if rows == cols && crate::numtheory::is_prime(rows as u64) {
-        let c = crate::families::arrays::construct_array("mura-2d", &rows.to_string()).map_err(InfoError::Size)?;
+        let c = crate::families::arrays::construct_array("mura-2d", &rows.to_string())
+            .map_err(|e| InfoError::Size(e.to_string()))?;
         out.push(candidate_2d(
             format!("2D MURA {rows} x {cols}"),
             Kind::Family,
@@ -140,7 +141,8 @@ pub fn rank_2d(rows: usize, cols: usize, model: &Model, opt: &Options) -> Result
         )?);
     }
     if cols == rows + 2 && crate::numtheory::is_prime(rows as u64) && crate::numtheory::is_prime(cols as u64) {
-        let c = crate::families::arrays::construct_array("ura-2d", &rows.to_string()).map_err(InfoError::Size)?;
+        let c = crate::families::arrays::construct_array("ura-2d", &rows.to_string())
+            .map_err(|e| InfoError::Size(e.to_string()))?;
         out.push(candidate_2d(
             format!("twin-prime URA {rows} x {cols}"),
             Kind::Family,

@@ -8,7 +8,7 @@
 //! | `xor` | `FAM:N,FAM:M` | `N x M` | `a_i xor b_j` of two flat sequences (thesis 3.17.2): four-level spectrum |
 //! | `xnor` | `FAM:N,FAM:M` | `N x M` | `1 - (a_i xor b_j)`, the complement |
 
-use super::{mura, twin_prime, xor2d, Family, ALL_FAMILIES};
+use super::{mura, twin_prime, xor2d, Family, FamilyError, ALL_FAMILIES};
 use crate::numtheory::is_prime;
 use serde::Serialize;
 
@@ -32,38 +32,40 @@ pub struct ArrayConstruction {
     pub cells: Vec<u8>,
 }
 
-fn prime_arg(arg: &str, what: &str) -> Result<u64, String> {
+fn prime_arg(arg: &str, what: &str) -> Result<u64, FamilyError> {
     let p: u64 = arg
         .parse()
-        .map_err(|_| format!("{what}: expected a whole number, got {arg:?}"))?;
+        .map_err(|_| FamilyError::Argument(format!("{what}: expected a whole number, got {arg:?}")))?;
     if !is_prime(p) {
-        return Err(format!("{what}: {p} is not prime"));
+        return Err(FamilyError::Argument(format!("{what}: {p} is not prime")));
     }
     Ok(p)
 }
 
-fn sequence(spec: &str) -> Result<(Family, u64, Vec<u8>), String> {
+fn sequence(spec: &str) -> Result<(Family, u64, Vec<u8>), FamilyError> {
     let (name, n) = spec
         .split_once(':')
-        .ok_or_else(|| format!("{spec:?}: expected FAMILY:N, e.g. paley:7"))?;
+        .ok_or_else(|| FamilyError::Argument(format!("{spec:?}: expected FAMILY:N, e.g. paley:7")))?;
     let fam = Family::parse(name).ok_or_else(|| {
-        format!(
+        FamilyError::Argument(format!(
             "unknown family {name:?}; known: {}",
             ALL_FAMILIES.iter().map(|f| f.name()).collect::<Vec<_>>().join(", ")
-        )
+        ))
     })?;
     let n: u64 = n
         .parse()
-        .map_err(|_| format!("{spec:?}: the length after ':' must be a whole number"))?;
+        .map_err(|_| FamilyError::Argument(format!("{spec:?}: the length after ':' must be a whole number")))?;
     if n > 1 << 12 {
-        return Err(format!("{spec:?}: each factor of a 2D product is at most 4096 long"));
+        return Err(FamilyError::Argument(format!(
+            "{spec:?}: each factor of a 2D product is at most 4096 long"
+        )));
     }
-    let c = fam.construct(n).map_err(|e| e.to_string())?;
+    let c = fam.construct(n)?;
     Ok((fam, n, c.seq))
 }
 
 /// Build an array family at an argument; the error names what would be accepted.
-pub fn construct_array(family: &str, arg: &str) -> Result<ArrayConstruction, String> {
+pub fn construct_array(family: &str, arg: &str) -> Result<ArrayConstruction, FamilyError> {
     let build = |rows: usize, cols: usize, claim: String, cells: Vec<u8>| ArrayConstruction {
         family: family.to_string(),
         argument: arg.to_string(),
@@ -76,19 +78,23 @@ pub fn construct_array(family: &str, arg: &str) -> Result<ArrayConstruction, Str
         "mura" => {
             let p = prime_arg(arg, "mura")?;
             if p % 4 != 1 {
-                return Err(format!(
+                return Err(FamilyError::Argument(format!(
                     "mura: p = {p} is not 1 mod 4 (for p = 3 mod 4 the residues are the Paley difference set: use paley)"
-                ));
+                )));
             }
             Ok(build(1, p as usize, "perfect MURA decoding".into(), mura::mura_1d(p)))
         }
         "mura-2d" => {
             let p = prime_arg(arg, "mura-2d")?;
             if p == 2 {
-                return Err("mura-2d: p = 2 has no quadratic character; give an odd prime".into());
+                return Err(FamilyError::Argument(
+                    "mura-2d: p = 2 has no quadratic character; give an odd prime".into(),
+                ));
             }
             if p > 4093 {
-                return Err(format!("mura-2d: p = {p} gives more than 4096 x 4096 cells"));
+                return Err(FamilyError::Argument(format!(
+                    "mura-2d: p = {p} gives more than 4096 x 4096 cells"
+                )));
             }
             Ok(build(
                 p as usize,
@@ -100,13 +106,15 @@ pub fn construct_array(family: &str, arg: &str) -> Result<ArrayConstruction, Str
         "ura-2d" => {
             let p = prime_arg(arg, "ura-2d")?;
             if !is_prime(p + 2) {
-                return Err(format!(
+                return Err(FamilyError::Argument(format!(
                     "ura-2d: p + 2 = {} is not prime (twin primes are needed)",
                     p + 2
-                ));
+                )));
             }
             if p > 4093 {
-                return Err(format!("ura-2d: p = {p} gives more than 4096 x 4096 cells"));
+                return Err(FamilyError::Argument(format!(
+                    "ura-2d: p = {p} gives more than 4096 x 4096 cells"
+                )));
             }
             let v = p * (p + 2);
             Ok(build(
@@ -117,9 +125,9 @@ pub fn construct_array(family: &str, arg: &str) -> Result<ArrayConstruction, Str
             ))
         }
         "xor" | "xnor" => {
-            let (a, b) = arg
-                .split_once(',')
-                .ok_or_else(|| format!("{family}: expected FAMILY:N,FAMILY:M, e.g. paley:7,singer:15"))?;
+            let (a, b) = arg.split_once(',').ok_or_else(|| {
+                FamilyError::Argument(format!("{family}: expected FAMILY:N,FAMILY:M, e.g. paley:7,singer:15"))
+            })?;
             let (fa, na, sa) = sequence(a)?;
             let (fb, nb, sb) = sequence(b)?;
             let mut cells = xor2d::xor_outer(&sa, &sb);
@@ -133,11 +141,11 @@ pub fn construct_array(family: &str, arg: &str) -> Result<ArrayConstruction, Str
                 cells,
             ))
         }
-        _ => Err(format!(
+        _ => Err(FamilyError::Argument(format!(
             "unknown family {family:?}; sequence families: {}; arrays: {}",
             ALL_FAMILIES.iter().map(|f| f.name()).collect::<Vec<_>>().join(", "),
             ARRAY_FAMILIES.join(", ")
-        )),
+        ))),
     }
 }
 
@@ -148,11 +156,21 @@ mod tests {
     #[test]
     fn arguments_are_checked() {
         assert!(construct_array("mura", "13").is_ok());
-        assert!(construct_array("mura", "7").unwrap_err().contains("1 mod 4"));
-        assert!(construct_array("mura-2d", "12").unwrap_err().contains("not prime"));
-        assert!(construct_array("ura-2d", "7").unwrap_err().contains("p + 2"));
+        assert!(construct_array("mura", "7")
+            .unwrap_err()
+            .to_string()
+            .contains("1 mod 4"));
+        assert!(construct_array("mura-2d", "12")
+            .unwrap_err()
+            .to_string()
+            .contains("not prime"));
+        assert!(construct_array("ura-2d", "7")
+            .unwrap_err()
+            .to_string()
+            .contains("p + 2"));
         assert!(construct_array("xor", "paley:7")
             .unwrap_err()
+            .to_string()
             .contains("FAMILY:N,FAMILY:M"));
         let x = construct_array("xor", "paley:7,singer:15").unwrap();
         assert_eq!((x.rows, x.cols, x.cells.len()), (7, 15, 105));

@@ -3,7 +3,7 @@
 //! closed-form determinant, and (within size limits) the explicit bordered Hadamard matrix and a
 //! second determinant method.
 
-use super::{Construction, Family};
+use super::{Construction, Family, FamilyError};
 use crate::exact::det::closed_form::det_from_parameters;
 use crate::exact::det::{CirculantDet, Multimodular};
 use crate::exact::diffset::flatness_1d;
@@ -38,18 +38,18 @@ pub struct CoreCertificate {
 
 /// Certify one construction: exact difference-set parameters, bound attainment,
 /// and (within the limits) the explicit Hadamard matrix and a second determinant method.
-pub fn certify_core(c: &Construction, hadamard_max: u64, crosscheck_max: u64) -> Result<CoreCertificate, String> {
+pub fn certify_core(c: &Construction, hadamard_max: u64, crosscheck_max: u64) -> Result<CoreCertificate, FamilyError> {
     let n = c.n;
     let f = flatness_1d(&c.seq);
     let params = f
         .difference_set
-        .ok_or_else(|| format!("{} at n = {n} is not a difference set", c.family.name()))?;
+        .ok_or_else(|| FamilyError::Certificate(format!("{} at n = {n} is not a difference set", c.family.name())))?;
     if params != c.claimed {
-        return Err(format!(
+        return Err(FamilyError::Certificate(format!(
             "{} at n = {n}: parameters {params:?}, family promises {:?}",
             c.family.name(),
             c.claimed
-        ));
+        )));
     }
     let row: Vec<i64> = c.seq.iter().map(|&x| x as i64).collect();
     let det = det_from_parameters(&row, params.0, params.1, params.2);
@@ -57,7 +57,7 @@ pub fn certify_core(c: &Construction, hadamard_max: u64, crosscheck_max: u64) ->
         Some(
             Multimodular
                 .det(&row)
-                .map_err(|e| format!("{} at n = {n}: {e}", c.family.name()))?
+                .map_err(|e| FamilyError::Certificate(format!("{} at n = {n}: {e}", c.family.name())))?
                 == det,
         )
     } else {
@@ -74,14 +74,14 @@ pub fn certify_core(c: &Construction, hadamard_max: u64, crosscheck_max: u64) ->
 }
 
 /// Certify every admissible length below `below` of the four core families, in parallel.
-pub fn all_core(below: u64, hmax: u64, cmax: u64) -> Result<Vec<CoreCertificate>, String> {
+pub fn all_core(below: u64, hmax: u64, cmax: u64) -> Result<Vec<CoreCertificate>, FamilyError> {
     let jobs: Vec<(Family, u64)> = CORE_FAMILIES
         .iter()
         .flat_map(|&f| f.admissible_below(below).into_iter().map(move |n| (f, n)))
         .collect();
     jobs.par_iter()
         .map(|&(f, n)| {
-            let c = f.construct(n).map_err(|e| e.to_string())?;
+            let c = f.construct(n)?;
             certify_core(&c, hmax, cmax)
         })
         .collect()

@@ -68,7 +68,8 @@ pub const ALL_FAMILIES: [Family; 10] = [
 ];
 
 /// Why a family cannot be built at a given `n`.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{} cannot be built at n = {n}: requires {condition}", .family.name())]
 pub struct ConditionError {
     /// The family asked for.
     pub family: Family,
@@ -78,19 +79,20 @@ pub struct ConditionError {
     pub condition: String,
 }
 
-impl std::fmt::Display for ConditionError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "{} cannot be built at n = {}: requires {}",
-            self.family.name(),
-            self.n,
-            self.condition
-        )
-    }
+/// What the families layer refuses: a length a family cannot be built at, a malformed family
+/// argument, or a certificate that fails.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum FamilyError {
+    /// The family's condition on `n` fails.
+    #[error(transparent)]
+    Condition(#[from] ConditionError),
+    /// A malformed or out-of-range argument (named in the message, with what is accepted).
+    #[error("{0}")]
+    Argument(String),
+    /// A construction that does not certify (never expected; a failure is a defect).
+    #[error("{0}")]
+    Certificate(String),
 }
-
-impl std::error::Error for ConditionError {}
 
 /// A constructed sequence with its provenance.
 #[derive(Debug, Clone, Serialize)]

@@ -21,9 +21,10 @@ pub mod spectrum;
 pub mod toeplitz;
 
 /// Errors of the information engine: each names the bad parameter and what is accepted.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum InfoError {
     /// A parameter outside its domain.
+    #[error("{name} = {} is not accepted: {name} must be {accepted}", crate::display::num(*.value))]
     Domain {
         /// The parameter.
         name: &'static str,
@@ -33,27 +34,12 @@ pub enum InfoError {
         accepted: &'static str,
     },
     /// A mask or prior of the wrong size.
+    #[error("{0}")]
     Size(String),
     /// A numerical procedure did not reach its tolerance.
+    #[error("{0}")]
     Accuracy(String),
 }
-
-impl std::fmt::Display for InfoError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Self::Domain { name, value, accepted } => {
-                write!(
-                    f,
-                    "{name} = {} is not accepted: {name} must be {accepted}",
-                    crate::display::num(*value)
-                )
-            }
-            Self::Size(s) | Self::Accuracy(s) => write!(f, "{s}"),
-        }
-    }
-}
-
-impl std::error::Error for InfoError {}
 
 /// Check `x` is finite and `>= 0`.
 pub fn nonneg(name: &'static str, x: f64) -> Result<f64, InfoError> {

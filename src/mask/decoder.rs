@@ -42,9 +42,10 @@ pub struct Decoder {
 }
 
 /// Why a decoder cannot be checked.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DecoderError {
     /// A non-finite value.
+    #[error("decoder cell (row {row}, column {col}) is not finite: a decoder holds finite numbers")]
     NonFinite {
         /// Row (0-based).
         row: usize,
@@ -52,6 +53,7 @@ pub enum DecoderError {
         col: usize,
     },
     /// A value that is not a fraction with a small denominator.
+    #[error("decoder cell (row {row}, column {col}) is {value}, not a fraction with denominator at most {MAX_DENOMINATOR}: scale the decoder to integers (a constant factor does not change perfection)")]
     NotRational {
         /// Row (0-based).
         row: usize,
@@ -61,29 +63,12 @@ pub enum DecoderError {
         value: f64,
     },
     /// Values too large for the exact correlation.
+    #[error("decoder values too large for the exact correlation: {0}")]
     TooLarge(String),
     /// The decoder's shape differs from the mask's.
+    #[error("decoder shape: {0}")]
     Shape(String),
 }
-
-impl std::fmt::Display for DecoderError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Self::NonFinite { row, col } => write!(
-                f,
-                "decoder cell (row {row}, column {col}) is not finite: a decoder holds finite numbers"
-            ),
-            Self::NotRational { row, col, value } => write!(
-                f,
-                "decoder cell (row {row}, column {col}) is {value}, not a fraction with denominator at most {MAX_DENOMINATOR}: scale the decoder to integers (a constant factor does not change perfection)"
-            ),
-            Self::TooLarge(s) => write!(f, "decoder values too large for the exact correlation: {s}"),
-            Self::Shape(s) => write!(f, "decoder shape: {s}"),
-        }
-    }
-}
-
-impl std::error::Error for DecoderError {}
 
 /// The fraction `p/q` (`q <= max_den`) nearest `x` within a few units in the last place, by
 /// continued fractions, or `None`.

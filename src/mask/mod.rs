@@ -100,13 +100,16 @@ impl Mask {
 }
 
 /// Errors reading or checking a mask.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum MaskError {
     /// No cells at all.
+    #[error("the mask is empty: give at least two cells of 0 or 1")]
     Empty,
     /// Only one cell: nothing to correlate.
+    #[error("the mask has one cell: a mask needs at least two cells")]
     TooSmall,
     /// Rows of different lengths.
+    #[error("ragged rows: line {line} has {found} cells but earlier rows have {expected}; every row must have the same length")]
     Ragged {
         /// The line (1-based).
         line: usize,
@@ -116,6 +119,7 @@ pub enum MaskError {
         found: usize,
     },
     /// A cell that is not 0 or 1 (position in row-major order, or a line:column text).
+    #[error("cell {position} is {value}: only 0 and 1 are accepted (or 0.0 and 1.0, true and false)")]
     NonBinary {
         /// Row-major position.
         position: usize,
@@ -123,6 +127,7 @@ pub enum MaskError {
         value: String,
     },
     /// A value that is neither in {0, 1} nor in {-1, +1} (row and column, 0-based).
+    #[error("cell (row {row}, column {col}) is {value}: a mask holds 0 and 1 (also 0.0/1.0, true/false) or -1 and +1 (read as closed/open)")]
     BadValue {
         /// Row (0-based).
         row: usize,
@@ -132,6 +137,7 @@ pub enum MaskError {
         value: String,
     },
     /// A NaN cell where NaN is not accepted.
+    #[error("cell (row {row}, column {col}) is NaN ({count} NaN cell{} in all): a rectangular mask has no NaN; for a hexagonal mask stored with NaN outside the hexagon, read it as hexagonal (--hexagonal; hexagonal=True in Python)", if *.count == 1 { "" } else { "s" })]
     NanCell {
         /// Row of the first NaN (0-based).
         row: usize,
@@ -141,6 +147,7 @@ pub enum MaskError {
         count: usize,
     },
     /// A token that could not be read.
+    #[error("line {line}: cannot read {token:?} as a cell; cells are 0 or 1 separated by spaces, commas or nothing")]
     BadToken {
         /// The line (1-based).
         line: usize,
@@ -148,50 +155,24 @@ pub enum MaskError {
         token: String,
     },
     /// Inconsistent shape.
+    #[error("bad shape: {0}")]
     Shape(String),
     /// More cells than [`MAX_CELLS`].
+    #[error("the mask has {cells} cells; at most {MAX_CELLS} (4096 x 4096) are accepted")]
     TooLarge {
         /// Cells found.
         cells: usize,
     },
     /// A malformed `.npy` file.
+    #[error("malformed .npy file: {0}")]
     Npy(String),
     /// The file could not be read.
+    #[error("cannot read the mask: {0}")]
     Io(String),
+    /// A mask file could not be encoded or written.
+    #[error("{0}")]
+    Write(String),
+    /// An exact quantity was not computed (the reason).
+    #[error("{0}")]
+    NotComputed(String),
 }
-
-impl std::fmt::Display for MaskError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Self::Empty => write!(f, "the mask is empty: give at least two cells of 0 or 1"),
-            Self::TooSmall => write!(f, "the mask has one cell: a mask needs at least two cells"),
-            Self::Ragged { line, expected, found } => write!(
-                f,
-                "ragged rows: line {line} has {found} cells but earlier rows have {expected}; every row must have the same length"
-            ),
-            Self::NonBinary { position, value } => {
-                write!(f, "cell {position} is {value}: only 0 and 1 are accepted (or 0.0 and 1.0, true and false)")
-            }
-            Self::BadValue { row, col, value } => write!(
-                f,
-                "cell (row {row}, column {col}) is {value}: a mask holds 0 and 1 (also 0.0/1.0, true/false) or -1 and +1 (read as closed/open)"
-            ),
-            Self::NanCell { row, col, count } => write!(
-                f,
-                "cell (row {row}, column {col}) is NaN ({count} NaN cell{} in all): a rectangular mask has no NaN; for a hexagonal mask stored with NaN outside the hexagon, read it as hexagonal (--hexagonal; hexagonal=True in Python)",
-                if *count == 1 { "" } else { "s" }
-            ),
-            Self::BadToken { line, token } => {
-                write!(f, "line {line}: cannot read {token:?} as a cell; cells are 0 or 1 separated by spaces, commas or nothing")
-            }
-            Self::Shape(s) => write!(f, "bad shape: {s}"),
-            Self::TooLarge { cells } => {
-                write!(f, "the mask has {cells} cells; at most {MAX_CELLS} (4096 x 4096) are accepted")
-            }
-            Self::Npy(s) => write!(f, "malformed .npy file: {s}"),
-            Self::Io(s) => write!(f, "cannot read the mask: {s}"),
-        }
-    }
-}
-
-impl std::error::Error for MaskError {}

@@ -9,7 +9,7 @@ use super::decoder::{check_decoder, Decoder, DecoderCheck};
 use super::hex::HexReport;
 use super::spectrum::{det_2d_multimodular, det_four_level, power_fft, power_from_levels, PowerSpectrum};
 use super::structure::{base_of, degenerate, separable, tiling, Separable, Tiling};
-use super::Mask;
+use super::{Mask, MaskError};
 use crate::exact::det::{closed_form::det_from_parameters, det_circulant, Method};
 use crate::exact::diffset::{flatness_1d, spectrum_2d, Flatness1D, Spectrum2D};
 use crate::exact::hadamard::{cmp_hadamard_01, ln_big, ratio_to_hadamard_01};
@@ -238,7 +238,7 @@ pub fn decoding(mask: &Mask, mura: bool) -> DecoderCheck {
 
 /// Exact determinant of the mask's circulant (1D) or block circulant (2D), with the method, or
 /// the reason it was not computed.
-fn exact_det(mask: &Mask, flat: Option<&Flatness1D>, s2: Option<&Spectrum2D>) -> Result<(BigInt, Method), String> {
+fn exact_det(mask: &Mask, flat: Option<&Flatness1D>, s2: Option<&Spectrum2D>) -> Result<(BigInt, Method), MaskError> {
     let cells = mask.cells.len();
     let ints: Vec<i64> = mask.cells.iter().map(|&x| x as i64).collect();
     if mask.is_1d() {
@@ -246,10 +246,10 @@ fn exact_det(mask: &Mask, flat: Option<&Flatness1D>, s2: Option<&Spectrum2D>) ->
             Some((v, k, l)) => Ok((det_from_parameters(&ints, v, k, l), Method::ClosedForm)),
             None if cells <= DET_LIMIT => det_circulant(&ints)
                 .map(|d| (d.value, d.method))
-                .map_err(|e| e.to_string()),
-            None => Err(format!(
+                .map_err(|e| MaskError::NotComputed(e.to_string())),
+            None => Err(MaskError::NotComputed(format!(
                 "not computed: n = {cells} exceeds {DET_LIMIT} and the row is not a difference set"
-            )),
+            ))),
         };
     }
     if let Some(d) = s2.and_then(|s| det_four_level(mask, s)) {
@@ -257,7 +257,7 @@ fn exact_det(mask: &Mask, flat: Option<&Flatness1D>, s2: Option<&Spectrum2D>) ->
     }
     det_2d_multimodular(&ints, mask.rows, mask.cols)
         .map(|d| (d, Method::Multimodular))
-        .map_err(|e| format!("not computed: {e} (and the spectrum is not four-level)"))
+        .map_err(|e| MaskError::NotComputed(format!("not computed: {e} (and the spectrum is not four-level)")))
 }
 
 /// Run every exact check on a mask.
@@ -329,7 +329,7 @@ pub fn check_mask(mask: &Mask, opts: CheckOptions) -> MaskReport {
             report.hadamard = Some(hadamard_summary(&d, cells as u64));
             report.det = Some(summarise_det(&d, m, opts.full_det));
         }
-        Err(e) => report.det_note = Some(e),
+        Err(e) => report.det_note = Some(e.to_string()),
     }
     report.flatness = flat;
     report.spectrum_2d = s2;

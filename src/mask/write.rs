@@ -3,7 +3,7 @@
 //! `.csv` (comma-separated rows) and any other name as text (space-separated rows, which
 //! `numpy.loadtxt` and `umbra mask check` read). Files are written atomically.
 
-use super::Mask;
+use super::{Mask, MaskError};
 
 /// Pixels per cell in a PNG: cells are enlarged to make the image about 512 pixels across
 /// (at least one pixel per cell).
@@ -12,7 +12,7 @@ pub fn png_scale(mask: &Mask) -> u32 {
 }
 
 /// The bytes of a mask file in the format its extension names.
-pub fn encode(path: &std::path::Path, mask: &Mask) -> Result<Vec<u8>, String> {
+pub fn encode(path: &std::path::Path, mask: &Mask) -> Result<Vec<u8>, MaskError> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
@@ -29,7 +29,7 @@ pub fn encode(path: &std::path::Path, mask: &Mask) -> Result<Vec<u8>, String> {
             });
             let mut out = std::io::Cursor::new(Vec::new());
             img.write_to(&mut out, image::ImageOutputFormat::Png)
-                .map_err(|e| format!("cannot encode the PNG: {e}"))?;
+                .map_err(|e| MaskError::Write(format!("cannot encode the PNG: {e}")))?;
             Ok(out.into_inner())
         }
         _ => {
@@ -46,9 +46,9 @@ pub fn encode(path: &std::path::Path, mask: &Mask) -> Result<Vec<u8>, String> {
 }
 
 /// Write a mask atomically in the format its extension names (see [`encode`]).
-pub fn write_mask(path: &std::path::Path, mask: &Mask) -> Result<(), String> {
+pub fn write_mask(path: &std::path::Path, mask: &Mask) -> Result<(), MaskError> {
     let bytes = encode(path, mask)?;
-    crate::io::atomic_write(path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))
+    crate::io::atomic_write(path, &bytes).map_err(|e| MaskError::Write(format!("cannot write {}: {e}", path.display())))
 }
 
 #[cfg(test)]

@@ -7,6 +7,7 @@
 //! 201 points refined by golden section (to about `1e-10` in `a_j`); restarts from random grey
 //! rows and from the best binary row. A numerical search: a local optimum, not a proof.
 
+use super::SearchError;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rustfft::num_complex::Complex;
@@ -84,11 +85,11 @@ fn ascend(mut a: Vec<f64>) -> (Vec<f64>, f64) {
 
 /// The grey maximum at length `2 <= n <= 20` over `restarts` random starts plus the best
 /// binary row, with the binary maximum for comparison.
-pub fn grey_optimum(n: usize, restarts: usize, seed: u64) -> Result<GreyOptimum, String> {
+pub fn grey_optimum(n: usize, restarts: usize, seed: u64) -> Result<GreyOptimum, SearchError> {
     if !(2..=20).contains(&n) {
-        return Err(format!(
+        return Err(SearchError::BadN(format!(
             "n = {n}: the grey search runs for 2 <= n <= 20 (it scans all 2^n binary rows)"
-        ));
+        )));
     }
     let mut best_bin = (vec![0.0; n], f64::NEG_INFINITY);
     for m in 1u32..(1 << n) {

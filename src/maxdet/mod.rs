@@ -21,30 +21,24 @@ pub mod screen;
 pub use exhaustive::{search, Best, SearchOptions, SearchResult};
 
 /// Errors of the search.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum SearchError {
     /// `n` is outside the supported range.
+    #[error("{0}")]
     BadN(String),
     /// A shard specification is malformed.
+    #[error("{0}")]
     BadShard(String),
     /// A checkpoint is unreadable or belongs to another search.
+    #[error("{0}")]
     Checkpoint(String),
     /// Shard outputs cannot be merged.
+    #[error("{0}")]
     Merge(String),
     /// An output file could not be written.
+    #[error("{0}")]
     Io(String),
     /// An exact determinant could not be computed (never counted as zero).
+    #[error("{0}")]
     Det(String),
 }
-
-impl std::fmt::Display for SearchError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Self::BadN(s) | Self::BadShard(s) | Self::Checkpoint(s) | Self::Merge(s) | Self::Io(s) | Self::Det(s) => {
-                write!(f, "{s}")
-            }
-        }
-    }
-}
-
-impl std::error::Error for SearchError {}

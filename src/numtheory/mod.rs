@@ -15,11 +15,13 @@ pub use primes::{factorize, is_prime, next_prime_above, primes_below};
 pub use residues::{cyclotomic_class_index, euler_criterion, jacobi, legendre, primitive_root, CyclotomicClasses};
 
 /// Errors from the number-theory kernel.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum NumberTheoryError {
     /// The modulus was required to be an odd prime.
+    #[error("{0} is not an odd prime (an odd prime modulus is required)")]
     NotAnOddPrime(u64),
     /// The order `e` of the cyclotomic classes must divide `p - 1`.
+    #[error("class order e = {e} does not divide p - 1 = {} (e must divide p - 1)", .p - 1)]
     OrderDoesNotDivide {
         /// The order asked for.
         e: u64,
@@ -27,23 +29,6 @@ pub enum NumberTheoryError {
         p: u64,
     },
     /// The Jacobi symbol needs an odd positive modulus.
+    #[error("Jacobi symbol modulus {0} is not odd and positive")]
     EvenModulus(u64),
 }
-
-impl std::fmt::Display for NumberTheoryError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Self::NotAnOddPrime(p) => write!(f, "{p} is not an odd prime (an odd prime modulus is required)"),
-            Self::OrderDoesNotDivide { e, p } => {
-                write!(
-                    f,
-                    "class order e = {e} does not divide p - 1 = {} (e must divide p - 1)",
-                    p - 1
-                )
-            }
-            Self::EvenModulus(n) => write!(f, "Jacobi symbol modulus {n} is not odd and positive"),
-        }
-    }
-}
-
-impl std::error::Error for NumberTheoryError {}

@@ -70,7 +70,10 @@ mod tests {
         let n = 11;
         let cells: Vec<f64> = (0..2 * n - 1).map(|c| ((c * 5) % 3 == 0) as u8 as f64).collect();
         let avg = averaged_square(&cells, n, false, 0.5);
-        let exact = super::super::plan::halfway_1d(&cells, n, false).to_dense().unwrap();
+        let exact =
+            super::super::plan::halfway_1d(&super::super::plan::Occluder::line(cells.clone(), n, false).unwrap())
+                .to_dense()
+                .unwrap();
         assert!((avg - exact).abs().max() < 1e-12);
         let off = averaged_square(&cells, n, false, 5.0 / 11.0);
         let nonbinary = off

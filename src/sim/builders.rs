@@ -2,6 +2,7 @@
 //! constructions the planner's rules propose.
 
 use super::geometry::{cell, crossing, falloff, obs_pos, scene_pos};
+use super::occluder::Occluder;
 use super::operator::{check_dense, Operator};
 use super::scene::SceneError;
 use nalgebra::DMatrix;
@@ -42,20 +43,10 @@ pub fn tensor_entry<T: Copy>(cells: &[T], n: usize, repeat: bool, i: usize, j: u
 /// `Y[i] = (1/ns^2) sum_j M[j - i + no - 1] X[j]` (2D indices; `M` periodically extended for a
 /// repeating mask), which is the window at `(ns - 1, ns - 1)` of the full linear convolution of
 /// `X` with the flipped `M`. Matches [`tensor_entry`] at halfway (tested).
-pub fn conv_window_2d(cells: &[f64], n: usize, repeat: bool, ns: usize, no: usize) -> Result<Operator, SceneError> {
-    let l = 2 * n - 1;
-    let side = if repeat { n } else { l };
+pub fn conv_window_2d(occ: &Occluder, ns: usize, no: usize) -> Result<Operator, SceneError> {
+    let l = 2 * occ.n() - 1;
     // Flipped (and, when repeating, periodically extended) mask of side 2n - 1.
-    let m: Vec<f64> = (0..l * l)
-        .map(|q| {
-            let (a, b) = (l - 1 - q / l, l - 1 - q % l);
-            if repeat {
-                cells[(a % n) * side + b % n]
-            } else {
-                cells[a * side + b]
-            }
-        })
-        .collect();
+    let m: Vec<f64> = (0..l * l).map(|q| occ.cell_2d(l - 1 - q / l, l - 1 - q % l)).collect();
     let conv = super::operator::Conv2D::new(
         (ns, ns),
         (l, l),
@@ -67,23 +58,23 @@ pub fn conv_window_2d(cells: &[f64], n: usize, repeat: bool, ns: usize, no: usiz
             cols: no,
         },
         1.0 / (ns * ns) as f64,
-    )
-    .map_err(SceneError)?;
+    )?;
     Ok(Operator::Conv2D(conv))
 }
 
 /// The halfway, paraxial 1D operator of `cells` (`n` repeating or `2n - 1`).
-pub fn halfway_1d(cells: &[f64], n: usize, repeat: bool) -> Operator {
-    if repeat {
+pub fn halfway_1d(occ: &Occluder) -> Operator {
+    let n = occ.n();
+    if occ.repeat() {
         // c = j - i + n - 1 reads period cell (j - i - 1) mod n: first row r_j = s[(j - 1) mod n].
         Operator::Circulant {
-            row: (0..n).map(|j| cells[(j + n - 1) % n]).collect(),
+            row: (0..n).map(|j| occ.cell(j + n - 1)).collect(),
         }
     } else {
         Operator::Toeplitz {
             rows: n,
             cols: n,
-            c: cells.to_vec(),
+            c: occ.cells().to_vec(),
             scale: 1.0 / n as f64,
         }
     }
@@ -91,19 +82,13 @@ pub fn halfway_1d(cells: &[f64], n: usize, repeat: bool) -> Operator {
 
 /// Point-sampled square operator at fraction `f`, with near-field falloff at `distance` when
 /// `near` (3.12: the elementwise product of the occlusion and falloff matrices).
-pub fn point_sampled(
-    cells: &[f64],
-    n: usize,
-    repeat: bool,
-    f: f64,
-    distance: Option<f64>,
-) -> Result<DMatrix<f64>, SceneError> {
-    check_dense(n, n).map_err(SceneError)?;
-    let o = |c: usize| if repeat { cells[c % n] } else { cells[c] };
+pub fn point_sampled(occ: &Occluder, f: f64, distance: Option<f64>) -> Result<DMatrix<f64>, SceneError> {
+    let n = occ.n();
+    check_dense(n, n)?;
     Ok(DMatrix::from_fn(n, n, |i, j| {
         let (sj, xi) = (scene_pos(j, n), obs_pos(i, n));
         let g = distance.map_or(1.0, |d| falloff(sj, xi, d));
-        o(cell(crossing(sj, xi, f), n)) * g / n as f64
+        occ.cell(cell(crossing(sj, xi, f), n)) * g / n as f64
     }))
 }
 
@@ -112,22 +97,9 @@ pub fn point_sampled(
 /// `D`: `(D^2 / (D^2 + |s - x|^2))^2` (the square of flatland's factor: inverse-square spreading
 /// and the two obliquity cosines; `docs/conventions.md`). Dense, `n^2 x n^2`: the falloff
 /// depends on `s - x` and the mask on `(1 - f) x + f s`, so no convolution represents it.
-pub fn point_sampled_2d(
-    cells: &[f64],
-    n: usize,
-    repeat: bool,
-    f: f64,
-    distance: Option<f64>,
-) -> Result<DMatrix<f64>, SceneError> {
-    check_dense(n * n, n * n).map_err(SceneError)?;
-    let side = if repeat { n } else { 2 * n - 1 };
-    let o = |a: usize, b: usize| {
-        if repeat {
-            cells[(a % n) * side + b % n]
-        } else {
-            cells[a * side + b]
-        }
-    };
+pub fn point_sampled_2d(occ: &Occluder, f: f64, distance: Option<f64>) -> Result<DMatrix<f64>, SceneError> {
+    let n = occ.n();
+    check_dense(n * n, n * n)?;
     Ok(DMatrix::from_fn(n * n, n * n, |i, j| {
         let (s1, s2) = (scene_pos(j / n, n), scene_pos(j % n, n));
         let (x1, x2) = (obs_pos(i / n, n), obs_pos(i % n, n));
@@ -136,6 +108,6 @@ pub fn point_sampled_2d(
             let r2 = (s1 - x1).powi(2) + (s2 - x2).powi(2);
             (d2 / (d2 + r2)).powi(2)
         });
-        o(cell(crossing(s1, x1, f), n), cell(crossing(s2, x2, f), n)) * g / (n * n) as f64
+        occ.cell_2d(cell(crossing(s1, x1, f), n), cell(crossing(s2, x2, f), n)) * g / (n * n) as f64
     }))
 }

@@ -2,10 +2,9 @@
 //! the simulator over many seeds and report the mean reconstruction error with a 95% interval.
 
 use super::run::{run, Traces};
-use super::scene::{SceneError, SceneFile};
+use super::scene::{OccluderKind, OccluderSpec, SceneError, SceneFile};
 use rayon::prelude::*;
 use serde::Serialize;
-use std::path::Path;
 
 /// One candidate's result.
 #[derive(Debug, Clone, Serialize)]
@@ -23,28 +22,14 @@ pub struct Comparison {
     pub first: Traces,
 }
 
-/// The scene file of one occluder (`[occluder]` body) at `n`, halfway, exponential-decay
-/// scene, with a `[geometry]` body (empty, or e.g. `dimension = 2`).
-pub fn scene_text(
-    geometry: &str,
-    occluder: &str,
-    n: usize,
-    snr_db: f64,
-    beta: f64,
-    samples: usize,
-    seed: u64,
-) -> String {
-    format!(
-        "[geometry]\n{geometry}\n[occluder]\n{occluder}\n[scene]\nprior = \"exp-decay\"\nbeta = {beta}\n[noise]\nw = 1.0\nsnr_db = {snr_db}\n[run]\nn = {n}\nsamples = {samples}\nseed = {seed}\n"
-    )
-}
-
-/// Run every `(name, occluder body)` over seeds `1..=seeds` (`samples` scenes each; a random
-/// occluder draws a new mask per seed) under the `[geometry]` body `geometry`. Seed `s` gives
-/// the same scenes to every candidate.
+/// Run every `(name, occluder)` over seeds `1..=seeds` (`samples` scenes each; a random
+/// occluder draws a new mask per seed) at `n` pixels per side in `dimension` 1 or 2, halfway,
+/// with an exponential-decay scene (`beta`) at `snr_db` (`W = 1`, `J = 0`). Seed `s` gives the
+/// same scenes to every candidate.
+#[allow(clippy::too_many_arguments)]
 pub fn compare(
-    geometry: &str,
-    cands: &[(String, String)],
+    dimension: u8,
+    cands: &[(String, OccluderSpec)],
     n: usize,
     snr_db: f64,
     beta: f64,
@@ -57,7 +42,13 @@ pub fn compare(
             let rows: Result<Vec<(f64, f64, Traces)>, SceneError> = (1..=seeds as u64)
                 .into_par_iter()
                 .map(|s| {
-                    let f = SceneFile::parse(&scene_text(geometry, occ, n, snr_db, beta, samples, s), Path::new("."))?;
+                    let f = SceneFile::builder(occ.clone(), n)
+                        .dimension(dimension)
+                        .exp_decay(beta)
+                        .snr_db(snr_db)
+                        .samples(samples)
+                        .seed(s)
+                        .build()?;
                     let o = run(&f)?;
                     Ok((o.report.mse_per_pixel.0, o.report.mi_bits.unwrap_or(f64::NAN), o.traces))
                 })
@@ -79,17 +70,14 @@ pub fn compare(
 
 /// The occluders of Figs 3-14/3-15: a flat family, random on-off p = 1/2, a 1-cell pinhole and
 /// the optimal-width pinhole of `m_opt` cells.
-pub fn candidates(flat_family: &str, m_opt: usize) -> Vec<(String, String)> {
+pub fn candidates(flat_family: &str, m_opt: usize) -> Vec<(String, OccluderSpec)> {
     vec![
-        (
-            "spectrally flat".into(),
-            format!("kind = \"family\"\nfamily = \"{flat_family}\""),
-        ),
-        ("random on-off p = 1/2".into(), "kind = \"random\"\np = 0.5".into()),
-        ("pinhole (1 cell)".into(), "kind = \"pinhole\"".into()),
+        ("spectrally flat".into(), OccluderSpec::family(flat_family)),
+        ("random on-off p = 1/2".into(), OccluderSpec::random(0.5)),
+        ("pinhole (1 cell)".into(), OccluderSpec::of_kind(OccluderKind::Pinhole)),
         (
             format!("optimal pinhole ({m_opt} cells)"),
-            format!("kind = \"box\"\nopen_cells = {m_opt}"),
+            OccluderSpec::open_box(m_opt),
         ),
     ]
 }

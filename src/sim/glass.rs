@@ -57,7 +57,12 @@ mod tests {
     #[test]
     fn no_refraction_is_the_open_near_field_aperture() {
         let n = 7;
-        let open = crate::sim::plan::point_sampled(&vec![1.0; 2 * n - 1], n, false, 0.5, Some(1.0)).unwrap();
+        let open = crate::sim::plan::point_sampled(
+            &crate::sim::plan::Occluder::line(vec![1.0; 2 * n - 1], n, false).unwrap(),
+            0.5,
+            Some(1.0),
+        )
+        .unwrap();
         for (g, index) in [(vec![false; 2 * n - 1], 1.5), (vec![true; 2 * n - 1], 1.0)] {
             let a = glass_operator(&g, n, 1.0, 1.0, 0.3, index);
             // Same geometry and light, labelled left to right: flip rows and compare.

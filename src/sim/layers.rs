@@ -6,7 +6,7 @@
 //! concatenation `[A_1 ... A_k]` of one point-sampled `n x n` matrix per scene plane.
 
 use super::geometry::{obs_pos, scene_pos};
-use super::operator::{check_dense, Operator};
+use super::operator::{check_dense, Operator, OperatorError};
 use nalgebra::DMatrix;
 
 /// One occluder layer: height above the observation and its cells.
@@ -55,14 +55,14 @@ impl Layer {
 
 /// The transfer operator of `layers` for scene planes at `distances` (each beyond every
 /// layer), `n` pixels per plane, entries `1/n`.
-pub fn layered_operator(layers: &[Layer], distances: &[f64], n: usize) -> Result<Operator, String> {
+pub fn layered_operator(layers: &[Layer], distances: &[f64], n: usize) -> Result<Operator, OperatorError> {
     check_dense(n, n * distances.len())?;
     for l in layers {
         if l.cells.is_empty() || distances.iter().any(|&d| !(l.height > 0.0 && l.height < d)) {
-            return Err(format!(
+            return Err(OperatorError::Shape(format!(
                 "every layer needs cells and a height strictly between 0 and each scene distance (layer at {})",
                 l.height
-            ));
+            )));
         }
     }
     let parts = distances

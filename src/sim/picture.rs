@@ -4,6 +4,7 @@
 //! the grey scale. Text is drawn with the font of [`crate::plot::ensure_font`]. PNG, written
 //! atomically.
 
+use crate::plot::PlotError;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -84,8 +85,8 @@ fn tick(x: f64) -> String {
     }
 }
 
-fn err(e: impl std::fmt::Display) -> String {
-    e.to_string()
+fn err(e: impl std::fmt::Display) -> PlotError {
+    PlotError::draw(e)
 }
 
 /// PNG bytes of stacked 1D line panels. `reference` (the scene), when given, is drawn in light
@@ -95,7 +96,7 @@ pub fn line_panels(
     reference: Option<&[f64]>,
     x_label: &str,
     y_label: &str,
-) -> Result<Vec<u8>, String> {
+) -> Result<Vec<u8>, PlotError> {
     crate::plot::ensure_font();
     let (w, ph) = (900u32, 210u32);
     let h = ph * panels.len().max(1) as u32;
@@ -151,7 +152,7 @@ pub fn line_panels(
 /// `m_p x m_p`, all panels at the display size of an `n x n` one, so a stretched scene and its
 /// observation line up), each titled, all on the grey scale `levels` (black, white), with a
 /// colour bar labelled with the scale's ends.
-pub fn image_panels(n: usize, panels: &[Panel], levels: (f64, f64)) -> Result<Vec<u8>, String> {
+pub fn image_panels(n: usize, panels: &[Panel], levels: (f64, f64)) -> Result<Vec<u8>, PlotError> {
     crate::plot::ensure_font();
     let cell = (240 / n.max(1)).max(1) as i32;
     let side = n as i32 * cell;
@@ -224,15 +225,16 @@ fn square_side(len: usize) -> Option<usize> {
     (m * m == len).then_some(m)
 }
 
-fn encode(rgb: Vec<u8>, w: u32, h: u32) -> Result<Vec<u8>, String> {
-    let img = image::RgbImage::from_raw(w, h, rgb).ok_or("image buffer of the wrong size")?;
+fn encode(rgb: Vec<u8>, w: u32, h: u32) -> Result<Vec<u8>, PlotError> {
+    let img =
+        image::RgbImage::from_raw(w, h, rgb).ok_or_else(|| PlotError::Draw("image buffer of the wrong size".into()))?;
     let mut out = std::io::Cursor::new(Vec::new());
     img.write_to(&mut out, image::ImageOutputFormat::Png).map_err(err)?;
     Ok(out.into_inner())
 }
 
 /// The picture of one run: scene, observation and reconstruction (with its MSE per pixel).
-pub fn run_picture(n: usize, two_d: bool, t: &super::run::Traces) -> Result<Vec<u8>, String> {
+pub fn run_picture(n: usize, two_d: bool, t: &super::run::Traces) -> Result<Vec<u8>, PlotError> {
     let mse = mse_per_pixel(&t.reconstruction, &t.scene);
     let recon_title = format!("reconstruction: MSE {} per pixel", short(mse));
     if two_d && square_side(t.scene.len()).is_some() && square_side(t.observation.len()).is_some() {
@@ -273,15 +275,15 @@ pub fn run_picture(n: usize, two_d: bool, t: &super::run::Traces) -> Result<Vec<
 }
 
 /// Write the run's picture to `path` (atomically).
-pub fn write(path: &Path, n: usize, two_d: bool, t: &super::run::Traces) -> Result<(), String> {
+pub fn write(path: &Path, n: usize, two_d: bool, t: &super::run::Traces) -> Result<(), PlotError> {
     let bytes = run_picture(n, two_d, t)?;
-    crate::io::atomic_write(path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))
+    crate::io::atomic_write(path, &bytes).map_err(|e| PlotError::Write(format!("cannot write {}: {e}", path.display())))
 }
 
 /// PNG bytes of a comparison: the scene, then each `(name, reconstruction)` titled with its
 /// MSE per pixel against the scene; 1D as stacked panels over the scene in grey, 2D side by side
 /// on the scene's grey scale.
-pub fn compare(n: usize, two_d: bool, scene: &[f64], recons: &[(String, &[f64])]) -> Result<Vec<u8>, String> {
+pub fn compare(n: usize, two_d: bool, scene: &[f64], recons: &[(String, &[f64])]) -> Result<Vec<u8>, PlotError> {
     let mut panels = vec![Panel::new("scene", scene)];
     for (name, r) in recons {
         panels.push(Panel::over(

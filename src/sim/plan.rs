@@ -9,12 +9,12 @@
 
 use super::geometry::paraxial_error;
 use super::operator::{check_dense, Cost, Operator};
-use super::scene::{SceneError, SceneFile};
+use super::scene::{OffHalfway, SceneError, SceneFile};
 use nalgebra::DMatrix;
 use serde::Serialize;
 
 pub use super::builders::{conv_window_2d, halfway_1d, point_sampled, point_sampled_2d, rank_one, tensor_entry};
-pub use super::occluder::{mask_1d, mask_2d};
+pub use super::occluder::Occluder;
 
 /// One effect and whether it is simulated.
 #[derive(Debug, Clone, Serialize)]
@@ -46,10 +46,8 @@ pub struct Plan {
     pub p: f64,
     /// Nominal resolution `n` from the scene file.
     pub n: usize,
-    /// The occluder cells (1D: `2n - 1` or `n`; 2D: row-major square).
-    pub mask: Vec<f64>,
-    /// Side of the mask (its length in 1D).
-    pub mask_side: usize,
+    /// The occluder.
+    pub occluder: Occluder,
     /// Every rule the planner asked, in order, with its answer.
     pub rules: Vec<RuleReport>,
 }
@@ -83,7 +81,7 @@ pub struct Situation<'a> {
     pub s: &'a SceneFile,
     /// Nominal resolution.
     pub n: usize,
-    /// A repeating mask.
+    /// A repeating mask (`occ.repeat()`).
     pub repeat: bool,
     /// Near-field falloff above the tolerance.
     pub near: bool,
@@ -93,10 +91,8 @@ pub struct Situation<'a> {
     pub planes: usize,
     /// 2D scene.
     pub two_d: bool,
-    /// The occluder cells (1D: `n` or `2n - 1`; 2D: row-major square of side `side`).
-    pub cells: &'a [f64],
-    /// Side of the 2D mask (`n` or `2n - 1`; the length in 1D).
-    pub side: usize,
+    /// The occluder.
+    pub occ: &'a Occluder,
     /// The rank-1 factors of a 2D mask.
     pub rank1: Option<(Vec<f64>, Vec<f64>)>,
 }
@@ -195,8 +191,8 @@ pub const RULES: &[Rule] = &[
                 cost: dense_cost(n, n),
                 dense: true,
                 build: Box::new(move || {
-                    check_dense(n, n).map_err(SceneError)?;
-                    let frame: Vec<bool> = t.cells.iter().map(|&c| c > 0.5).collect();
+                    check_dense(n, n)?;
+                    let frame: Vec<bool> = t.occ.cells().iter().map(|&c| c > 0.5).collect();
                     let a = super::glass::glass_operator(&frame, n, 1.0, t.s.geometry.distance, gl.thickness, gl.index);
                     Ok(Proposal {
                         operator: Operator::Dense(a),
@@ -231,7 +227,7 @@ pub const RULES: &[Rule] = &[
                     let g = &t.s.geometry;
                     let mut layers = vec![Layer {
                         height: g.depth * g.distance,
-                        cells: t.cells.to_vec(),
+                        cells: t.occ.cells().to_vec(),
                         grid: Grid::Mask { n, repeat: t.repeat },
                     }];
                     for l in &t.s.extra_layer {
@@ -245,7 +241,7 @@ pub const RULES: &[Rule] = &[
                         .chain(g.extra_scene_distances.iter().copied())
                         .collect();
                     Ok(Proposal {
-                        operator: layered_operator(&layers, &distances, n).map_err(SceneError)?,
+                        operator: layered_operator(&layers, &distances, n)?,
                         why: "a sum over scene planes of dense point-sampled blocks, each ray's transmission the product over the layers it crosses (3.16)".into(),
                         n_scene: n,
                         n_obs: n,
@@ -292,9 +288,9 @@ pub const RULES: &[Rule] = &[
                         .zip(&parts)
                     {
                         ops.push(if fast(&(*f, *pnear)) {
-                            halfway_1d(t.cells, n, t.repeat)
+                            halfway_1d(t.occ)
                         } else {
-                            Operator::Dense(point_sampled(t.cells, n, t.repeat, *f, pnear.then_some(d))?)
+                            Operator::Dense(point_sampled(t.occ, *f, pnear.then_some(d))?)
                         });
                     }
                     Ok(Proposal {
@@ -324,7 +320,7 @@ pub const RULES: &[Rule] = &[
                 dense: true,
                 build: Box::new(move || {
                     Ok(Proposal {
-                        operator: Operator::Dense(point_sampled(t.cells, n, t.repeat, t.s.geometry.depth, Some(t.s.geometry.distance))?),
+                        operator: Operator::Dense(point_sampled(t.occ, t.s.geometry.depth, Some(t.s.geometry.distance))?),
                         why: "dense: the near-field falloff multiplies the occlusion matrix elementwise (3.12), which breaks Toeplitz structure".into(),
                         n_scene: n,
                         n_obs: n,
@@ -340,7 +336,7 @@ pub const RULES: &[Rule] = &[
             if let Some(why) = one_d_planar(t) {
                 return refuse(why);
             }
-            if t.near || !t.off || t.s.geometry.off_halfway != "stretched" {
+            if t.near || !t.off || t.s.geometry.off_halfway != OffHalfway::Stretched {
                 return refuse(if t.near {
                     "near field".to_string()
                 } else if !t.off {
@@ -359,9 +355,7 @@ pub const RULES: &[Rule] = &[
                 cost: Cost::fft((no + 2 * ns - 2).next_power_of_two(), 3),
                 dense: false,
                 build: Box::new(move || {
-                    let c: Vec<f64> = (0..2 * n - 1)
-                        .map(|k| if t.repeat { t.cells[k % n] } else { t.cells[k] })
-                        .collect();
+                    let c: Vec<f64> = (0..2 * n - 1).map(|k| t.occ.cell(k)).collect();
                     Ok(Proposal {
                         operator: Operator::Toeplitz { rows: no, cols: ns, c, scale: 1.0 / ns as f64 },
                         why: format!(
@@ -386,7 +380,7 @@ pub const RULES: &[Rule] = &[
             if t.near {
                 return refuse("near field: the near-field rule");
             }
-            if t.off && t.s.geometry.off_halfway == "stretched" {
+            if t.off && t.s.geometry.off_halfway == OffHalfway::Stretched {
                 return refuse("off halfway the scene asks for the stretched representation");
             }
             let n = t.n;
@@ -396,7 +390,7 @@ pub const RULES: &[Rule] = &[
                 dense: true,
                 build: Box::new(move || {
                     Ok(Proposal {
-                        operator: Operator::Dense(point_sampled(t.cells, n, t.repeat, t.s.geometry.depth, None)?),
+                        operator: Operator::Dense(point_sampled(t.occ, t.s.geometry.depth, None)?),
                         why: "dense: point-sampled square operator off halfway (geometry.off_halfway = \"point-sampled\")".into(),
                         n_scene: n,
                         n_obs: n,
@@ -428,7 +422,7 @@ pub const RULES: &[Rule] = &[
                 dense: false,
                 build: Box::new(move || {
                     Ok(Proposal {
-                        operator: halfway_1d(t.cells, n, true),
+                        operator: halfway_1d(t.occ),
                         why: "circulant: a repeating mask halfway under the paraxial approximation is diagonalised by the FFT".into(),
                         n_scene: n,
                         n_obs: n,
@@ -460,7 +454,7 @@ pub const RULES: &[Rule] = &[
                 dense: false,
                 build: Box::new(move || {
                     Ok(Proposal {
-                        operator: halfway_1d(t.cells, n, false),
+                        operator: halfway_1d(t.occ),
                         why: "Toeplitz: a non-repeating mask halfway; products by FFT embedding".into(),
                         n_scene: n,
                         n_obs: n,
@@ -486,7 +480,7 @@ pub const RULES: &[Rule] = &[
                 dense: true,
                 build: Box::new(move || {
                     Ok(Proposal {
-                        operator: Operator::Dense(point_sampled_2d(t.cells, n, t.repeat, t.s.geometry.depth, Some(t.s.geometry.distance))?),
+                        operator: Operator::Dense(point_sampled_2d(t.occ, t.s.geometry.depth, Some(t.s.geometry.distance))?),
                         why: format!(
                             "dense 2D point-sampled operator: the near-field falloff (D^2/(D^2 + r^2))^2 depends on the offset s - x while the mask is read at (1 - f) x + f s, so no convolution represents their product ({} x {} entries)",
                             n * n,
@@ -524,7 +518,7 @@ pub const RULES: &[Rule] = &[
                 dense: false,
                 build: Box::new(move || {
                     Ok(Proposal {
-                        operator: conv_window_2d(t.cells, n, t.repeat, ns, no)?,
+                        operator: conv_window_2d(t.occ, ns, no)?,
                         why: format!(
                             "stretched 2D convolution (3.11 along both axes): {no} x {no} observation of a {ns} x {ns} scene, a window of the linear convolution by padded 2D FFT; depth rounded to {ns}/{} = {:.6}",
                             2 * n,
@@ -566,8 +560,8 @@ pub const RULES: &[Rule] = &[
                 build: Box::new(move || {
                     Ok(Proposal {
                         operator: Operator::Separable {
-                            u: Box::new(halfway_1d(&r, n, t.repeat)),
-                            v: Box::new(halfway_1d(&c, n, t.repeat)),
+                            u: Box::new(halfway_1d(&Occluder::line(r, n, t.repeat)?)),
+                            v: Box::new(halfway_1d(&Occluder::line(c, n, t.repeat)?)),
                         },
                         why: format!(
                             "separable: two {} flatland operators, O(n^2 log n) per product",
@@ -601,7 +595,7 @@ pub const RULES: &[Rule] = &[
                 dense: false,
                 build: Box::new(move || {
                     let m2: Vec<f64> = (0..n * n)
-                        .map(|q| t.cells[((q / n + n - 1) % n) * n + (q % n + n - 1) % n])
+                        .map(|q| t.occ.cell_2d(q / n + n - 1, q % n + n - 1))
                         .collect();
                     Ok(Proposal {
                         operator: Operator::Circulant2D {
@@ -635,7 +629,7 @@ pub const RULES: &[Rule] = &[
                 dense: false,
                 build: Box::new(move || {
                     Ok(Proposal {
-                        operator: conv_window_2d(t.cells, n, t.repeat, n, n)?,
+                        operator: conv_window_2d(t.occ, n, n)?,
                         why: "2D linear convolution: a 2D mask halfway is the central n x n window of the full convolution, by padded 2D FFT (no dense matrix)".into(),
                         n_scene: n,
                         n_obs: n,
@@ -656,7 +650,7 @@ pub const RULES: &[Rule] = &[
             }
             let n = t.n;
             if let Err(e) = check_dense(n * n, n * n) {
-                return refuse(e);
+                return refuse(e.to_string());
             }
             Answer::Accept {
                 reason: format!("{} x {} entries fit", n * n, n * n),
@@ -667,9 +661,9 @@ pub const RULES: &[Rule] = &[
                         let v = if t.repeat {
                             // The period cell (j - i - 1) mod n along each axis, as the circulants read it.
                             let (i1, i2, j1, j2) = (i / n, i % n, j / n, j % n);
-                            t.cells[((j1 + 2 * n - 1 - i1) % n) * n + (j2 + 2 * n - 1 - i2) % n]
+                            t.occ.cell_2d(j1 + 2 * n - 1 - i1, j2 + 2 * n - 1 - i2)
                         } else {
-                            tensor_entry(t.cells, n, false, i, j)
+                            tensor_entry(t.occ.cells(), n, false, i, j)
                         };
                         v / (n * n) as f64
                     });
@@ -685,32 +679,29 @@ pub const RULES: &[Rule] = &[
     },
 ];
 
-/// The occluder cells, their side and rank-1 factors, and the effects they add (2D: the
+/// The occluder and the rank-1 factors of a 2D mask, and the effects they add (2D: the
 /// rank-1 test; 1D: glass and layers), with the 2D refusals that no rule can lift.
 #[allow(clippy::type_complexity)]
-fn cells_and_effects(
+fn occluder_and_effects(
     s: &SceneFile,
     effects: &mut Vec<Effect>,
-) -> Result<(Vec<f64>, usize, Option<(Vec<f64>, Vec<f64>)>), SceneError> {
+) -> Result<(Occluder, Option<(Vec<f64>, Vec<f64>)>), SceneError> {
     let g = &s.geometry;
-    let n = s.run.n;
-    let repeat = s.occluder.repeat;
     let near = paraxial_error(g.distance) > g.paraxial_tolerance;
     let off = (g.depth - 0.5).abs() > 1e-12;
     let planes = 1 + g.extra_scene_distances.len();
     let two_d = g.dimension == 2;
+    let occ = Occluder::from_scene(s)?;
     Ok(if two_d {
         if planes > 1 {
             return Err(err(
                 "2D scenes are simulated with one scene plane (off halfway, non-repeating masks and near-field falloff are supported in 2D): remove geometry.extra_scene_distances, or use dimension = 1 for several planes",
             ));
         }
-        if off && !near && g.off_halfway != "stretched" {
+        if off && !near && g.off_halfway != OffHalfway::Stretched {
             return Err(err("2D scenes off halfway use the stretched representation: set geometry.off_halfway = \"stretched\" (point sampling is 1D only)"));
         }
-        let cells = mask_2d(s)?;
-        let side = if repeat { n } else { 2 * n - 1 };
-        let r1 = rank_one(&cells, side);
+        let r1 = rank_one(occ.cells(), occ.side());
         effects.push(Effect {
             name: "separable (rank-1 mask)",
             present: r1.is_some(),
@@ -720,10 +711,8 @@ fn cells_and_effects(
                 "the 0/1 mask matrix has rank > 1".into()
             },
         });
-        (cells, side, r1)
+        (occ, r1)
     } else {
-        let cells = mask_1d(s)?;
-        let len = cells.len();
         effects.push(Effect {
             name: "flat glass",
             present: s.glass.is_some(),
@@ -742,7 +731,7 @@ fn cells_and_effects(
                 reason: format!("{} extra occluding layer(s)", s.extra_layer.len()),
             });
         }
-        (cells, len, None)
+        (occ, None)
     })
 }
 
@@ -751,7 +740,7 @@ fn cells_and_effects(
 pub fn every_proposal(s: &SceneFile) -> Result<Vec<(&'static str, bool, Proposal)>, SceneError> {
     let g = &s.geometry;
     let mut effects = vec![];
-    let (cells, side, rank1) = cells_and_effects(s, &mut effects)?;
+    let (occ, rank1) = occluder_and_effects(s, &mut effects)?;
     let t = Situation {
         s,
         n: s.run.n,
@@ -760,8 +749,7 @@ pub fn every_proposal(s: &SceneFile) -> Result<Vec<(&'static str, bool, Proposal
         off: (g.depth - 0.5).abs() > 1e-12,
         planes: 1 + g.extra_scene_distances.len(),
         two_d: g.dimension == 2,
-        cells: &cells,
-        side,
+        occ: &occ,
         rank1,
     };
     let mut out = vec![];
@@ -820,7 +808,7 @@ pub fn plan(s: &SceneFile) -> Result<Plan, SceneError> {
             reason: format!("{planes} scene plane(s)"),
         },
     ];
-    let (cells, side, rank1) = cells_and_effects(s, &mut effects)?;
+    let (occ, rank1) = occluder_and_effects(s, &mut effects)?;
     let t = Situation {
         s,
         n,
@@ -829,8 +817,7 @@ pub fn plan(s: &SceneFile) -> Result<Plan, SceneError> {
         off,
         planes,
         two_d,
-        cells: &cells,
-        side,
+        occ: &occ,
         rank1,
     };
     let mut reports = Vec::with_capacity(RULES.len());
@@ -886,7 +873,7 @@ pub fn plan(s: &SceneFile) -> Result<Plan, SceneError> {
     let p = if s.glass.is_some() && !two_d {
         1.0
     } else {
-        cells.iter().sum::<f64>() / cells.len() as f64
+        occ.open_fraction()
     };
     Ok(Plan {
         effects,
@@ -897,8 +884,7 @@ pub fn plan(s: &SceneFile) -> Result<Plan, SceneError> {
         planes: if two_d { 1 } else { planes },
         p,
         n,
-        mask_side: side,
-        mask: cells,
+        occluder: occ,
         rules: reports,
     })
 }

@@ -7,6 +7,7 @@
 //! `(W + p J) n_o / n^2`, operator entries `1/n_s`. At `n_s = n_o = n` these are the
 //! information engine's per-pixel conventions (`d = theta`, `sigma^2 = (W + pJ)/n`).
 
+use super::scene::{PriorKind, SceneError};
 use crate::fft;
 use crate::info::model::{DecayExponent, DecayNormaliser, Prior};
 use rand::SeedableRng;
@@ -36,12 +37,14 @@ pub struct ScenePrior {
 }
 
 impl ScenePrior {
-    /// Build from the scene file's `prior`/`beta` with the given per-pixel variance.
-    pub fn new(prior: &str, beta: Option<f64>, variance: f64, mean: f64) -> Result<ScenePrior, String> {
+    /// Build from the scene file's `prior`/`beta` with the given per-pixel variance (an
+    /// exponential decay without `beta` takes 0.5).
+    pub fn new(prior: PriorKind, beta: Option<f64>, variance: f64, mean: f64) -> Result<ScenePrior, SceneError> {
         let prior = match prior {
-            "iid" => Prior::Iid,
-            _ => Prior::exp_decay(beta.unwrap_or(0.5), DecayExponent::TwoKOverN, DecayNormaliser::One)
-                .map_err(|e| e.to_string())?,
+            PriorKind::Iid => Prior::Iid,
+            PriorKind::ExpDecay => {
+                Prior::exp_decay(beta.unwrap_or(0.5), DecayExponent::TwoKOverN, DecayNormaliser::One)?
+            }
         };
         Ok(ScenePrior {
             prior,

@@ -11,6 +11,7 @@
 
 use super::operator::{Cost, Operator};
 use super::prior::ScenePrior;
+use super::scene::SceneError;
 use crate::fft;
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
@@ -175,7 +176,7 @@ fn q_dense(prior: &ScenePrior, n: usize, side: Option<usize>) -> DMatrix<f64> {
 
 impl<'a> Reconstructor<'a> {
     /// Prepare the cheapest exact route for `op` (2D when `side` is given).
-    pub fn new(op: &'a Operator, prior: &ScenePrior, sigma2: f64, side: Option<usize>) -> Result<Self, String> {
+    pub fn new(op: &'a Operator, prior: &ScenePrior, sigma2: f64, side: Option<usize>) -> Result<Self, SceneError> {
         let ln2 = std::f64::consts::LN_2;
         match op {
             Operator::Circulant { row } => {
@@ -238,8 +239,9 @@ impl<'a> Reconstructor<'a> {
                 }
                 let qat = &q * a.transpose();
                 let s = &a * &qat + DMatrix::identity(op.rows(), op.rows()) * sigma2;
-                let chol = nalgebra::Cholesky::new(s)
-                    .ok_or("A Q A^T + sigma^2 I is not positive definite to working precision")?;
+                let chol = nalgebra::Cholesky::new(s).ok_or_else(|| {
+                    SceneError("A Q A^T + sigma^2 I is not positive definite to working precision".into())
+                })?;
                 let logdet = 2.0 * chol.l().diagonal().iter().map(|x| x.ln()).sum::<f64>();
                 let mi = (logdet - op.rows() as f64 * sigma2.ln()) / ln2;
                 let sse = q.trace() - (qat.transpose().component_mul(&chol.solve(&qat.transpose()))).sum();

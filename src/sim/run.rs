@@ -212,12 +212,11 @@ pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Out
     // scales with its area (docs/conventions.md).
     let stretch = pl.n_scene as f64 / n as f64;
     let prior = ScenePrior::new(
-        &s.scene.prior,
+        s.scene.prior,
         s.scene.beta,
         theta * if two_d { stretch * stretch } else { stretch },
         s.scene.mean,
-    )
-    .map_err(SceneError)?;
+    )?;
     // Noise `(W + pJ) N_o / N^2` for `N_o` observation pixels at nominal `N` (both squared in 2D).
     let (n_obs, n_nom) = if two_d {
         (pl.n_obs * pl.n_obs, n * n)
@@ -225,7 +224,7 @@ pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Out
         (pl.n_obs, n)
     };
     let sigma2 = (s.noise.w + pl.p * s.noise.j) * n_obs as f64 / (n_nom * n_nom) as f64;
-    let rec = Reconstructor::new(&pl.operator, &prior, sigma2, two_d.then_some(pl.n_scene)).map_err(SceneError)?;
+    let rec = Reconstructor::new(&pl.operator, &prior, sigma2, two_d.then_some(pl.n_scene))?;
     let done = match cp {
         Some(c) => load_checkpoint(c)?,
         None => vec![],

@@ -2,18 +2,87 @@
 //! are refused (with their line, from the TOML parser); every value is validated with a
 //! message naming the key and what would be accepted. Format: `docs/scenes.md`.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
+/// Defines a setting that is one word in a scene file: a serde enum (kebab-case words) with
+/// its list of words (for messages) and its word back (`Display`).
+macro_rules! word_setting {
+    ($(#[$m:meta])* $name:ident { $($(#[$vm:meta])* $v:ident = $w:literal),+ $(,)? }) => {
+        $(#[$m])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize, Serialize)]
+        pub enum $name {
+            $($(#[$vm])* #[serde(rename = $w)] $v),+
+        }
+        impl $name {
+            /// Every accepted word, in order.
+            pub const WORDS: &'static [&'static str] = &[$($w),+];
+            /// The word of this setting in a scene file.
+            pub fn word(self) -> &'static str {
+                match self { $($name::$v => $w),+ }
+            }
+        }
+        impl std::fmt::Display for $name {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(self.word())
+            }
+        }
+    };
+}
+
+word_setting! {
+    /// `occluder.kind`: where the occluder's cells come from (thesis 1.3, 3.17, 3.18).
+    OccluderKind {
+        /// A named family (`occluder.family`), at the scene's length.
+        Family = "family",
+        /// Inline cells (`occluder.seq`).
+        Seq = "seq",
+        /// A mask file (`occluder.file`).
+        File = "file",
+        /// Open on one side (a half-plane edge in 2D along one axis).
+        Edge = "edge",
+        /// One open cell.
+        Pinhole = "pinhole",
+        /// `occluder.open_cells` contiguous open cells.
+        Box = "box",
+        /// Every cell open.
+        Open = "open",
+        /// Independent cells open with probability `occluder.p`, drawn from `run.seed`.
+        Random = "random",
+        /// 2D only: an edge along both axes (the doorway corner of chapter 4).
+        Doorway = "doorway",
+    }
+}
+
+word_setting! {
+    /// `scene.prior`: the scene's covariance (thesis 3.3).
+    PriorKind {
+        /// Independent pixels.
+        Iid = "iid",
+        /// Exponentially decaying spectrum with `scene.beta` (3.23).
+        ExpDecay = "exp-decay",
+    }
+}
+
+word_setting! {
+    /// `geometry.off_halfway`: how an occluder off halfway is represented (3.11).
+    OffHalfway {
+        /// The exact stretched (rectangular Toeplitz) operator.
+        Stretched = "stretched",
+        /// A square operator sampling the mask at the crossing point of each ray (dense).
+        PointSampled = "point-sampled",
+    }
+}
+
 /// A whole scene file.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SceneFile {
     /// Planes and distances.
     #[serde(default)]
     pub geometry: Geometry,
     /// The occluder.
-    pub occluder: Occluder,
+    pub occluder: OccluderSpec,
     /// Optional: the occluder's open cells are flat glass (thesis 3.21) instead of holes.
     pub glass: Option<Glass>,
     /// Optional `[[extra_layer]]` tables: more occluding layers (a non-planar occluder, 3.16).
@@ -29,7 +98,7 @@ pub struct SceneFile {
 }
 
 /// `[geometry]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Geometry {
     /// 1 (flatland) or 2.
@@ -51,7 +120,7 @@ pub struct Geometry {
     /// Off-halfway representation: "stretched" (exact rectangular Toeplitz, 3.11) or
     /// "point-sampled" (square, dense).
     #[serde(default = "stretched")]
-    pub off_halfway: String,
+    pub off_halfway: OffHalfway,
 }
 
 impl Default for Geometry {
@@ -79,19 +148,19 @@ fn half() -> f64 {
 fn tol() -> f64 {
     0.01
 }
-fn stretched() -> String {
-    "stretched".into()
+fn stretched() -> OffHalfway {
+    OffHalfway::Stretched
 }
 fn yes() -> bool {
     true
 }
 
 /// `[occluder]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-pub struct Occluder {
-    /// family, seq, file, edge, pinhole, box, open, random or doorway (2D quadrant).
-    pub kind: String,
+pub struct OccluderSpec {
+    /// Where the cells come from.
+    pub kind: OccluderKind,
     /// For `kind = "family"`: a family name (see `umbra families`).
     pub family: Option<String>,
     /// For `kind = "seq"`: the cells, e.g. "1110100".
@@ -109,7 +178,7 @@ pub struct Occluder {
 
 /// `[glass]`: every open cell of the occluder is a flat glass element of this thickness and
 /// refractive index, every closed cell is air; nothing is blocked (thesis 3.21).
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Glass {
     /// Thickness, in observation widths, `0 < t < distance`.
@@ -120,7 +189,7 @@ pub struct Glass {
 
 /// `[[extra_layer]]`: one more occluding layer at `depth` (fraction of the way from the
 /// observation to the first scene plane), its cells `seq` evenly across the field of view.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ExtraLayer {
     /// Fraction of the way to the first scene plane, in (0, 1).
@@ -130,12 +199,12 @@ pub struct ExtraLayer {
 }
 
 /// `[scene]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
-    /// "iid" or "exp-decay".
+    /// The covariance.
     #[serde(default = "iid")]
-    pub prior: String,
+    pub prior: PriorKind,
     /// For exp-decay: beta in (0, 1).
     pub beta: Option<f64>,
     /// Scene mean `mu` (default 0).
@@ -157,12 +226,12 @@ impl Default for Scene {
     }
 }
 
-fn iid() -> String {
-    "iid".into()
+fn iid() -> PriorKind {
+    PriorKind::Iid
 }
 
 /// `[noise]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct NoiseSpec {
     /// Ambient power `W >= 0` (default 1).
@@ -182,7 +251,7 @@ fn one_f() -> f64 {
 }
 
 /// `[run]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Run {
     /// Pixels per side (scene and observation).
@@ -206,16 +275,27 @@ fn one_us() -> usize {
 pub const MAX_SCENE_FILE_BYTES: u64 = 1 << 20;
 
 /// A scene-file error: where and what.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
 pub struct SceneError(pub String);
 
-impl std::fmt::Display for SceneError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}", self.0)
+impl From<super::operator::OperatorError> for SceneError {
+    fn from(e: super::operator::OperatorError) -> Self {
+        SceneError(e.to_string())
     }
 }
 
-impl std::error::Error for SceneError {}
+impl From<crate::plot::PlotError> for SceneError {
+    fn from(e: crate::plot::PlotError) -> Self {
+        SceneError(e.to_string())
+    }
+}
+
+impl From<crate::info::InfoError> for SceneError {
+    fn from(e: crate::info::InfoError) -> Self {
+        SceneError(e.to_string())
+    }
+}
 
 fn bad(key: &str, value: impl std::fmt::Display, accepted: &str) -> SceneError {
     // A float that would print as a long run of digits (1e300) is shown compactly.
@@ -227,7 +307,153 @@ fn bad(key: &str, value: impl std::fmt::Display, accepted: &str) -> SceneError {
     SceneError(format!("{key} = {v} is not accepted: {accepted}"))
 }
 
+impl OccluderSpec {
+    /// An `[occluder]` table of `kind` with no other setting (a repeating mask).
+    pub fn of_kind(kind: OccluderKind) -> OccluderSpec {
+        OccluderSpec {
+            kind,
+            family: None,
+            seq: None,
+            file: None,
+            open_cells: None,
+            p: None,
+            repeat: true,
+        }
+    }
+
+    /// A named family (`umbra families`) at the scene's length.
+    pub fn family(name: &str) -> OccluderSpec {
+        OccluderSpec {
+            family: Some(name.into()),
+            ..OccluderSpec::of_kind(OccluderKind::Family)
+        }
+    }
+
+    /// Inline cells, e.g. `"1110100"`.
+    pub fn seq(cells: &str) -> OccluderSpec {
+        OccluderSpec {
+            seq: Some(cells.into()),
+            ..OccluderSpec::of_kind(OccluderKind::Seq)
+        }
+    }
+
+    /// `open_cells` contiguous open cells.
+    pub fn open_box(open_cells: usize) -> OccluderSpec {
+        OccluderSpec {
+            open_cells: Some(open_cells),
+            ..OccluderSpec::of_kind(OccluderKind::Box)
+        }
+    }
+
+    /// Random cells open with probability `p` (drawn from `run.seed`).
+    pub fn random(p: f64) -> OccluderSpec {
+        OccluderSpec {
+            p: Some(p),
+            ..OccluderSpec::of_kind(OccluderKind::Random)
+        }
+    }
+
+    /// The same table with `repeat` set.
+    pub fn repeating(self, repeat: bool) -> OccluderSpec {
+        OccluderSpec { repeat, ..self }
+    }
+}
+
+/// Builds a [`SceneFile`] as a value (library code, comparisons and claims never write TOML
+/// text): defaults as in a scene file (halfway, far, IID prior with mean 0, `W = 1`, `J = 0`,
+/// seed 1, one sample); [`SceneBuilder::build`] validates like [`SceneFile::parse`].
+#[derive(Debug, Clone)]
+pub struct SceneBuilder(SceneFile);
+
+impl SceneBuilder {
+    /// `geometry.dimension`.
+    pub fn dimension(mut self, d: u8) -> Self {
+        self.0.geometry.dimension = d;
+        self
+    }
+    /// `geometry.depth`.
+    pub fn depth(mut self, f: f64) -> Self {
+        self.0.geometry.depth = f;
+        self
+    }
+    /// `geometry.distance`.
+    pub fn distance(mut self, d: f64) -> Self {
+        self.0.geometry.distance = d;
+        self
+    }
+    /// `geometry.off_halfway`.
+    pub fn off_halfway(mut self, r: OffHalfway) -> Self {
+        self.0.geometry.off_halfway = r;
+        self
+    }
+    /// `scene.prior = "exp-decay"` with `scene.beta`.
+    pub fn exp_decay(mut self, beta: f64) -> Self {
+        self.0.scene.prior = PriorKind::ExpDecay;
+        self.0.scene.beta = Some(beta);
+        self
+    }
+    /// `scene.mean`.
+    pub fn mean(mut self, mu: f64) -> Self {
+        self.0.scene.mean = mu;
+        self
+    }
+    /// `noise.w` and `noise.j`.
+    pub fn noise(mut self, w: f64, j: f64) -> Self {
+        self.0.noise.w = w;
+        self.0.noise.j = j;
+        self
+    }
+    /// `noise.snr_db` (clears `noise.theta`).
+    pub fn snr_db(mut self, db: f64) -> Self {
+        self.0.noise.snr_db = Some(db);
+        self.0.noise.theta = None;
+        self
+    }
+    /// `noise.theta` (clears `noise.snr_db`).
+    pub fn theta(mut self, theta: f64) -> Self {
+        self.0.noise.theta = Some(theta);
+        self.0.noise.snr_db = None;
+        self
+    }
+    /// `run.seed`.
+    pub fn seed(mut self, seed: u64) -> Self {
+        self.0.run.seed = seed;
+        self
+    }
+    /// `run.samples`.
+    pub fn samples(mut self, k: usize) -> Self {
+        self.0.run.samples = k;
+        self
+    }
+    /// Validate (relative paths resolve against the working directory).
+    pub fn build(self) -> Result<SceneFile, SceneError> {
+        self.0.validated(Path::new("."))
+    }
+}
+
 impl SceneFile {
+    /// A builder for `occluder` at `n` pixels per side (`theta = 1` until set).
+    pub fn builder(occluder: OccluderSpec, n: usize) -> SceneBuilder {
+        SceneBuilder(SceneFile {
+            geometry: Geometry::default(),
+            occluder,
+            glass: None,
+            extra_layer: vec![],
+            scene: Scene::default(),
+            noise: NoiseSpec {
+                w: 1.0,
+                j: 0.0,
+                theta: Some(1.0),
+                snr_db: None,
+            },
+            run: Run {
+                n,
+                seed: one_u(),
+                samples: one_us(),
+            },
+        })
+    }
+
     /// Parse and validate TOML text. `base` resolves relative file paths.
     pub fn parse(text: &str, base: &Path) -> Result<SceneFile, SceneError> {
         let s: SceneFile = toml::from_str(text).map_err(|e| SceneError(format!("scene file: {e}")))?;
@@ -306,20 +532,7 @@ impl SceneFile {
                 "strictly between 0 and 1",
             ));
         }
-        if g.off_halfway != "stretched" && g.off_halfway != "point-sampled" {
-            return Err(bad(
-                "geometry.off_halfway",
-                &g.off_halfway,
-                "\"stretched\" or \"point-sampled\"",
-            ));
-        }
         let o = &self.occluder;
-        let kinds = [
-            "family", "seq", "file", "edge", "pinhole", "box", "open", "random", "doorway",
-        ];
-        if !kinds.contains(&o.kind.as_str()) {
-            return Err(bad("occluder.kind", &o.kind, &format!("one of {kinds:?}")));
-        }
         let need = |v: bool, key: &str| {
             if v {
                 Ok(())
@@ -330,19 +543,19 @@ impl SceneFile {
                 )))
             }
         };
-        match o.kind.as_str() {
-            "family" => need(o.family.is_some(), "family")?,
-            "seq" => need(o.seq.is_some(), "seq")?,
-            "file" => need(o.file.is_some(), "file")?,
-            "box" => need(o.open_cells.is_some(), "open_cells")?,
-            "random" => {
+        match o.kind {
+            OccluderKind::Family => need(o.family.is_some(), "family")?,
+            OccluderKind::Seq => need(o.seq.is_some(), "seq")?,
+            OccluderKind::File => need(o.file.is_some(), "file")?,
+            OccluderKind::Box => need(o.open_cells.is_some(), "open_cells")?,
+            OccluderKind::Random => {
                 need(o.p.is_some(), "p")?;
                 let p = o.p.unwrap_or(0.5);
                 if !(p > 0.0 && p < 1.0) {
                     return Err(bad("occluder.p", p, "strictly between 0 and 1"));
                 }
             }
-            "doorway" if g.dimension != 2 => return Err(SceneError(
+            OccluderKind::Doorway if g.dimension != 2 => return Err(SceneError(
                 "occluder.kind = \"doorway\" is a 2D occluder: set geometry.dimension = 2 (in flatland use \"edge\")"
                     .into(),
             )),
@@ -385,9 +598,9 @@ impl SceneFile {
             }
         }
         let sc = &self.scene;
-        match sc.prior.as_str() {
-            "iid" => {}
-            "exp-decay" => {
+        match sc.prior {
+            PriorKind::Iid => {}
+            PriorKind::ExpDecay => {
                 let b = sc
                     .beta
                     .ok_or_else(|| SceneError("scene.beta is required when scene.prior = \"exp-decay\"".into()))?;
@@ -399,7 +612,6 @@ impl SceneFile {
                     ));
                 }
             }
-            p => return Err(bad("scene.prior", p, "\"iid\" or \"exp-decay\"")),
         }
         if !sc.mean.is_finite() {
             return Err(bad("scene.mean", sc.mean, "a finite number"));

@@ -56,7 +56,9 @@ impl Check for CirculantCore {
     fn run(&self) -> Result<Outcome, ClaimError> {
         let certs = match all_core(self.below, self.hadamard_matrix_max_n, self.crosscheck_max_n) {
             Ok(c) => c,
-            Err(e) => return Ok(Outcome::new(Verdict::Refuted, format!("not certified: {e}")).with_correction(e)),
+            Err(e) => {
+                return Ok(Outcome::new(Verdict::Refuted, format!("not certified: {e}")).with_correction(e.to_string()))
+            }
         };
         if let Some(bad) = certs
             .iter()
@@ -106,7 +108,9 @@ impl Check for DmbcSpectrum {
     fn run(&self) -> Result<Outcome, ClaimError> {
         let certs = match all_core(self.below, self.hadamard_matrix_max_n, 0) {
             Ok(c) => c,
-            Err(e) => return Ok(Outcome::new(Verdict::Refuted, format!("not flat: {e}")).with_correction(e)),
+            Err(e) => {
+                return Ok(Outcome::new(Verdict::Refuted, format!("not flat: {e}")).with_correction(e.to_string()))
+            }
         };
         let mut worst_fft = 0.0f64;
         for c in certs.iter().filter(|c| c.n <= self.fft_max_n) {

@@ -8,9 +8,10 @@ use crate::design::menu::singer_menu_to;
 use crate::sim::averaged::{averaged_square, averaged_square_full};
 use crate::sim::glass::glass_operator;
 use crate::sim::operator::Operator;
-use crate::sim::plan::point_sampled;
+use crate::sim::plan::{point_sampled, Occluder};
 use crate::sim::prior::ScenePrior;
 use crate::sim::reconstruct::Reconstructor;
+use crate::sim::scene::PriorKind;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -26,7 +27,11 @@ fn ce(e: impl std::fmt::Display) -> ClaimError {
 fn scene(op: &Operator, n: usize, theta: f64, beta: Option<f64>) -> Result<(ScenePrior, f64), ClaimError> {
     let (ns, no) = (op.cols(), op.rows());
     let prior = ScenePrior::new(
-        if beta.is_some() { "exp-decay" } else { "iid" },
+        if beta.is_some() {
+            PriorKind::ExpDecay
+        } else {
+            PriorKind::Iid
+        },
         beta,
         theta * ns as f64 / n as f64,
         0.0,
@@ -453,7 +458,8 @@ impl Check for NearFieldSwitch {
                 .map(|&d| {
                     let mut best = (0usize, f64::NEG_INFINITY);
                     for (i, (_, cells)) in cands.iter().enumerate() {
-                        let a = point_sampled(cells, n, true, 0.5, Some(d)).map_err(ce)?;
+                        let a = point_sampled(&Occluder::line(cells.clone(), n, true).map_err(ce)?, 0.5, Some(d))
+                            .map_err(ce)?;
                         let v = mi(&Operator::Dense(a), n, theta, Some(self.beta))?;
                         if v > best.1 {
                             best = (i, v);
@@ -724,7 +730,12 @@ impl Check for FlatGlass {
             .into_par_iter()
             .map(|b| {
                 let cells: Vec<f64> = (0..m).map(|c| ((b >> c) & 1) as f64).collect();
-                let a = point_sampled(&cells, n, false, 0.5, Some(self.distance / self.width)).map_err(ce)?;
+                let a = point_sampled(
+                    &Occluder::line(cells, n, false).map_err(ce)?,
+                    0.5,
+                    Some(self.distance / self.width),
+                )
+                .map_err(ce)?;
                 Ok((b, mi(&Operator::Dense(a), n, self.theta, Some(self.beta))?))
             })
             .collect();

@@ -23,7 +23,7 @@ pub struct GreyEntries {
 
 impl Check for GreyEntries {
     fn run(&self) -> Result<Outcome, ClaimError> {
-        let rows: Result<Vec<_>, String> = (self.n_min as usize..=self.n_max as usize)
+        let rows: Result<Vec<_>, crate::maxdet::SearchError> = (self.n_min as usize..=self.n_max as usize)
             .into_par_iter()
             .map(|n| grey_optimum(n, self.restarts as usize, self.seed).map(|g| (n, g)))
             .collect();

@@ -380,6 +380,8 @@ impl Check for SfLimitCorrelated {
     fn run(&self) -> Result<Outcome, ClaimError> {
         let noise = Noise::new(1.0, 0.0)?;
         let mut worst_q = 0.0f64;
+        // The quadrature's own two-rule error estimate, reported beside the difference.
+        let mut worst_q_estimate = 0.0f64;
         // Per n: the worst relative error against the own limit and against (3.20).
         let mut own_err: Vec<(f64, f64)> = Vec::new();
         let mut printed_err: Vec<(f64, f64, String)> = Vec::new();
@@ -396,6 +398,7 @@ impl Check for SfLimitCorrelated {
                             let closed = flat_correlated_per_pixel(c, beta);
                             let q = integrate(|u| (c * beta.powf(u)).ln_1p() / LN_2, 0.0, 1.0, 1e-13)?;
                             worst_q = worst_q.max((closed - q.value).abs());
+                            worst_q_estimate = worst_q_estimate.max(q.error);
                             closed
                         }
                         Normalisation::Total => parseval_total(0.5, gamma, &noise, &prior),
@@ -444,7 +447,7 @@ impl Check for SfLimitCorrelated {
                 self.n,
                 last_printed.1
             ),
-            format!("dilogarithm closed form against quadrature (per pixel only): max abs difference {worst_q:.1e}"),
+            format!("dilogarithm closed form against quadrature (per pixel only): max abs difference {worst_q:.1e} (quadrature error estimate at most {worst_q_estimate:.1e})"),
             format!(
                 "Remark 4: at beta = {} the correlated per-pixel limit is within {worst_b1:.1e} (relative) of the IID value",
                 self.beta_to_one

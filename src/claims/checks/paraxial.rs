@@ -24,8 +24,10 @@ impl Check for HalfLight {
         let mut worst = 0.0f64;
         for &y in &self.heights {
             // Symmetric: twice the half line. Rescaled (x = y t) and raw, to exercise the mapping.
-            let flat = 2.0 * integrate_to_infinity(|t| 1.0 / (2.0 * PI * (t * t + 1.0)), 0.0, 1e-13)?.value;
-            let raw = 2.0 * integrate_to_infinity(|x| y / (2.0 * PI * (x * x + y * y)), 0.0, 1e-13)?.value;
+            let flat_q = integrate_to_infinity(|t| 1.0 / (2.0 * PI * (t * t + 1.0)), 0.0, 1e-13)?;
+            let raw_q = integrate_to_infinity(|x| y / (2.0 * PI * (x * x + y * y)), 0.0, 1e-13)?;
+            let (flat, raw) = (2.0 * flat_q.value, 2.0 * raw_q.value);
+            let flat_error = 2.0 * flat_q.error.max(raw_q.error);
             let three = integrate_to_infinity(
                 |r| 2.0 * PI * r * y / (4.0 * PI * (r * r + y * y).powf(1.5)),
                 0.0,
@@ -34,17 +36,19 @@ impl Check for HalfLight {
             let e = (flat - 0.5).abs().max((raw - 0.5).abs()).max((three.value - 0.5).abs());
             worst = worst.max(e);
             ev.push(format!(
-                "y = {y:e}: flatland {raw:.15} (rescaled {flat:.15}), 3D {:.15} (two-rule error {:.1e})",
+                "y = {y:e}: flatland {raw:.15} (rescaled {flat:.15}; two-rule error {flat_error:.1e}), 3D {:.15} (two-rule error {:.1e})",
                 three.value, three.error
             ));
         }
         let mut worst_finite = 0.0f64;
         for &[l, y] in &self.finite {
-            let part = integrate(|x| y / (2.0 * PI * (x * x + y * y)), -l, l, 1e-13)?.value;
+            let q = integrate(|x| y / (2.0 * PI * (x * x + y * y)), -l, l, 1e-13)?;
+            let part = q.value;
             let exact = (l / y).atan() / PI;
             worst_finite = worst_finite.max((part - exact).abs());
             ev.push(format!(
-                "finite surface |x| <= {l} at y = {y}: {part:.12}; atan(L/y)/pi = {exact:.12}: the rest misses it"
+                "finite surface |x| <= {l} at y = {y}: {part:.12} (two-rule error {:.1e}); atan(L/y)/pi = {exact:.12}: the rest misses it",
+                q.error
             ));
         }
         let worst_all = worst.max(worst_finite);

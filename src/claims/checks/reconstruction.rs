@@ -26,7 +26,7 @@ impl Check for SfVsRandom {
         let (m_opt, _) = crate::design::pinhole::optimal_box(n, &model)?;
         let cands = candidates(&self.family, m_opt);
         let res = compare(
-            "",
+            1,
             &cands,
             n,
             self.snr_db,

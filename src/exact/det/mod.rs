@@ -27,11 +27,13 @@ use num_bigint::BigInt;
 use serde::Serialize;
 
 /// Why an exact determinant could not be produced.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum DetError {
     /// The row was empty.
+    #[error("empty row: a circulant needs at least one entry")]
     Empty,
     /// The matrix was not square.
+    #[error("matrix is {rows} x {cols}; a square matrix is required")]
     NotSquare {
         /// Rows.
         rows: usize,
@@ -39,23 +41,12 @@ pub enum DetError {
         cols: usize,
     },
     /// The method does not apply to this row (e.g. no difference-set certificate).
+    #[error("method not applicable: {0}")]
     NotApplicable(String),
     /// The size is beyond what the method supports.
+    #[error("too large: {0}")]
     TooLarge(String),
 }
-
-impl std::fmt::Display for DetError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Self::Empty => write!(f, "empty row: a circulant needs at least one entry"),
-            Self::NotSquare { rows, cols } => write!(f, "matrix is {rows} x {cols}; a square matrix is required"),
-            Self::NotApplicable(s) => write!(f, "method not applicable: {s}"),
-            Self::TooLarge(s) => write!(f, "too large: {s}"),
-        }
-    }
-}
-
-impl std::error::Error for DetError {}
 
 /// Which exact method produced a determinant.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Hash, PartialOrd, Ord)]

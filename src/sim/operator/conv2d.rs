@@ -5,6 +5,7 @@
 //! the whole occluder). Products by zero-padded 2D FFT with the occluder's spectrum cached:
 //! exact to rounding (about `1e-15` of the largest output, relative).
 
+use super::OperatorError;
 use rustfft::num_complex::Complex64;
 use serde::Serialize;
 
@@ -58,32 +59,37 @@ impl Conv2D {
         mask: Vec<f64>,
         output: ConvOutput,
         scale: f64,
-    ) -> Result<Conv2D, String> {
+    ) -> Result<Conv2D, OperatorError> {
         let ((sr, sc), (mr, mc)) = (scene, occluder);
         if sr == 0 || sc == 0 || mr == 0 || mc == 0 {
-            return Err(format!(
+            return Err(OperatorError::Shape(format!(
                 "a 2D convolution needs non-empty shapes, got scene {sr} x {sc} and occluder {mr} x {mc}"
-            ));
+            )));
         }
         if mask.len() != mr * mc {
-            return Err(format!("{} occluder cells do not fill {mr} x {mc}", mask.len()));
+            return Err(OperatorError::Shape(format!(
+                "{} occluder cells do not fill {mr} x {mc}",
+                mask.len()
+            )));
         }
         if output == ConvOutput::Valid && (sr < mr || sc < mc) {
-            return Err(format!(
+            return Err(OperatorError::Shape(format!(
                 "a valid convolution needs the scene ({sr} x {sc}) at least as large as the occluder ({mr} x {mc}); use the full output"
-            ));
+            )));
         }
         if let ConvOutput::Window { row, col, rows, cols } = output {
             if rows == 0 || cols == 0 || row + rows > sr + mr - 1 || col + cols > sc + mc - 1 {
-                return Err(format!(
+                return Err(OperatorError::Shape(format!(
                     "a {rows} x {cols} window at ({row}, {col}) does not fit the full {} x {} output",
                     sr + mr - 1,
                     sc + mc - 1
-                ));
+                )));
             }
         }
         if !scale.is_finite() {
-            return Err(format!("scale = {scale}: a finite number is needed"));
+            return Err(OperatorError::Shape(format!(
+                "scale = {scale}: a finite number is needed"
+            )));
         }
         // The smallest period with no wrap-around into the observed window (forward), into the
         // scene (adjoint) or into the occluder (occluder adjoint): with the window [w0, w1] of

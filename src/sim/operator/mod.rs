@@ -231,7 +231,7 @@ impl Operator {
     }
 
     /// The dense matrix, refused beyond [`MAX_DENSE_ENTRIES`] with the memory it would need.
-    pub fn to_dense(&self) -> Result<DMatrix<f64>, String> {
+    pub fn to_dense(&self) -> Result<DMatrix<f64>, OperatorError> {
         let (r, c) = (self.rows(), self.cols());
         check_dense(r, c)?;
         Ok(match self {
@@ -257,15 +257,36 @@ impl Operator {
     }
 }
 
+/// What the operator layer refuses.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OperatorError {
+    /// A dense matrix beyond [`MAX_DENSE_ENTRIES`].
+    #[error("a dense {rows} x {cols} operator would need {gib:.1} GiB (limit {limit_gib} GiB); use a geometry with a fast representation or a smaller n")]
+    TooLarge {
+        /// Rows.
+        rows: usize,
+        /// Columns.
+        cols: usize,
+        /// Memory it would need.
+        gib: f64,
+        /// The limit.
+        limit_gib: usize,
+    },
+    /// Shapes or values an operator cannot be built from.
+    #[error("{0}")]
+    Shape(String),
+}
+
 /// Refuse a dense `r x c` matrix that would not fit, naming the memory it needs.
-pub fn check_dense(r: usize, c: usize) -> Result<(), String> {
+pub fn check_dense(r: usize, c: usize) -> Result<(), OperatorError> {
     let entries = r.saturating_mul(c);
     if entries > MAX_DENSE_ENTRIES {
-        return Err(format!(
-            "a dense {r} x {c} operator would need {:.1} GiB (limit {} GiB); use a geometry with a fast representation or a smaller n",
-            entries as f64 * 8.0 / (1u64 << 30) as f64,
-            (MAX_DENSE_ENTRIES * 8) >> 30
-        ));
+        return Err(OperatorError::TooLarge {
+            rows: r,
+            cols: c,
+            gib: entries as f64 * 8.0 / (1u64 << 30) as f64,
+            limit_gib: (MAX_DENSE_ENTRIES * 8) >> 30,
+        });
     }
     Ok(())
 }
