@@ -1005,3 +1005,89 @@ fn an_occluder_value_has_the_cells_its_resolution_needs() {
     assert_eq!(o.cell_2d(4, 3), o.cells()[3]);
     assert_eq!(o.side(), 3);
 }
+
+/// A 2D scene on two planes (thesis 3.16 in 2D): the observation is the sum of each plane's
+/// shadow; the plane with the occluder halfway is a convolution window, the other is
+/// point-sampled, and together they equal the point-sampled operators of both planes side by
+/// side (so the fast halfway part agrees with ray tracing at f = 1/2).
+#[test]
+fn two_scene_planes_in_2d_sum_their_shadows() {
+    for repeat in [false, true] {
+        let s = scene(&format!(
+            "[geometry]\ndimension = 2\ndistance = 1000.0\nextra_scene_distances = [1600.0]\n[occluder]\nkind = \"random\"\np = 0.5\nrepeat = {repeat}\n[noise]\ntheta = 10.0\n[run]\nn = 7\nseed = 3\n"
+        ));
+        let pl = plan(&s).unwrap();
+        assert_eq!(pl.planes, 2);
+        let chosen = pl.rules.iter().find(|r| r.chosen).unwrap();
+        assert_eq!(chosen.rule, "depth stack");
+        let a = pl.operator.to_dense().unwrap();
+        assert_eq!((a.nrows(), a.ncols()), (49, 98));
+        let occ = Occluder::from_scene(&s).unwrap();
+        let p1 = umbra::sim::plan::point_sampled_2d(&occ, 0.5, None).unwrap();
+        let p2 = umbra::sim::plan::point_sampled_2d(&occ, 500.0 / 1600.0, None).unwrap();
+        let expect = nalgebra::DMatrix::from_fn(49, 98, |i, j| if j < 49 { p1[(i, j)] } else { p2[(i, j - 49)] });
+        assert!((&a - &expect).abs().max() < 1e-15, "repeat = {repeat}");
+        let out = umbra::sim::run::run(&s).unwrap();
+        assert_eq!(out.traces.scene.len(), 98);
+        assert!(out.report.mse_per_pixel.0 < out.report.prior_variance_per_pixel);
+    }
+}
+
+/// `simulate --explain` on every example lists every rule of the planner, marks exactly one as
+/// chosen, gives accepted rules their costs, and names the solver with its cost.
+#[test]
+fn explain_lists_every_rule_with_costs_for_every_example() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_none_or(|x| x != "toml") {
+            continue;
+        }
+        let out = Command::new(env!("CARGO_BIN_EXE_umbra"))
+            .args(["simulate", "--explain", "--json"])
+            .arg(&p)
+            .output()
+            .unwrap();
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}: {}",
+            p.display(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let rules = v["rules"].as_array().unwrap();
+        assert_eq!(rules.len(), umbra::sim::plan::RULES.len(), "{}", p.display());
+        assert_eq!(
+            rules.iter().filter(|r| r["chosen"] == true).count(),
+            1,
+            "{}",
+            p.display()
+        );
+        for r in rules {
+            let accepted = r["accepted"] == true;
+            assert_eq!(
+                accepted,
+                r["cost"]["flops"].as_f64().is_some_and(|f| f > 0.0),
+                "{}: {r}",
+                p.display()
+            );
+            assert!(!r["reason"].as_str().unwrap().is_empty());
+        }
+        assert!(v["report"]["solver"]["route"].is_string(), "{}", p.display());
+        // The text form prints the same table.
+        let text = Command::new(env!("CARGO_BIN_EXE_umbra"))
+            .args(["simulate", "--explain"])
+            .arg(&p)
+            .output()
+            .unwrap();
+        let t = String::from_utf8_lossy(&text.stdout);
+        assert_eq!(
+            t.lines().filter(|l| l.trim_start().starts_with("=>")).count(),
+            1,
+            "{}:\n{t}",
+            p.display()
+        );
+        assert!(t.contains("flops"), "{}:\n{t}", p.display());
+    }
+}

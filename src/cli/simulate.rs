@@ -9,7 +9,8 @@ use umbra::sim::scene::SceneFile;
 pub struct Args {
     /// The scene file (TOML; see docs/scenes.md and examples/).
     scene: PathBuf,
-    /// Print the effects found, why each was included or left out, and the representation.
+    /// Print the effects found, every planner rule with its answer and cost, and the solver (with
+    /// --json these are in the JSON, and no text is printed).
     #[arg(long)]
     explain: bool,
     /// Write a PNG of scene, observation and reconstruction here.
@@ -73,7 +74,7 @@ pub fn run(a: Args) -> i32 {
         Ok(o) => o,
         Err(e) => return fail(e),
     };
-    if a.explain {
+    if a.explain && !a.json {
         outln!("effects:");
         for e in &out.plan.effects {
             outln!("  [{}] {}: {}", if e.present { "x" } else { " " }, e.name, e.reason);

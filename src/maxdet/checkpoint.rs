@@ -82,8 +82,8 @@ pub fn validate_part(p: &SearchResult) -> Result<(), SearchError> {
     if total == 0 || total > MAX_SHARDS || k == 0 || k > total {
         return Err(bad(format!("shard numbers must satisfy 1 <= K <= N <= {MAX_SHARDS}")));
     }
-    if !(2..=super::exhaustive::MAX_N).contains(&p.n) {
-        return Err(bad(format!("n = {} is outside 2..={}", p.n, super::exhaustive::MAX_N)));
+    if !(2..=super::result::MAX_N).contains(&p.n) {
+        return Err(bad(format!("n = {} is outside 2..={}", p.n, super::result::MAX_N)));
     }
     if p.chunks_done > p.chunks {
         return Err(bad(format!("{} of {} chunks done", p.chunks_done, p.chunks)));

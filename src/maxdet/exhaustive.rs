@@ -24,8 +24,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
-/// Largest `n` the exhaustive search accepts.
-pub const MAX_N: usize = 48;
+pub use super::result::MAX_N;
 
 /// Measured screening rate on the project machine (words per second, 2 cores;
 /// see docs/performance.md), used only to estimate run times.

@@ -9,6 +9,9 @@ use num_traits::{Signed, Zero};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
 
+/// Largest `n` the exhaustive search accepts (a checkpoint of a larger `n` is refused).
+pub const MAX_N: usize = 48;
+
 /// A maximum with its certificate.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Eq)]
 pub struct Best {

@@ -237,7 +237,12 @@ fn encode(rgb: Vec<u8>, w: u32, h: u32) -> Result<Vec<u8>, PlotError> {
 pub fn run_picture(n: usize, two_d: bool, t: &super::run::Traces) -> Result<Vec<u8>, PlotError> {
     let mse = mse_per_pixel(&t.reconstruction, &t.scene);
     let recon_title = format!("reconstruction: MSE {} per pixel", short(mse));
-    if two_d && square_side(t.scene.len()).is_some() && square_side(t.observation.len()).is_some() {
+    // A 2D run of several scene planes shows every plane.
+    let planes = t.planes.max(1);
+    let squares = t.scene.len() % planes == 0
+        && square_side(t.scene.len() / planes).is_some()
+        && square_side(t.observation.len()).is_some();
+    if two_d && squares {
         // Scene and reconstruction share the scene's grey scale (one colour bar); the
         // observation, on a scale of its own, is mapped linearly onto it and its title gives its
         // own range.
@@ -248,15 +253,34 @@ pub fn run_picture(n: usize, two_d: bool, t: &super::run::Traces) -> Result<Vec<
             .iter()
             .map(|&v| slo + (v - olo) / (ohi - olo) * (shi - slo))
             .collect();
-        image_panels(
-            n,
-            &[
-                Panel::new("scene", &t.scene),
-                Panel::new(format!("observation: {} to {}", short(olo), short(ohi)), &rescaled),
-                Panel::new(recon_title, &t.reconstruction),
-            ],
-            (slo, shi),
-        )
+        let per = t.scene.len() / planes;
+        let mut panels = Vec::with_capacity(2 * planes + 1);
+        for l in 0..planes {
+            let name = if planes == 1 {
+                String::new()
+            } else {
+                format!(", plane {}", l + 1)
+            };
+            panels.push(Panel::new(format!("scene{name}"), &t.scene[l * per..(l + 1) * per]));
+        }
+        panels.push(Panel::new(
+            format!("observation: {} to {}", short(olo), short(ohi)),
+            &rescaled,
+        ));
+        for l in 0..planes {
+            let part = &t.reconstruction[l * per..(l + 1) * per];
+            let title = if planes == 1 {
+                recon_title.clone()
+            } else {
+                format!(
+                    "reconstruction, plane {}: MSE {}",
+                    l + 1,
+                    short(mse_per_pixel(part, &t.scene[l * per..(l + 1) * per]))
+                )
+            };
+            panels.push(Panel::new(title, part));
+        }
+        image_panels(n, &panels, (slo, shi))
     } else {
         line_panels(
             &[

@@ -166,6 +166,8 @@ fn one_d_planar(t: &Situation) -> Option<String> {
 fn two_d_paraxial(t: &Situation) -> Option<String> {
     if !t.two_d {
         Some("a 2D representation; the scene is 1D".into())
+    } else if t.planes > 1 {
+        Some(format!("{} scene planes: the depth stack", t.planes))
     } else if t.near {
         Some("near-field falloff breaks convolution structure".into())
     } else {
@@ -257,10 +259,16 @@ pub const RULES: &[Rule] = &[
             if t.planes == 1 {
                 return refuse("one scene plane");
             }
-            if t.two_d || t.s.glass.is_some() || !t.s.extra_layer.is_empty() {
-                return refuse("handled by another rule (2D, glass or layers)");
+            if t.s.glass.is_some() || !t.s.extra_layer.is_empty() {
+                return refuse("handled by another rule (glass or layers)");
             }
             let n = t.n;
+            let two_d = t.two_d;
+            // Pixels per plane and sensor: n (1D) or n^2 (2D).
+            let m = if two_d { n * n } else { n };
+            if let Err(e) = check_dense(m, m) {
+                return refuse(e.to_string());
+            }
             let g = &t.s.geometry;
             let h = g.depth * g.distance;
             // One part per plane: halfway and paraxial planes are fast, the others dense.
@@ -269,8 +277,14 @@ pub const RULES: &[Rule] = &[
                 .map(|d| (h / d, paraxial_error(d) > g.paraxial_tolerance))
                 .collect();
             let fast = |&(f, pnear): &(f64, bool)| (f - 0.5).abs() <= 1e-12 && !pnear;
+            let fast_cost = if two_d {
+                let pad = crate::fft::good_size(3 * n - 2);
+                Cost::fft(pad * pad, 2)
+            } else {
+                Cost::fft(4 * n, 3)
+            };
             let cost = parts.iter().fold(Cost { flops: 0.0, bytes: 0.0 }, |a, p| {
-                let c = if fast(p) { Cost::fft(4 * n, 3) } else { dense_cost(n, n) };
+                let c = if fast(p) { fast_cost } else { dense_cost(m, m) };
                 Cost {
                     flops: a.flops + c.flops,
                     bytes: a.bytes.max(c.bytes),
@@ -287,15 +301,20 @@ pub const RULES: &[Rule] = &[
                         .chain(g.extra_scene_distances.iter().copied())
                         .zip(&parts)
                     {
-                        ops.push(if fast(&(*f, *pnear)) {
-                            halfway_1d(t.occ)
-                        } else {
-                            Operator::Dense(point_sampled(t.occ, *f, pnear.then_some(d))?)
+                        ops.push(match (fast(&(*f, *pnear)), two_d) {
+                            (true, false) => halfway_1d(t.occ),
+                            (true, true) => conv_window_2d(t.occ, n, n)?,
+                            (false, false) => Operator::Dense(point_sampled(t.occ, *f, pnear.then_some(d))?),
+                            (false, true) => Operator::Dense(point_sampled_2d(t.occ, *f, pnear.then_some(d))?),
                         });
                     }
                     Ok(Proposal {
                         operator: Operator::Stack(ops),
-                        why: format!("a sum over {} scene planes, each point-sampled (an exact structured form only for a plane with the occluder halfway)", t.planes),
+                        why: format!(
+                            "a sum over {} scene planes{}, each point-sampled (an exact structured form only for a plane with the occluder halfway)",
+                            t.planes,
+                            if two_d { " of n x n pixels" } else { "" }
+                        ),
                         n_scene: n,
                         n_obs: n,
                     })
@@ -469,6 +488,9 @@ pub const RULES: &[Rule] = &[
         answer: |t| {
             if !t.two_d {
                 return refuse("a 2D representation; the scene is 1D");
+            }
+            if t.planes > 1 {
+                return refuse(format!("{} scene planes: the depth stack", t.planes));
             }
             if !t.near {
                 return refuse("paraxial: the falloff is within the tolerance");
@@ -693,12 +715,7 @@ fn occluder_and_effects(
     let two_d = g.dimension == 2;
     let occ = Occluder::from_scene(s)?;
     Ok(if two_d {
-        if planes > 1 {
-            return Err(err(
-                "2D scenes are simulated with one scene plane (off halfway, non-repeating masks and near-field falloff are supported in 2D): remove geometry.extra_scene_distances, or use dimension = 1 for several planes",
-            ));
-        }
-        if off && !near && g.off_halfway != OffHalfway::Stretched {
+        if planes == 1 && off && !near && g.off_halfway != OffHalfway::Stretched {
             return Err(err("2D scenes off halfway use the stretched representation: set geometry.off_halfway = \"stretched\" (point sampling is 1D only)"));
         }
         let r1 = rank_one(occ.cells(), occ.side());
@@ -881,7 +898,7 @@ pub fn plan(s: &SceneFile) -> Result<Plan, SceneError> {
         representation: prop.why,
         n_scene: prop.n_scene,
         n_obs: prop.n_obs,
-        planes: if two_d { 1 } else { planes },
+        planes,
         p,
         n,
         occluder: occ,

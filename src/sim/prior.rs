@@ -109,12 +109,18 @@ impl ScenePrior {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(stream);
         if two_d {
+            // Planes one after the other, each n x n row-major (one plane draws exactly what a
+            // single-plane scene draws).
             let d = self.spectrum_2d(n);
-            let mut b: Vec<Complex64> = fft::complex(&standard_normal(&mut rng, n * n));
-            fft::forward_2d(&mut b, n, n);
-            b.iter_mut().zip(&d).for_each(|(z, dk)| *z *= dk.sqrt());
-            fft::inverse_2d(&mut b, n, n);
-            return b.iter().map(|z| z.re + self.mean).collect();
+            let mut out = Vec::with_capacity(n * n * planes);
+            for _ in 0..planes {
+                let mut b: Vec<Complex64> = fft::complex(&standard_normal(&mut rng, n * n));
+                fft::forward_2d(&mut b, n, n);
+                b.iter_mut().zip(&d).for_each(|(z, dk)| *z *= dk.sqrt());
+                fft::inverse_2d(&mut b, n, n);
+                out.extend(b.iter().map(|z| z.re + self.mean));
+            }
+            return out;
         }
         let d = self.spectrum(n);
         let mut out = Vec::with_capacity(n * planes);

@@ -49,6 +49,8 @@ pub struct Traces {
     pub observation: Vec<f64>,
     /// Reconstruction.
     pub reconstruction: Vec<f64>,
+    /// Scene planes (the scene and reconstruction hold them one after the other).
+    pub planes: usize,
 }
 
 impl Traces {
@@ -289,6 +291,7 @@ pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Out
                 scene: x,
                 observation: y,
                 reconstruction: xh,
+                planes: pl.planes,
             });
         }
     }

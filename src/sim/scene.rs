@@ -613,6 +613,11 @@ impl SceneFile {
                 }
             }
         }
+        if sc.image.is_some() && !g.extra_scene_distances.is_empty() {
+            return Err(SceneError(
+                "scene.image is one scene plane: with geometry.extra_scene_distances the planes are drawn from the prior (remove one of the two)".into(),
+            ));
+        }
         if !sc.mean.is_finite() {
             return Err(bad("scene.mean", sc.mean, "a finite number"));
         }

@@ -138,24 +138,31 @@ impl Conv2D {
 
     /// `A x`.
     pub fn apply(&self, x: &[f64]) -> Vec<f64> {
-        let mut buf = embed(x, self.scene, (0, 0), self.pad);
-        fft::forward_2d(&mut buf, self.pad.0, self.pad.1);
-        for (z, m) in buf.iter_mut().zip(self.spectrum.iter()) {
+        // The scene fills the first rows of the frame, and only the output rows are read back:
+        // the other rows' transforms are skipped (exact). Real-input transforms.
+        let (p0, p1) = self.pad;
+        let frame = embed(x, self.scene, (0, 0), self.pad);
+        let mut f = fft::forward_2d_real(&frame, p0, p1, 0..self.scene.0);
+        for (z, m) in f.iter_mut().zip(self.spectrum.iter()) {
             *z *= m;
         }
-        fft::inverse_2d(&mut buf, self.pad.0, self.pad.1);
-        extract(&buf, self.pad, self.offset(), self.out_shape(), self.scale)
+        let (r0, rows) = (self.offset().0, self.out_shape().0);
+        let y = fft::inverse_2d_real(&mut f, p0, p1, r0..r0 + rows);
+        extract(&y, p1, (0, self.offset().1), self.out_shape(), self.scale)
     }
 
     /// `A^T y`: the correlation of `y` (placed in the full frame) with the occluder.
     pub fn apply_t(&self, y: &[f64]) -> Vec<f64> {
-        let mut buf = embed(y, self.out_shape(), self.offset(), self.pad);
-        fft::forward_2d(&mut buf, self.pad.0, self.pad.1);
-        for (z, m) in buf.iter_mut().zip(self.spectrum.iter()) {
+        // `y` fills rows offset..offset + out rows; only the scene's rows are read back.
+        let (p0, p1) = self.pad;
+        let (r0, rows) = (self.offset().0, self.out_shape().0);
+        let frame = embed(y, self.out_shape(), self.offset(), self.pad);
+        let mut f = fft::forward_2d_real(&frame, p0, p1, r0..r0 + rows);
+        for (z, m) in f.iter_mut().zip(self.spectrum.iter()) {
             *z *= m.conj();
         }
-        fft::inverse_2d(&mut buf, self.pad.0, self.pad.1);
-        extract(&buf, self.pad, (0, 0), self.scene, self.scale)
+        let x = fft::inverse_2d_real(&mut f, p0, p1, 0..self.scene.0);
+        extract(&x, p1, (0, 0), self.scene, self.scale)
     }
 
     /// `A(m) x` for another occluder `m` of the same shape (the observation is linear in `m`).
@@ -168,15 +175,20 @@ impl Conv2D {
     /// The adjoint of `m -> A(m) x` applied to `y`: `G[a, b] = scale sum_ij Y[i, j] X[i - a, j - b]`
     /// (the full-frame `Y`), an `mr x mc` array.
     pub fn occluder_adjoint(&self, x: &[f64], y: &[f64]) -> Vec<f64> {
-        let mut fy = embed(y, self.out_shape(), self.offset(), self.pad);
-        let mut fx = embed(x, self.scene, (0, 0), self.pad);
-        fft::forward_2d(&mut fy, self.pad.0, self.pad.1);
-        fft::forward_2d(&mut fx, self.pad.0, self.pad.1);
+        let (p0, p1) = self.pad;
+        let (r0, rows) = (self.offset().0, self.out_shape().0);
+        let mut fy = fft::forward_2d_real(
+            &embed(y, self.out_shape(), self.offset(), self.pad),
+            p0,
+            p1,
+            r0..r0 + rows,
+        );
+        let fx = fft::forward_2d_real(&embed(x, self.scene, (0, 0), self.pad), p0, p1, 0..self.scene.0);
         for (a, b) in fy.iter_mut().zip(&fx) {
             *a *= b.conj();
         }
-        fft::inverse_2d(&mut fy, self.pad.0, self.pad.1);
-        extract(&fy, self.pad, (0, 0), self.occluder, self.scale)
+        let g = fft::inverse_2d_real(&mut fy, p0, p1, 0..self.occluder.0);
+        extract(&g, p1, (0, 0), self.occluder, self.scale)
     }
 
     /// Cost of one product: two 2D FFTs of the padded size (the occluder's is cached).
@@ -186,36 +198,26 @@ impl Conv2D {
 }
 
 fn padded_spectrum(mask: &[f64], shape: (usize, usize), pad: (usize, usize)) -> Vec<Complex64> {
-    let mut buf = embed(mask, shape, (0, 0), pad);
-    fft::forward_2d(&mut buf, pad.0, pad.1);
-    buf
+    fft::forward_2d_real(&embed(mask, shape, (0, 0), pad), pad.0, pad.1, 0..shape.0)
 }
 
 /// `a` (row-major `shape`) at `offset` in a zero `pad` frame.
-fn embed(a: &[f64], shape: (usize, usize), offset: (usize, usize), pad: (usize, usize)) -> Vec<Complex64> {
-    let mut buf = vec![Complex64::new(0.0, 0.0); pad.0 * pad.1];
+fn embed(a: &[f64], shape: (usize, usize), offset: (usize, usize), pad: (usize, usize)) -> Vec<f64> {
+    let mut buf = vec![0.0; pad.0 * pad.1];
     for r in 0..shape.0 {
-        let row = &a[r * shape.1..(r + 1) * shape.1];
         let base = (r + offset.0) * pad.1 + offset.1;
-        for (z, &v) in buf[base..base + shape.1].iter_mut().zip(row) {
-            z.re = v;
-        }
+        buf[base..base + shape.1].copy_from_slice(&a[r * shape.1..(r + 1) * shape.1]);
     }
     buf
 }
 
-/// The `shape` block at `offset` of a `pad` frame, real parts, times `scale`.
-fn extract(
-    buf: &[Complex64],
-    pad: (usize, usize),
-    offset: (usize, usize),
-    shape: (usize, usize),
-    scale: f64,
-) -> Vec<f64> {
+/// The `shape` block at column offset `offset.1` of the rows of `buf` (row length `width`),
+/// starting at row `offset.0`, times `scale`.
+fn extract(buf: &[f64], width: usize, offset: (usize, usize), shape: (usize, usize), scale: f64) -> Vec<f64> {
     let mut out = Vec::with_capacity(shape.0 * shape.1);
     for r in 0..shape.0 {
-        let base = (r + offset.0) * pad.1 + offset.1;
-        out.extend(buf[base..base + shape.1].iter().map(|z| z.re * scale));
+        let base = (r + offset.0) * width + offset.1;
+        out.extend(buf[base..base + shape.1].iter().map(|v| v * scale));
     }
     out
 }
