@@ -1091,3 +1091,27 @@ fn explain_lists_every_rule_with_costs_for_every_example() {
         assert!(t.contains("flops"), "{}:\n{t}", p.display());
     }
 }
+
+/// From a hostile-input pass: a geometry that carries no light to the sensor is refused (not run
+/// as pure noise), and theta beyond 1e300 written directly is refused as it is from snr_db.
+#[test]
+fn a_scene_with_no_light_or_an_overflowing_theta_is_refused() {
+    let dark = scene("[geometry]\ndimension = 2\ndistance = 3.0\ndepth = 0.01\n[occluder]\nkind = \"pinhole\"\nrepeat = false\n[noise]\nsnr_db = 20.0\n[run]\nn = 8\n");
+    let e = match umbra::sim::run::run(&dark) {
+        Ok(_) => panic!("a dark scene ran"),
+        Err(e) => e.to_string(),
+    };
+    assert!(
+        e.contains("no light reaches the observation") && e.contains("geometry.depth"),
+        "{e}"
+    );
+    for theta in ["1e301", "1e308"] {
+        let e = SceneFile::parse(
+            &format!("[occluder]\nkind = \"open\"\n[noise]\ntheta = {theta}\n[run]\nn = 8\n"),
+            Path::new("."),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("1e300"), "{e}");
+    }
+}

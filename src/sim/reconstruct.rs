@@ -240,7 +240,7 @@ impl<'a> Reconstructor<'a> {
                 let qat = &q * a.transpose();
                 let s = &a * &qat + DMatrix::identity(op.rows(), op.rows()) * sigma2;
                 let chol = nalgebra::Cholesky::new(s).ok_or_else(|| {
-                    SceneError("A Q A^T + sigma^2 I is not positive definite to working precision".into())
+                    SceneError("A Q A^T + sigma^2 I is not positive definite to working precision: the noise is negligible against the signal (noise.theta or noise.snr_db too large for noise.w) or the geometry degenerate (geometry.distance too small); reduce the SNR or enlarge the distance".into())
                 })?;
                 let logdet = 2.0 * chol.l().diagonal().iter().map(|x| x.ln()).sum::<f64>();
                 let mi = (logdet - op.rows() as f64 * sigma2.ln()) / ln2;

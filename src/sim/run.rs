@@ -207,6 +207,17 @@ pub fn run(s: &SceneFile) -> Result<Outcome, SceneError> {
 /// pictures) and must reproduce its saved error bit for bit.
 pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Outcome, SceneError> {
     let pl = plan(s)?;
+    // The mask may let light through and the geometry still carry none of it to the sensor
+    // (a pinhole whose rays all leave the field at an extreme depth): the product with a
+    // uniform scene is then exactly zero, and the observation pure noise.
+    let lit = pl.operator.apply(&vec![1.0; pl.operator.cols()]);
+    if lit.iter().all(|&v| v == 0.0) {
+        return Err(SceneError(format!(
+            "no light reaches the observation: at geometry.depth = {} and geometry.distance = {} the open cells of this occluder are seen by no sensor pixel; choose a depth nearer 0.5, a larger n or more open cells",
+            crate::display::num(s.geometry.depth),
+            crate::display::num(s.geometry.distance)
+        )));
+    }
     let n = s.run.n;
     let two_d = s.geometry.dimension == 2;
     let theta = s.theta();

@@ -645,9 +645,9 @@ impl SceneFile {
             _ => {}
         }
         let theta = self.theta();
-        if !(theta.is_normal() && theta > 0.0) {
+        if !(theta.is_normal() && (1e-300..=1e300).contains(&theta)) {
             return Err(SceneError(format!(
-                "theta = {theta:e} (from noise.theta or noise.snr_db and noise.w) is not a positive normal number: the SNR underflows or overflows; keep theta between 1e-300 and 1e300"
+                "theta = {theta:e} (from noise.theta or noise.snr_db and noise.w) is outside 1e-300 to 1e300: the SNR underflows or overflows; keep theta between 1e-300 and 1e300"
             )));
         }
         let r = &self.run;
