@@ -412,6 +412,9 @@ def test_ctrl_c_interrupts_a_long_run():
     script = textwrap.dedent(
         """
         import signal, umbra
+        # A job started in the background may inherit SIGINT ignored; restore Python's handler
+        # so that the interrupt below reaches the call as a KeyboardInterrupt.
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         signal.setitimer(signal.ITIMER_REAL, 0.5)
         signal.signal(signal.SIGALRM, lambda *a: signal.raise_signal(signal.SIGINT))
         try:
