@@ -81,8 +81,6 @@ pub struct Situation<'a> {
     pub s: &'a SceneFile,
     /// Nominal resolution.
     pub n: usize,
-    /// A repeating mask (`occ.repeat()`).
-    pub repeat: bool,
     /// Near-field falloff above the tolerance.
     pub near: bool,
     /// Occluder off halfway.
@@ -230,7 +228,10 @@ pub const RULES: &[Rule] = &[
                     let mut layers = vec![Layer {
                         height: g.depth * g.distance,
                         cells: t.occ.cells().to_vec(),
-                        grid: Grid::Mask { n, repeat: t.repeat },
+                        grid: Grid::Mask {
+                            n,
+                            repeat: t.occ.repeat(),
+                        },
                     }];
                     for l in &t.s.extra_layer {
                         layers.push(Layer {
@@ -425,7 +426,7 @@ pub const RULES: &[Rule] = &[
             if let Some(why) = one_d_planar(t) {
                 return refuse(why);
             }
-            if t.near || t.off || !t.repeat {
+            if t.near || t.off || !t.occ.repeat() {
                 return refuse(if t.near {
                     "near field"
                 } else if t.off {
@@ -457,7 +458,7 @@ pub const RULES: &[Rule] = &[
             if let Some(why) = one_d_planar(t) {
                 return refuse(why);
             }
-            if t.near || t.off || t.repeat {
+            if t.near || t.off || t.occ.repeat() {
                 return refuse(if t.near {
                     "near field"
                 } else if t.off {
@@ -567,7 +568,7 @@ pub const RULES: &[Rule] = &[
                 return refuse("the mask matrix has rank > 1");
             };
             let n = t.n;
-            let one = if t.repeat {
+            let one = if t.occ.repeat() {
                 Cost::fft(n, 3)
             } else {
                 Cost::fft((3 * n - 2).next_power_of_two(), 3)
@@ -582,12 +583,12 @@ pub const RULES: &[Rule] = &[
                 build: Box::new(move || {
                     Ok(Proposal {
                         operator: Operator::Separable {
-                            u: Box::new(halfway_1d(&Occluder::line(r, n, t.repeat)?)),
-                            v: Box::new(halfway_1d(&Occluder::line(c, n, t.repeat)?)),
+                            u: Box::new(halfway_1d(&Occluder::line(r, n, t.occ.repeat())?)),
+                            v: Box::new(halfway_1d(&Occluder::line(c, n, t.occ.repeat())?)),
                         },
                         why: format!(
                             "separable: two {} flatland operators, O(n^2 log n) per product",
-                            if t.repeat { "circulant" } else { "Toeplitz" }
+                            if t.occ.repeat() { "circulant" } else { "Toeplitz" }
                         ),
                         n_scene: n,
                         n_obs: n,
@@ -603,7 +604,7 @@ pub const RULES: &[Rule] = &[
             if let Some(why) = two_d_paraxial(t) {
                 return refuse(why);
             }
-            if t.off || !t.repeat {
+            if t.off || !t.occ.repeat() {
                 return refuse(if t.off {
                     "off halfway"
                 } else {
@@ -680,7 +681,7 @@ pub const RULES: &[Rule] = &[
                 dense: true,
                 build: Box::new(move || {
                     let a = DMatrix::from_fn(n * n, n * n, |i, j| {
-                        let v = if t.repeat {
+                        let v = if t.occ.repeat() {
                             // The period cell (j - i - 1) mod n along each axis, as the circulants read it.
                             let (i1, i2, j1, j2) = (i / n, i % n, j / n, j % n);
                             t.occ.cell_2d(j1 + 2 * n - 1 - i1, j2 + 2 * n - 1 - i2)
@@ -761,7 +762,6 @@ pub fn every_proposal(s: &SceneFile) -> Result<Vec<(&'static str, bool, Proposal
     let t = Situation {
         s,
         n: s.run.n,
-        repeat: s.occluder.repeat,
         near: paraxial_error(g.distance) > g.paraxial_tolerance,
         off: (g.depth - 0.5).abs() > 1e-12,
         planes: 1 + g.extra_scene_distances.len(),
@@ -829,7 +829,6 @@ pub fn plan(s: &SceneFile) -> Result<Plan, SceneError> {
     let t = Situation {
         s,
         n,
-        repeat,
         near,
         off,
         planes,
