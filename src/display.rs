@@ -21,9 +21,29 @@ pub fn num(x: f64) -> String {
     }
 }
 
+/// A float with ten digits after the point, in plain decimal for `1e-4 <= |x| < 1e6` (and
+/// zero) and in scientific notation otherwise (`3.0000000000e41`, not 42 digits).
+pub fn ten(x: f64) -> String {
+    let a = x.abs();
+    if !x.is_finite() {
+        num(x)
+    } else if a == 0.0 || (1e-4..1e6).contains(&a) {
+        format!("{x:.10}")
+    } else {
+        format!("{x:.10e}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::num;
+    use super::{num, ten};
+
+    #[test]
+    fn ten_digits_stay_compact_at_the_extremes() {
+        assert_eq!(ten(3e41), "3.0000000000e41");
+        assert_eq!(ten(137.8313201059), "137.8313201059");
+        assert_eq!(ten(5e-324), "4.9406564584e-324");
+    }
 
     #[test]
     fn huge_and_tiny_numbers_print_compactly() {

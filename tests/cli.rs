@@ -177,3 +177,25 @@ fn simulate_explains_writes_a_png_and_refuses_bad_scenes() {
     assert!(err.contains("cannot read"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Issue 20, from the user's side: `umbra mi` on masks with exact spectral zeros at huge theta
+/// (was 1319.16 and 810.5 bits; the exact per-frequency values are 931.58 and 137.8).
+#[test]
+fn mi_of_masks_with_exact_spectral_zeros_is_exact_at_huge_snr() {
+    for (args, want) in [
+        (
+            vec!["mi", "--seq", "111010011101001110100", "--theta", "1e40", "--json"],
+            931.58,
+        ),
+        (
+            vec!["mi", "--aperture", "open", "--n", "31", "--theta", "1e40", "--json"],
+            137.8,
+        ),
+    ] {
+        let (code, out, err) = common::umbra(&args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let bits = v["mi_bits"].as_f64().unwrap_or_else(|| panic!("{out}"));
+        assert!((bits - want).abs() < 0.05, "{args:?}: {bits} against {want}");
+    }
+}

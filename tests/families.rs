@@ -34,3 +34,29 @@ fn inadmissible_lengths_name_the_condition() {
     let e = Family::Singer.construct(10).unwrap_err();
     assert!(e.to_string().contains("2^m - 1"), "{e}");
 }
+
+/// The DC terms `xor-2d-flat` reports: the XOR product of flat sequences of lengths n and m
+/// (weights (n+1)/2, (m+1)/2) has (nm - 1)/2 ones and its complement (XNOR) (nm + 1)/2, counted
+/// here by the independent count k_a (m - k_b) + (n - k_a) k_b of unequal pairs.
+#[test]
+fn xor_and_xnor_products_have_the_dc_terms_the_claim_reports() {
+    use umbra::families::xor2d::xor_outer;
+    use umbra::families::Family;
+    for (fa, n, fb, m) in [
+        (Family::PaleyZero, 7u64, Family::Singer, 15u64),
+        (Family::PaleyZero, 11, Family::PaleyZero, 19),
+        (Family::Singer, 31, Family::TwinPrimeComplement, 35),
+    ] {
+        let a = fa.construct(n).unwrap().seq;
+        let b = fb.construct(m).unwrap().seq;
+        let (ka, kb) = (
+            a.iter().map(|&x| x as u64).sum::<u64>(),
+            b.iter().map(|&x| x as u64).sum::<u64>(),
+        );
+        assert_eq!((ka, kb), ((n + 1) / 2, (m + 1) / 2));
+        let xor_ones = xor_outer(&a, &b).iter().map(|&x| x as u64).sum::<u64>();
+        assert_eq!(xor_ones, ka * (m - kb) + (n - ka) * kb);
+        assert_eq!(2 * xor_ones, n * m - 1, "n = {n}, m = {m}");
+        assert_eq!(2 * (n * m - xor_ones), n * m + 1);
+    }
+}

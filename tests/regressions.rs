@@ -94,3 +94,63 @@ fn weight_half_minus_residue_set_falls_short_by_exact_factor() {
         assert_eq!(r.hadamard.unwrap().comparison, "below");
     }
 }
+
+/// Issue 20: masks whose spectrum has exact zeros (a tiled Paley row, the open aperture) at
+/// huge theta. FFT round-off in the zero frequencies (about 1e-31 in |a_hat_k|^2) was counted as
+/// signal: 1319.16 bits for the tiled row at theta = 1e40 where the exact per-frequency formula
+/// gives 931.58, and 810.5 bits for the open aperture of 31 cells (exact 137.8). The exact
+/// formula here: the nonzero frequencies by a direct DFT, the zero ones decided by hand (a
+/// 3-fold tiling of a length-7 row vanishes off multiples of 3; the open aperture off 0).
+#[test]
+fn exact_spectral_zeros_carry_no_signal_at_huge_snr() {
+    use umbra::info::mi::{mi_circulant, mse_circulant, power_spectrum};
+    use umbra::info::model::{Model, Noise, Normalisation, Prior};
+    let direct = |a: &[f64], k: usize| -> f64 {
+        let n = a.len();
+        let (mut re, mut im) = (0.0f64, 0.0f64);
+        for (j, &v) in a.iter().enumerate() {
+            let t = -2.0 * std::f64::consts::PI * ((j * k) % n) as f64 / n as f64;
+            re += v * t.cos();
+            im += v * t.sin();
+        }
+        re * re + im * im
+    };
+    let row: Vec<f64> = "1110100".chars().map(|c| (c == '1') as u8 as f64).collect();
+    let tiled: Vec<f64> = row.iter().cycle().take(21).copied().collect();
+    let open = vec![1.0; 31];
+    for (a, zero_off) in [(&tiled, 3usize), (&open, 31usize)] {
+        let n = a.len();
+        let theta = 1e40;
+        let m = Model::new(
+            theta,
+            Noise::new(1.0, 0.0).unwrap(),
+            Prior::Iid,
+            Normalisation::PerPixel,
+        )
+        .unwrap();
+        let spec = power_spectrum(a);
+        let mut want_mi = 0.0;
+        let mut want_mse = 0.0;
+        for (k, &s) in spec.iter().enumerate() {
+            if k % zero_off != 0 {
+                assert_eq!(s, 0.0, "n = {n}, k = {k}: an exact zero must be exactly 0");
+                want_mse += theta;
+            } else {
+                let e = direct(a, k);
+                assert!((s - e).abs() <= 1e-12 * e, "n = {n}, k = {k}");
+                want_mi += (theta * e / n as f64).log2();
+                want_mse += 1.0 / (1.0 / theta + e / n as f64);
+            }
+        }
+        let got = mi_circulant(a, &m).unwrap().mi_bits;
+        assert!(
+            (got - want_mi).abs() < 1e-9 * want_mi,
+            "n = {n}: MI {got} against {want_mi}"
+        );
+        let mse = mse_circulant(a, &m, 1.0).unwrap();
+        assert!(
+            (mse - want_mse).abs() < 1e-9 * want_mse,
+            "n = {n}: MSE {mse} against {want_mse}"
+        );
+    }
+}

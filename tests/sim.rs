@@ -1115,3 +1115,50 @@ fn a_scene_with_no_light_or_an_overflowing_theta_is_refused() {
         assert!(e.contains("1e300"), "{e}");
     }
 }
+
+/// Equivalent occluders (3.19), checked against an independent computation: the two frames'
+/// transfer matrices written out from the geometry (observation pixel i sees scene pixel j
+/// through frame cell j - i + n - 1), the doorway system solved by floating-point LU, and the
+/// places and sizes of the wrong pixels compared with the library's exact substitution and
+/// with the places its report names (only the first row; the corner off by S - c_0).
+#[test]
+fn equivalent_occluders_wrong_pixels_match_an_independent_solve() {
+    use umbra::sim::equivalent::{substitute, BorderCount};
+    for n in 3..=5usize {
+        let side = 2 * n - 1;
+        let open_door = |a: usize, b: usize| a < n && b < n;
+        let open_anti = |a: usize, b: usize| !(a >= n && b < n);
+        let matrix = |open: &dyn Fn(usize, usize) -> bool| {
+            nalgebra::DMatrix::from_fn(n * n, n * n, |i, j| {
+                let (a, b) = (j / n + n - 1 - i / n, j % n + n - 1 - i % n);
+                assert!(a < side && b < side);
+                open(a, b) as u8 as f64
+            })
+        };
+        let x: Vec<i128> = (0..n * n).map(|q| ((q * 7 + 3) % 10) as i128).collect();
+        let xv = nalgebra::DVector::from_iterator(n * n, x.iter().map(|&v| v as f64));
+        let y = matrix(&open_anti) * xv;
+        let xh = matrix(&open_door)
+            .lu()
+            .solve(&y)
+            .expect("the doorway matrix is invertible");
+        let err: Vec<i128> = (0..n * n).map(|q| xh[q].round() as i128 - x[q]).collect();
+        let s = substitute(n, &x);
+        assert_eq!(s.error, err, "n = {n}");
+        // Independently: the wrong pixels are exactly the first row, the corner off by the
+        // total less the first column, the others by minus their column sums.
+        let col = |j: usize| (0..n).map(|i| x[i * n + j]).sum::<i128>();
+        let total: i128 = x.iter().sum();
+        for (q, &e) in err.iter().enumerate() {
+            let want = match (q / n, q % n) {
+                (0, 0) => total - col(0),
+                (0, j) => -col(j),
+                _ => 0,
+            };
+            assert_eq!(e, want, "n = {n}, pixel {q}");
+        }
+        let c = BorderCount::of(&s.error, n);
+        assert_eq!(c.containing_line(), Some(0), "n = {n}: {}", c.describe());
+        assert_eq!((c.wrong, c.on_line, c.interior), (n, [n, 0, 1, 1], 0), "n = {n}");
+    }
+}

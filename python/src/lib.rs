@@ -192,7 +192,10 @@ fn with_mask<T: Send>(
     let seq_or_2d = |rows: usize, cols: usize, len: usize| if rows == 1 || cols == 1 { (1, len) } else { (rows, cols) };
     if let Ok(a) = mask.cast::<PyArrayDyn<f64>>() {
         let ro = a.try_readonly().map_err(value_error)?;
-        if let Ok(cells) = ro.as_slice() {
+        // `as_slice` also succeeds for a Fortran-ordered (column-major) buffer, whose memory
+        // order is not the row-major order the library reads: only a C-contiguous array is
+        // borrowed as it lies; every other layout is read through its strides below.
+        if let (true, Ok(cells)) = (ro.is_c_contiguous(), ro.as_slice()) {
             let (rows, cols, _) = matrix_shape(ro.shape(), "the mask")?;
             let (rows, cols) = seq_or_2d(rows, cols, cells.len());
             return py

@@ -254,6 +254,39 @@ def test_mi_of_a_2d_mask_equals_the_2d_numpy_formula():
         assert umbra.mi(layout, theta=50.0)["mi_bits"] == pytest.approx(ref, rel=1e-12)
 
 
+def _layouts(a):
+    """The same non-square, non-symmetric array in every layout numpy users hand over."""
+    yield "C order", np.ascontiguousarray(a)
+    yield "Fortran order", np.asfortranarray(a)
+    yield "transposed view", np.ascontiguousarray(a.T).T
+    yield "negative strides", np.ascontiguousarray(a[::-1, ::-1])[::-1, ::-1]
+    yield "strided view", np.repeat(np.repeat(a, 2, axis=0), 3, axis=1)[::2, ::3]
+    yield "big-endian", a.astype(">f8")
+
+
+def test_every_entry_point_reads_every_layout_of_a_non_square_mask():
+    # Issue 20: a 5 x 8 random mask in Fortran order gave 164.51 bits where the 2D FFT formula
+    # gives 156.93 (the buffer was read as row-major).
+    rng = np.random.default_rng(7)
+    a = (rng.random((5, 8)) < 0.5).astype(np.float64)
+    a[0, 0], a[4, 7], a[1, 6] = 1.0, 0.0, 1.0  # not symmetric under any transpose or flip
+    theta, w, j = 100.0, 1.0, 0.5
+    n, p = a.size, a.mean()
+    s = np.abs(np.fft.fft2(a)) ** 2
+    mi_ref = np.sum(np.log1p(theta * s / (n * (w + p * j)))) / np.log(2)
+    mse_ref = np.sum(1.0 / (1.0 / theta + s / (n * (w + p * j))))
+    report = umbra.check_mask(np.ascontiguousarray(a))
+    assert report != umbra.check_mask(np.ascontiguousarray(a.T)), "the report must see the orientation"
+    for name, arr in _layouts(a):
+        assert arr.shape == (5, 8), name
+        assert np.array_equal(arr, a), name
+        got = umbra.mi(arr, theta=theta, w=w, j=j)
+        assert got["mi_bits"] == pytest.approx(mi_ref, rel=1e-12), name
+        assert list(got["shape"]) == [5, 8], name
+        assert umbra.mse(arr, theta=theta, w=w, j=j)["mse_total"] == pytest.approx(mse_ref, rel=1e-12), name
+        assert umbra.check_mask(arr) == report, name
+
+
 def test_bad_conditions_raise():
     a = np.array([1.0, 0.0, 1.0])
     with pytest.raises(ValueError, match="theta"):
@@ -512,3 +545,37 @@ def test_scene_dicts_take_numpy_scalars_and_refuse_nan():
     scene["noise"] = {"theta": float("nan")}
     with pytest.raises(ValueError, match="theta"):
         umbra.simulate(scene)
+
+
+# ------------------------------------------------- issue 20: messages and readings
+
+
+def test_messages_name_their_argument():
+    a = np.array([1.0, 0.0, 1.0, 1.0])
+    for call, name in [
+        (lambda: umbra.mse(a, theta=1.0, t=None), "t"),
+        (lambda: umbra.mse(a, theta=1.0, t="x"), "t"),
+        (lambda: umbra.pstar(None, 1), "w"),
+        (lambda: umbra.mi(a, theta=1.0, normalisation=None), "normalisation"),
+        (lambda: umbra.verify(only=5), "only"),
+    ]:
+        with pytest.raises(ValueError) as e:
+            call()
+        assert str(e.value).startswith(name + " ="), str(e.value)
+
+
+def test_design_takes_a_single_p_and_a_plus_minus_one_mask_is_read_as_check_mask_reads_it():
+    r = umbra.design(n=31, theta=10.0, p=0.3)
+    assert any(c["name"].startswith("flat p~0.300") for c in r["candidates"]), [c["name"] for c in r["candidates"]]
+    a01 = umbra.construct("paley", 7).astype(np.float64)
+    pm = 2.0 * a01 - 1.0
+    got = umbra.mi(pm, theta=10.0)
+    assert got["mi_bits"] == pytest.approx(umbra.mi(a01, theta=10.0)["mi_bits"], rel=1e-15)
+    assert "-1 -> 0" in got["reading"]
+    assert "reading" not in umbra.mi(a01, theta=10.0)
+
+
+def test_huge_masks_are_refused_before_conversion():
+    big = np.zeros(2**26 + 1, dtype=np.uint8)
+    with pytest.raises(ValueError, match="2\\^26"):
+        umbra.mi(big, theta=1.0)

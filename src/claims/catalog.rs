@@ -61,14 +61,41 @@ pub struct Declared {
     pub why: String,
 }
 
-/// One open modelling choice and its options.
+/// Whether the thesis' text fixes the setting of a reading axis or leaves it open
+/// (`docs/conventions.md`, "Readings: stated and open axes").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AxisStatus {
+    /// The text states the setting: the primary option decides the verdict and the other
+    /// options are a sensitivity row, never the verdict.
+    Stated,
+    /// The text allows every option: if they disagree, the claim depends on the reading.
+    Open,
+}
+
+impl AxisStatus {
+    /// Kebab-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            AxisStatus::Stated => "stated",
+            AxisStatus::Open => "open",
+        }
+    }
+}
+
+/// One modelling choice of a claim and its options.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ReadingAxis {
     /// Short name of the choice (e.g. `shot noise`).
     pub axis: String,
-    /// The question the thesis leaves open.
+    /// The question the choice answers.
     pub question: String,
+    /// Whether the thesis' text states the setting or leaves it open.
+    pub status: AxisStatus,
+    /// The thesis lines (of the thesis text's line numbering) that state the setting, or that
+    /// leave it open, with a few words of what they say.
+    pub lines: String,
     /// The options; exactly one is primary.
     pub options: Vec<ReadingOption>,
 }
@@ -82,8 +109,12 @@ pub struct ReadingOption {
     /// Whether this is the thesis' own stated setting.
     #[serde(default)]
     pub primary: bool,
-    /// Why this option is a fair reading of the text.
+    /// Why this option is a fair reading of the text (on a stated axis: why the alternative
+    /// is worth a sensitivity row).
     pub why: String,
+    /// The thesis lines that allow this option; required for every option of an open axis.
+    #[serde(default)]
+    pub lines: Option<String>,
     /// The checker parameters this option sets.
     pub set: toml::Table,
 }
@@ -95,9 +126,32 @@ pub struct Reading {
     pub name: String,
     /// Whether every option is the primary one.
     pub primary: bool,
+    /// The axes on which this reading takes a non-primary option.
+    pub departures: Vec<Departure>,
     /// The parameters the options set.
     #[serde(skip)]
     pub set: toml::Table,
+}
+
+/// A reading's non-primary choice on one axis.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct Departure {
+    /// The axis.
+    pub axis: String,
+    /// The option taken.
+    pub option: String,
+    /// Whether the thesis states the axis or leaves it open.
+    pub status: AxisStatus,
+    /// The thesis lines cited for the axis.
+    pub lines: String,
+}
+
+impl Reading {
+    /// Whether the reading keeps every stated axis at the thesis' setting, so that it may
+    /// decide a verdict (departures on open axes only).
+    pub fn admissible(&self) -> bool {
+        self.departures.iter().all(|d| d.status == AxisStatus::Open)
+    }
 }
 
 /// The name of the single reading of a claim that declares none.
@@ -109,6 +163,7 @@ impl Claim {
         let mut out = vec![Reading {
             name: String::new(),
             primary: true,
+            departures: Vec::new(),
             set: toml::Table::new(),
         }];
         for axis in &self.readings {
@@ -125,9 +180,19 @@ impl Claim {
                     } else {
                         format!("{}; {}", r.name, o.name)
                     };
+                    let mut departures = r.departures.clone();
+                    if !o.primary {
+                        departures.push(Departure {
+                            axis: axis.axis.clone(),
+                            option: o.name.clone(),
+                            status: axis.status,
+                            lines: axis.lines.clone(),
+                        });
+                    }
                     next.push(Reading {
                         name,
                         primary: r.primary && o.primary,
+                        departures,
                         set,
                     });
                 }
@@ -175,6 +240,24 @@ impl Claim {
             }
         }
         for axis in &self.readings {
+            if axis.lines.trim().is_empty() {
+                return Err(self.bad(format!(
+                    "reading {:?} needs lines: the thesis lines that state its setting (status = \"stated\") or leave it open (status = \"open\")",
+                    axis.axis
+                )));
+            }
+            if axis.status == AxisStatus::Open {
+                if let Some(o) = axis
+                    .options
+                    .iter()
+                    .find(|o| o.lines.as_deref().is_none_or(|l| l.trim().is_empty()))
+                {
+                    return Err(self.bad(format!(
+                        "option {:?} of the open reading {:?} needs lines: the thesis lines that allow it",
+                        o.name, axis.axis
+                    )));
+                }
+            }
             let primaries = axis.options.iter().filter(|o| o.primary).count();
             if primaries != 1 {
                 return Err(self.bad(format!(

@@ -16,11 +16,15 @@ pub struct Entry {
 }
 
 fn validate<C: Check>(t: &toml::Table) -> Result<(), ClaimError> {
-    parse::<C>(t).map(|_| ())
+    super::params::check_table(t)?;
+    parse::<C>(t)?.check_ranges()
 }
 
 fn run<C: Check>(t: &toml::Table) -> Result<Outcome, ClaimError> {
-    parse::<C>(t)?.run()
+    super::params::check_table(t)?;
+    let c = parse::<C>(t)?;
+    c.check_ranges()?;
+    c.run()
 }
 
 fn entry<C: Check>(name: &'static str) -> Entry {

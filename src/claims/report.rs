@@ -26,6 +26,23 @@ pub fn table(results: &[ClaimResult]) -> String {
     s
 }
 
+/// How a reading counts: the primary one decides; one departing only on open axes is an
+/// alternative that can make the claim depend on the reading; one departing on a stated axis is
+/// a sensitivity row.
+fn role(r: &super::runner::ReadingResult) -> &'static str {
+    if r.primary {
+        "primary"
+    } else if r
+        .departures
+        .iter()
+        .all(|d| d.status == super::catalog::AxisStatus::Open)
+    {
+        "open alternative"
+    } else {
+        "sensitivity"
+    }
+}
+
 fn cell(s: &str) -> String {
     s.replace('|', "\\|").replace('\n', " ")
 }
@@ -92,11 +109,19 @@ pub fn markdown(results: &[ClaimResult], tier: &str) -> String {
         if !r.reading_axes.is_empty() {
             let _ = writeln!(s, "Readings:\n");
             for a in &r.reading_axes {
-                let _ = writeln!(s, "- *{}*: {}", a.axis, a.question);
+                let _ = writeln!(
+                    s,
+                    "- *{}* ({} in the thesis, lines {}): {}",
+                    a.axis,
+                    a.status.name(),
+                    a.lines,
+                    a.question
+                );
                 for o in &a.options {
+                    let lines = o.lines.as_deref().map(|l| format!(" (lines {l})")).unwrap_or_default();
                     let _ = writeln!(
                         s,
-                        "  - `{}`{}: {}",
+                        "  - `{}`{}{lines}: {}",
                         o.name,
                         if o.primary { " (primary)" } else { "" },
                         o.why
@@ -104,13 +129,13 @@ pub fn markdown(results: &[ClaimResult], tier: &str) -> String {
                 }
             }
             let _ = writeln!(s);
-            let _ = writeln!(s, "| reading | verdict | summary |\n|---|---|---|");
+            let _ = writeln!(s, "| reading | role | verdict | summary |\n|---|---|---|---|");
             for rr in &r.readings {
                 let _ = writeln!(
                     s,
-                    "| {}{} | **{}** | {} |",
+                    "| {} | {} | **{}** | {} |",
                     cell(&rr.reading),
-                    if rr.primary { " (primary)" } else { "" },
+                    role(rr),
                     rr.outcome.verdict,
                     cell(&rr.outcome.summary)
                 );

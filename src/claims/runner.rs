@@ -5,7 +5,7 @@
 //! malformed claim file is bad input before any computation starts. While running, a checker
 //! error or panic makes that reading `open`, with the message: an error never counts as success.
 
-use super::catalog::{Claim, Expected, Reading, ReadingAxis};
+use super::catalog::{AxisStatus, Claim, Departure, Expected, Reading, ReadingAxis};
 use super::registry::{lookup, Entry};
 use super::{ClaimError, Kind, Outcome, Verdict};
 use rayon::prelude::*;
@@ -19,6 +19,8 @@ pub struct ReadingResult {
     pub reading: String,
     /// Whether it is the thesis' own setting.
     pub primary: bool,
+    /// The axes on which it departs from the thesis' setting.
+    pub departures: Vec<Departure>,
     /// The checker's outcome.
     pub outcome: Outcome,
     /// The verdict a per-reading `expected` table records for it.
@@ -53,7 +55,8 @@ pub struct ClaimResult {
     pub kind: Kind,
     /// The method prose of the claim file.
     pub method: String,
-    /// The combined verdict: the common verdict of every reading, or `depends-on-reading`.
+    /// The verdict: the primary reading's, or `depends-on-reading` when readings that depart
+    /// from it only on open axes disagree with it ([`combine`]).
     pub verdict: Verdict,
     /// One sentence built from the readings' computed summaries.
     pub summary: String,
@@ -134,25 +137,72 @@ pub fn run_guarded(entry: Entry, table: &toml::Table) -> Outcome {
     }
 }
 
-/// The combined verdict and summary of a claim's readings.
+/// The verdict and summary of a claim from its readings' outcomes
+/// (`docs/conventions.md`, "Readings: stated and open axes").
+///
+/// The verdict is the primary reading's. Readings that depart from it only on axes the
+/// thesis leaves open are admissible: if one of them disagrees, the verdict is
+/// `depends-on-reading` and the summary names the open axes with their lines. A reading that
+/// departs on a stated axis never decides the verdict; where it disagrees it is reported as a
+/// sensitivity ("under X it would be V: ...").
 pub fn combine(readings: &[ReadingResult]) -> (Verdict, String) {
     let primary = readings.iter().find(|r| r.primary).unwrap_or(&readings[0]);
-    let all_same = readings.iter().all(|r| r.outcome.verdict == primary.outcome.verdict);
+    let pv = primary.outcome.verdict;
     if readings.len() == 1 {
-        return (primary.outcome.verdict, primary.outcome.summary.clone());
+        return (pv, primary.outcome.summary.clone());
     }
-    if all_same {
-        return (
-            primary.outcome.verdict,
-            format!(
-                "{} (the same verdict under all {} readings)",
-                primary.outcome.summary,
-                readings.len()
-            ),
-        );
+    let admissible = |r: &ReadingResult| r.departures.iter().all(|d| d.status == AxisStatus::Open);
+    let open_split: Vec<&ReadingResult> = readings
+        .iter()
+        .filter(|r| !r.primary && admissible(r) && r.outcome.verdict != pv)
+        .collect();
+    let sensitive: Vec<&ReadingResult> = readings
+        .iter()
+        .filter(|r| !admissible(r) && r.outcome.verdict != pv)
+        .collect();
+    let sensitivity = if sensitive.is_empty() {
+        String::new()
+    } else {
+        let rows: Vec<String> = sensitive
+            .iter()
+            .map(|r| {
+                let stated: Vec<&str> = r
+                    .departures
+                    .iter()
+                    .filter(|d| d.status == AxisStatus::Stated)
+                    .map(|d| d.axis.as_str())
+                    .collect();
+                format!(
+                    "under {} (departing from the thesis' stated {}) it would be {}: {}",
+                    r.reading,
+                    stated.join(" and "),
+                    r.outcome.verdict,
+                    r.outcome.correction.as_deref().unwrap_or(&r.outcome.summary)
+                )
+            })
+            .collect();
+        format!(". Sensitivity: {}", rows.join("; "))
+    };
+    if open_split.is_empty() {
+        let agree = if sensitive.is_empty() {
+            format!(" (the same verdict under all {} readings)", readings.len())
+        } else {
+            String::new()
+        };
+        return (pv, format!("{}{agree}{sensitivity}", primary.outcome.summary));
+    }
+    let mut axes: Vec<String> = Vec::new();
+    for r in &open_split {
+        for d in &r.departures {
+            let a = format!("{} (thesis lines {})", d.axis, d.lines);
+            if !axes.contains(&a) {
+                axes.push(a);
+            }
+        }
     }
     let split: Vec<String> = readings
         .iter()
+        .filter(|r| admissible(r))
         .map(|r| {
             format!(
                 "{}{}: {}",
@@ -164,7 +214,12 @@ pub fn combine(readings: &[ReadingResult]) -> (Verdict, String) {
         .collect();
     (
         Verdict::DependsOnReading,
-        format!("{}. Primary reading: {}", split.join("; "), primary.outcome.summary),
+        format!(
+            "{}; the thesis leaves open {}. Primary reading: {}{sensitivity}",
+            split.join("; "),
+            axes.join(" and "),
+            primary.outcome.summary
+        ),
     )
 }
 
@@ -192,6 +247,7 @@ pub fn run_claims(claims: &[Claim], tier: &str, progress: Progress) -> Result<Ve
                 ReadingResult {
                     reading: j.reading.name.clone(),
                     primary: j.reading.primary,
+                    departures: j.reading.departures.clone(),
                     outcome,
                     expected,
                     seconds: start.elapsed().as_secs_f64(),

@@ -194,16 +194,16 @@ pub fn mi(a: MiArgs) -> i32 {
         }
     );
     outln!(
-        "MI              {:.10} bits ({:.10} per pixel), {}",
-        v.mi_bits,
-        v.mi_bits_per_pixel,
+        "MI              {} bits ({} per pixel), {}",
+        umbra::display::ten(v.mi_bits),
+        umbra::display::ten(v.mi_bits_per_pixel),
         a.cond.convention_words()
     );
     outln!(
-        "LMMSE error     {:.10} total, {:.10} per pixel (t = {})",
-        e.mse_total,
-        e.mse_per_pixel,
-        a.t
+        "LMMSE error     {} total, {} per pixel (t = {})",
+        umbra::display::ten(e.mse_total),
+        umbra::display::ten(e.mse_per_pixel),
+        umbra::display::num(a.t)
     );
     0
 }
@@ -473,7 +473,8 @@ fn effective_pixel_figure(dir: &std::path::Path, md: &mut String) -> Result<(), 
     );
     let thetas: Vec<f64> = lt.iter().map(|x| 10f64.powf(*x)).collect();
     let betas: Vec<f64> = lb.iter().map(|x| 10f64.powf(*x)).collect();
-    let grid = effective_pixel_map(&menu, &thetas, &betas).map_err(|e| e.to_string())?;
+    let grid = effective_pixel_map(&menu, &thetas, &betas, &|t, b| umbra::design::design_model(t, b, 0.0))
+        .map_err(|e| e.to_string())?;
     let svg = umbra::plot::heat_map(
         "Fig 3-6: effective pixels (winning menu scale), n = 1023",
         "log10 beta (larger: less correlated)",

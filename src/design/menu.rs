@@ -155,15 +155,18 @@ pub fn winning_scale(menu: &[MenuEntry], model: &Model) -> Result<usize, InfoErr
 
 /// The effective pixel map of Fig 3-6: [`winning_scale`] of `menu` at every `(theta, beta)`
 /// under [`super::design_model`] with `J = 0`; rows follow `thetas`, columns `betas`.
-pub fn effective_pixel_map(menu: &[MenuEntry], thetas: &[f64], betas: &[f64]) -> Result<Vec<Vec<usize>>, InfoError> {
+///
+/// `model` builds the conditions at `(theta, beta)`: the caller states the normalisation,
+/// prior conventions and noise (the figure uses [`super::design_model`] with `J = 0`).
+pub fn effective_pixel_map(
+    menu: &[MenuEntry],
+    thetas: &[f64],
+    betas: &[f64],
+    model: &dyn Fn(f64, f64) -> Result<crate::info::model::Model, InfoError>,
+) -> Result<Vec<Vec<usize>>, InfoError> {
     thetas
         .iter()
-        .map(|&t| {
-            betas
-                .iter()
-                .map(|&b| winning_scale(menu, &super::design_model(t, b, 0.0)?))
-                .collect()
-        })
+        .map(|&t| betas.iter().map(|&b| winning_scale(menu, &model(t, b)?)).collect())
         .collect()
 }
 

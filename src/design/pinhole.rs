@@ -19,6 +19,21 @@ pub fn optimal_box(n: usize, model: &Model) -> Result<(usize, f64), InfoError> {
     Ok(best)
 }
 
+/// The width `m` of the circulant box of length `n` with the smallest LMMSE error
+/// `sum_k [1/d_k + t |a_hat_k|^2 / (n (W + pJ))]^-1` (thesis 3.8, exposure `t`), and that error.
+/// Exact finite-n search over every width; ties keep the narrower box. The MSE-optimal and
+/// the MI-optimal ([`optimal_box`]) widths differ in general.
+pub fn mse_optimal_box(n: usize, model: &Model, t: f64) -> Result<(usize, f64), InfoError> {
+    let mut best = (1, f64::INFINITY);
+    for m in 1..=n {
+        let v = crate::info::mi::mse_circulant(&box_aperture(n, m)?, model, t)?;
+        if v < best.1 {
+            best = (m, v);
+        }
+    }
+    Ok(best)
+}
+
 /// The best of all `2^n - 1` nonzero binary circulants of length `2 <= n <= 24` by MI
 /// (exhaustive, one FFT each), with its MI in bits.
 pub fn best_circulant(n: usize, model: &Model) -> Result<(Vec<f64>, f64), InfoError> {

@@ -6,6 +6,7 @@
 
 pub mod bits;
 pub mod correlation;
+pub mod cyclotomic;
 pub mod det;
 pub mod diffset;
 pub mod dsearch;

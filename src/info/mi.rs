@@ -79,16 +79,66 @@ fn plan(n: usize) -> std::sync::Arc<dyn realfft::RealToComplex<f64>> {
 }
 
 /// `|a_hat_k|^2`, `k = 0..n-1`, from a real-input FFT (realfft; half the work of a
-/// complex FFT), mirrored with `|a_hat_(n-k)| = |a_hat_k|`.
+/// complex FFT), mirrored with `|a_hat_(n-k)| = |a_hat_k|`. Exact zeros of an integer mask
+/// are exactly 0 ([`floor_exact_zeros`]).
 pub fn power_spectrum(a: &[f64]) -> Vec<f64> {
     let n = a.len();
-    let fft = plan(n);
-    let mut input = a.to_vec();
-    let mut out = fft.make_output_vec();
-    if fft.process(&mut input, &mut out).is_err() {
-        return dft(a).iter().map(|c| c.norm_sqr()).collect();
+    let half = half_power_spectrum(a);
+    (0..n).map(|k| half[k.min(n - k)]).collect()
+}
+
+/// The absolute error bound used to pick the frequencies whose exact value is decided:
+/// `64 eps (log2 n + 1) sum |a_j|`, far above the FFT's rounding (about
+/// `eps log2 n sum |a_j|`), so that every exact zero is among the candidates.
+fn fft_zero_bound(a: &[f64]) -> f64 {
+    let n = a.len().max(2) as f64;
+    64.0 * f64::EPSILON * (n.log2() + 1.0) * a.iter().map(|x| x.abs()).sum::<f64>()
+}
+
+/// Set to exactly 0 the entries of a half power spectrum (`k = 0..=n/2`) of an integer mask
+/// whose DFT vanishes exactly: the frequencies within [`fft_zero_bound`] of zero are decided
+/// by cyclotomic divisibility ([`crate::exact::cyclotomic::dft_vanishes`], one decision per
+/// order `d = n / gcd(n, k)`). Without this, FFT round-off (about `1e-31` in `|a_hat_k|^2`) in
+/// a zero frequency is counted as signal once `theta` exceeds about `1e30`. Grey (non-integer)
+/// masks are left as computed; so is a candidate whose exact decision is beyond the budget
+/// (about `1e9` operations), which no 0/1 mask of `n <= 2^22` with the usual structure reaches.
+pub fn floor_exact_zeros(a: &[f64], half: &mut [f64]) {
+    let n = a.len();
+    if n < 2 || !a.iter().all(|x| x.fract() == 0.0 && x.abs() < 9.0e15) {
+        return;
     }
-    (0..n).map(|k| out[k.min(n - k)].norm_sqr()).collect()
+    let bound = fft_zero_bound(a);
+    let bound2 = bound * bound;
+    if !half.iter().any(|&s| s <= bound2) {
+        return;
+    }
+    let ints: Vec<i64> = a.iter().map(|&x| x as i64).collect();
+    let mut decided: Vec<(usize, bool)> = Vec::new();
+    for (k, s) in half.iter_mut().enumerate() {
+        if *s > bound2 {
+            continue;
+        }
+        let d = n / gcd(n, k);
+        let zero = match decided.iter().find(|e| e.0 == d) {
+            Some(e) => e.1,
+            None => {
+                let z = crate::exact::cyclotomic::dft_vanishes(&ints, k, 1_000_000_000).unwrap_or(false);
+                decided.push((d, z));
+                z
+            }
+        };
+        if zero {
+            *s = 0.0;
+        }
+    }
+}
+
+fn gcd(a: usize, b: usize) -> usize {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
 }
 
 /// Per-frequency SNRs `s_k = d_k |a_hat_k|^2 / (n (W + p J))`.
@@ -100,16 +150,20 @@ pub fn frequency_snrs(a: &[f64], model: &Model) -> Result<Vec<f64>, InfoError> {
     Ok(power_spectrum(a).iter().zip(&d).map(|(s, dk)| dk * s / denom).collect())
 }
 
-/// `|a_hat_k|^2` for `k = 0..=n/2` only (the rest mirror them), from a real-input FFT.
+/// `|a_hat_k|^2` for `k = 0..=n/2` only (the rest mirror them), from a real-input FFT, with
+/// the exact zeros of an integer mask exactly 0 ([`floor_exact_zeros`]).
 pub fn half_power_spectrum(a: &[f64]) -> Vec<f64> {
     let n = a.len();
     let fft = plan(n);
     let mut input = a.to_vec();
     let mut out = fft.make_output_vec();
-    if fft.process(&mut input, &mut out).is_err() {
-        return power_spectrum(a)[..=n / 2].to_vec();
-    }
-    out.iter().map(|c| c.norm_sqr()).collect()
+    let mut half: Vec<f64> = if fft.process(&mut input, &mut out).is_err() {
+        dft(a)[..=n / 2].iter().map(|c| c.norm_sqr()).collect()
+    } else {
+        out.iter().map(|c| c.norm_sqr()).collect()
+    };
+    floor_exact_zeros(a, &mut half);
+    half
 }
 
 /// Exact MI of the circulant mask `a` (FFT).

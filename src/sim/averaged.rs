@@ -23,10 +23,39 @@ pub fn averaged_square_full(cells: &[f64], n: usize, repeat: bool, f: f64, sub: 
     averaged_square_sub(cells, n, repeat, f, sub.max(1))
 }
 
-fn averaged_square_sub(cells: &[f64], n: usize, repeat: bool, f: f64, sub: usize) -> DMatrix<f64> {
+/// The same with the roles swapped: each entry averages the mask over the scene pixel, the
+/// observation point-sampled at its pixel centre: `A_ij = (1/n) (fraction open of
+/// u in [u(s_j - h, x_i), u(s_j + h, x_i)])`, `h = 1/(2n)`. Exact (interval lengths); binary at
+/// depth 1/2, like [`averaged_square`], and its mirror image in the roles of the two planes.
+pub fn averaged_square_scene(cells: &[f64], n: usize, repeat: bool, f: f64) -> DMatrix<f64> {
+    let half = 0.5 / n as f64;
+    DMatrix::from_fn(n, n, |i, j| {
+        let (x, s) = (obs_pos(i, n), scene_pos(j, n));
+        let (a, b) = ((1.0 - f) * x + f * (s - half), (1.0 - f) * x + f * (s + half));
+        open_fraction(cells, n, repeat, a, b) / n as f64
+    })
+}
+
+/// A finely sampled continuum: the `n` observation pixels (each averaged over its width) of a
+/// scene point-sampled on `n r` sub-pixels, entries `(1/(n r))` times the open fraction, an
+/// `n x (n r)` matrix. With the scene's pixel variance scaled by `n_s / n = r` (white noise of
+/// the same density), its MI converges to that of the continuous scene as `r` grows; the
+/// square discretisations and the stretched operator are compared against it (3.11).
+pub fn continuum_operator(cells: &[f64], n: usize, repeat: bool, f: f64, r: usize) -> DMatrix<f64> {
+    let ns = n * r.max(1);
+    let half = 0.5 / n as f64;
+    DMatrix::from_fn(n, ns, |i, j| {
+        let (x, s) = (obs_pos(i, n), scene_pos(j, ns));
+        let (a, b) = ((1.0 - f) * (x - half) + f * s, (1.0 - f) * (x + half) + f * s);
+        open_fraction(cells, n, repeat, a, b) / ns as f64
+    })
+}
+
+/// The open fraction of the occluder interval `[a, b]` (`a < b`) for the `2n - 1` cells of
+/// width `1/(2n)` (or `n` cells repeating); the end cells extend to 0 and 1.
+fn open_fraction(cells: &[f64], n: usize, repeat: bool, a: f64, b: f64) -> f64 {
     let w = 1.0 / (2 * n) as f64;
     let o = |c: usize| if repeat { cells[c % n] } else { cells[c] };
-    // Cell c covers [(c + 1/2) w, (c + 3/2) w); the end cells extend to 0 and 1 (as `cell`).
     let lo = |c: usize| {
         if c == 0 {
             f64::NEG_INFINITY
@@ -41,6 +70,13 @@ fn averaged_square_sub(cells: &[f64], n: usize, repeat: bool, f: f64, sub: usize
             (c as f64 + 1.5) * w
         }
     };
+    let open: f64 = (0..2 * n - 1)
+        .map(|c| o(c) * (b.min(hi(c)) - a.max(lo(c))).max(0.0))
+        .sum();
+    open / (b - a)
+}
+
+fn averaged_square_sub(cells: &[f64], n: usize, repeat: bool, f: f64, sub: usize) -> DMatrix<f64> {
     let half = 0.5 / n as f64;
     DMatrix::from_fn(n, n, |i, j| {
         let x = obs_pos(i, n);
@@ -52,10 +88,7 @@ fn averaged_square_sub(cells: &[f64], n: usize, repeat: bool, f: f64, sub: usize
                 scene_pos(j, n) - half + (q as f64 + 0.5) / (sub * n) as f64
             };
             let (a, b) = ((1.0 - f) * (x - half) + f * s, (1.0 - f) * (x + half) + f * s);
-            let open: f64 = (0..2 * n - 1)
-                .map(|c| o(c) * (b.min(hi(c)) - a.max(lo(c))).max(0.0))
-                .sum();
-            total += open / (b - a);
+            total += open_fraction(cells, n, repeat, a, b);
         }
         total / sub as f64 / n as f64
     })
@@ -84,5 +117,39 @@ mod tests {
             nonbinary > n,
             "off halfway the average has non-binary entries ({nonbinary})"
         );
+    }
+
+    #[test]
+    fn scene_average_is_binary_at_halfway_and_mirrors_the_observation_average() {
+        let n = 9;
+        let cells: Vec<f64> = (0..2 * n - 1).map(|c| ((c * 7) % 4 < 2) as u8 as f64).collect();
+        let obs = averaged_square(&cells, n, false, 0.5);
+        let scene = averaged_square_scene(&cells, n, false, 0.5);
+        assert!(
+            (&obs - &scene).abs().max() < 1e-12,
+            "both are the binary operator at halfway"
+        );
+        // With one scene sub-pixel per pixel the continuum operator is the observation average.
+        let f = 3.0 / 9.0;
+        let c = continuum_operator(&cells, n, false, f, 1);
+        assert!((c - averaged_square(&cells, n, false, f)).abs().max() < 1e-15);
+        // Off halfway the scene average differs from the observation average.
+        let d = (averaged_square_scene(&cells, n, false, f) - averaged_square(&cells, n, false, f))
+            .abs()
+            .max();
+        assert!(d > 1e-3, "{d}");
+    }
+
+    #[test]
+    fn continuum_rows_converge_as_the_scene_grid_is_refined() {
+        let n = 7;
+        let cells: Vec<f64> = (0..2 * n - 1).map(|c| (c % 3 == 0) as u8 as f64).collect();
+        let f = 0.3;
+        let c1 = continuum_operator(&cells, n, false, f, 16);
+        let c2 = continuum_operator(&cells, n, false, f, 32);
+        for i in 0..n {
+            let (a, b) = (c1.row(i).sum(), c2.row(i).sum());
+            assert!((a - b).abs() < 1e-2 / n as f64, "row {i}: {a} vs {b}");
+        }
     }
 }

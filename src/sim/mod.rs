@@ -14,6 +14,7 @@
 pub mod averaged;
 pub mod builders;
 pub mod compare;
+pub mod equivalent;
 pub mod geometry;
 pub mod glass;
 pub mod layers;

@@ -90,6 +90,43 @@ def _whole(name: str, v: Any, lo: int, hi: int) -> int:
     return v
 
 
+def _word(name: str, v: Any) -> str:
+    """``v`` as a setting word, or ValueError naming ``name`` (the library names the accepted
+    words)."""
+    if not isinstance(v, str):
+        raise ValueError(f"{name} = {v!r}: a word is needed (see the docstring for the accepted ones)")
+    return v
+
+
+# The most cells a mask may have (the library's limit), checked before any conversion.
+_MAX_CELLS = 1 << 26
+
+
+_PM_NOTE = "cells of -1/+1 read as 0/1 (-1 -> 0, +1 -> 1), as check_mask reads them"
+
+
+def _with_note(result: Dict[str, Any], arr: np.ndarray, original: ArrayLike) -> Dict[str, Any]:
+    if arr is not original and getattr(original, "size", 0) and np.asarray(original).min() < 0:
+        result["reading"] = _PM_NOTE
+    return result
+
+
+def _mask(a: ArrayLike) -> np.ndarray:
+    """A mask for ``mi`` and ``mse``: its size checked before it is converted, and -1/+1 cells
+    mapped to 0/1 as ``check_mask`` reads them (``-1 -> 0``, ``+1 -> 1``)."""
+    size = int(np.size(a)) if isinstance(a, np.ndarray) else None
+    if size is not None and size > _MAX_CELLS:
+        raise ValueError(f"the mask has {size} cells: at most 2^26 = {_MAX_CELLS}")
+    arr = _native(a, "the mask")
+    if arr.size > _MAX_CELLS:
+        raise ValueError(f"the mask has {arr.size} cells: at most 2^26 = {_MAX_CELLS}")
+    if arr.dtype.kind in "if" and arr.size and (arr < 0).any():
+        pm = (arr == -1) | (arr == 1)
+        if pm.all():
+            return ((arr + 1) // 2 if arr.dtype.kind == "i" else (arr + 1) / 2).astype(np.float64)
+    return arr
+
+
 def _flag(name: str, v: Any) -> bool:
     if not isinstance(v, (bool, np.bool_)):
         raise ValueError(f"{name} = {v!r}: True or False is needed")
@@ -113,10 +150,10 @@ def _conditions(
         "w": _real("w", w),
         "j": _real("j", j),
         "beta": None if beta is None else _real("beta", beta),
-        "normalisation": normalisation,
-        "convention": convention,
-        "exponent": exponent,
-        "z": z,
+        "normalisation": _word("normalisation", normalisation),
+        "convention": _word("convention", convention),
+        "exponent": _word("exponent", exponent),
+        "z": _word("z", z),
     }
 
 
@@ -219,10 +256,12 @@ def mi(
 
     Returns a dict with ``n``, ``shape``, ``p``, ``convention``, ``mi_bits``,
     ``mi_bits_per_pixel`` and ``model`` (the keys of ``umbra mi --json``). Cells must lie in
-    [0, 1].
+    [0, 1]; a mask of -1/+1 cells is read as 0/1 (-1 -> 0, +1 -> 1), as ``check_mask`` reads it.
+    At most 2^26 cells (checked before the array is converted).
     """
     cond = _conditions(theta, w, j, beta, normalisation, convention, exponent, z)
-    return _umbra.mi(_native(mask, "the mask"), cond)
+    arr = _mask(mask)
+    return _with_note(_umbra.mi(arr, cond), arr, mask)
 
 
 def mse(
@@ -241,7 +280,8 @@ def mse(
     covariance. Returns ``n``, ``shape``, ``p``, ``mse_total``, ``mse_per_pixel``, ``t`` and
     ``model``."""
     cond = _conditions(theta, w, j, beta, normalisation, "log-det", exponent, z)
-    return _umbra.mse(_native(mask, "the mask"), cond, float(t))
+    arr = _mask(mask)
+    return _with_note(_umbra.mse(arr, cond, _real("t", t)), arr, mask)
 
 
 def limit(
@@ -275,7 +315,7 @@ def pstar(w: float, j: float) -> Dict[str, Any]:
     (thesis 3.7.2) at ambient noise ``w`` and scene intensity ``j``, with the two end
     approximations 1/2 - J/(8W) (J <= W/10) and sqrt(W/J) (W <= J/10), each marked as applying
     or not. Keys as ``umbra pstar --json``."""
-    return _umbra.pstar(float(w), float(j))
+    return _umbra.pstar(_real("w", w), _real("j", j))
 
 
 def design(
@@ -288,7 +328,7 @@ def design(
     normalisation: str = "per-pixel",
     convention: str = "log-det",
     t: float = 1.0,
-    p: Sequence[float] = (),
+    p: Union[float, Sequence[float]] = (),
     seed: int = 1,
 ) -> Dict[str, Any]:
     """Rank the candidate occluders for a sensor of ``n`` pixels, or for the shape of ``mask``
@@ -313,7 +353,7 @@ def design(
         m,
         cond,
         _real("t", t),
-        [_real("p", x) for x in p],
+        [_real("p", x) for x in ([p] if isinstance(p, (int, float, np.number)) else p)],
         _whole("seed", seed, 0, 2**64 - 1),
     )
     rows, cols = ranking["shape"]
@@ -392,8 +432,10 @@ def verify(
         ids: List[str] = []
     elif isinstance(only, str):
         ids = [only]
+    elif isinstance(only, (list, tuple)) and all(isinstance(x, str) for x in only):
+        ids = list(only)
     else:
-        ids = [str(x) for x in only]
+        raise ValueError(f"only = {only!r}: a claim id or a list of claim ids (strings) is needed; claim_ids() lists them")
     return _umbra.verify(ids, str(tier), None if catalog is None else os.fspath(catalog))
 
 

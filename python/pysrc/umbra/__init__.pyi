@@ -53,7 +53,7 @@ def limit(
 def pstar(w: float, j: float) -> Dict[str, Any]: ...
 def design(
     n: Optional[int] = ...,
-    theta: float = ...,
+    theta: Optional[float] = ...,
     mask: Optional[npt.ArrayLike] = ...,
     w: float = ...,
     j: float = ...,
@@ -61,7 +61,7 @@ def design(
     normalisation: str = ...,
     convention: str = ...,
     t: float = ...,
-    p: Sequence[float] = ...,
+    p: Union[float, Sequence[float]] = ...,
     seed: int = ...,
 ) -> Dict[str, Any]: ...
 def simulate(scene: _Scene) -> Dict[str, Any]: ...

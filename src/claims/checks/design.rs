@@ -34,7 +34,10 @@ pub struct MseMiAgree {
     seed: u64,
     /// `[t, W, J, theta]`.
     condition: [f64; 4],
-    normalisation: Normalisation,
+    /// The normalisation of the MI score.
+    mi_normalisation: Normalisation,
+    /// The normalisation of the MSE score (thesis 3.10 prints the two formulas side by side).
+    mse_normalisation: Normalisation,
     measure: Association,
     very_high: f64,
     high: f64,
@@ -43,13 +46,14 @@ pub struct MseMiAgree {
 impl Check for MseMiAgree {
     fn run(&self) -> Result<Outcome, ClaimError> {
         let [t, w, j, theta] = self.condition;
-        let model = Model::new(theta, Noise::new(w, j)?, Prior::Iid, self.normalisation)?;
+        let mi_model = Model::new(theta, Noise::new(w, j)?, Prior::Iid, self.mi_normalisation)?;
+        let mse_model = Model::new(theta, Noise::new(w, j)?, Prior::Iid, self.mse_normalisation)?;
         let eval = |masks: &[Vec<f64>]| -> Result<(Vec<f64>, Vec<f64>), ClaimError> {
             let mut mi = Vec::new();
             let mut neg_mse = Vec::new();
             for a in masks {
-                mi.push(mi_circulant(a, &model)?.mi_bits);
-                neg_mse.push(-mse_circulant(a, &model, t)?);
+                mi.push(mi_circulant(a, &mi_model)?.mi_bits);
+                neg_mse.push(-mse_circulant(a, &mse_model, t)?);
             }
             Ok((mi, neg_mse))
         };
@@ -62,8 +66,10 @@ impl Check for MseMiAgree {
             .map(|_| crate::info::montecarlo::RandomMask::OnOff { p: 0.5 }.sample(self.random_n as usize, &mut rng))
             .collect();
         let mut ev = vec![format!(
-            "t = {t}, W = {w}, J = {j}, theta = {theta}, IID scene, {} normalisation; score pairs (MI, -MSE) with MSE = sum_k [1/d_k + t |a_hat_k|^2/(n(W + pJ))]^-1; measure {}",
-            self.normalisation, self.measure
+            "t = {t}, W = {w}, J = {j}, theta = {theta}, IID scene; MI {}, MSE {}; score pairs (MI, -MSE) with MSE = sum_k [1/d_k + t |a_hat_k|^2/(n(W + pJ))]^-1; measure {}",
+            super::info::norm_name(self.mi_normalisation),
+            super::info::norm_name(self.mse_normalisation),
+            self.measure
         )];
         let mut lows: Vec<f64> = Vec::new();
         let mut values: Vec<Correlation> = Vec::new();
@@ -134,10 +140,42 @@ impl Check for MseMiAgree {
     }
 }
 
-/// The design figures' prior: exponential decay with the thesis' grid conventions.
-fn decay_model(theta: f64, beta: f64, w: f64, j: f64) -> Result<Model, ClaimError> {
-    let prior = Prior::exp_decay(beta, DecayExponent::TwoKOverN, DecayNormaliser::One)?;
-    Ok(Model::new(theta, Noise::new(w, j)?, prior, Normalisation::PerPixel)?)
+/// The model conventions a design claim declares in its file: the scene normalisation, the
+/// exponent convention `u_k` and the normaliser `Z` of the exponential-decay prior.
+#[derive(Debug, Clone, Copy)]
+struct Conventions {
+    normalisation: Normalisation,
+    exponent: DecayExponent,
+    z: DecayNormaliser,
+}
+
+impl Conventions {
+    /// The exponential-decay model at `(theta, beta)` with noise `(W, J)`.
+    fn model(&self, theta: f64, beta: f64, w: f64, j: f64) -> Result<Model, crate::info::InfoError> {
+        let prior = Prior::exp_decay(beta, self.exponent, self.z)?;
+        Model::new(theta, Noise::new(w, j)?, prior, self.normalisation)
+    }
+
+    /// `total (d_i = theta/n), exponential-decay prior (two-k-over-n, one)`.
+    fn describe(&self) -> String {
+        format!(
+            "{}, exponential-decay prior (u_k {}, Z {})",
+            super::info::norm_name(self.normalisation),
+            self.exponent,
+            self.z
+        )
+    }
+}
+
+/// The declared conventions of a checker struct with `normalisation`, `exponent`, `z` fields.
+macro_rules! conventions {
+    ($s:expr) => {
+        Conventions {
+            normalisation: $s.normalisation,
+            exponent: $s.exponent,
+            z: $s.z,
+        }
+    };
 }
 
 /// `pinhole-optimal-size` (3.13, Fig 3-28).
@@ -151,13 +189,20 @@ pub struct PinholeOptimalSize {
     j: f64,
     primary_share: f64,
     dominance: f64,
+    normalisation: Normalisation,
+    exponent: DecayExponent,
+    z: DecayNormaliser,
 }
 
 impl Check for PinholeOptimalSize {
     fn run(&self) -> Result<Outcome, ClaimError> {
         let mut ev = vec![format!(
-            "exact FFT MI of every box width m = 1..n, per pixel, exponential-decay prior (u_k = 2k/n, Z = 1), W = {}, J = {}; theta in {:?}, beta in {:?}",
-            self.w, self.j, self.snrs, self.betas
+            "exact FFT MI of every box width m = 1..n, {}, W = {}, J = {}; theta in {:?}, beta in {:?}",
+            conventions!(self).describe(),
+            self.w,
+            self.j,
+            self.snrs,
+            self.betas
         )];
         let mut shares = Vec::new();
         let mut grids = Vec::new();
@@ -166,7 +211,7 @@ impl Check for PinholeOptimalSize {
             let mut grid = vec![vec![0.0; self.betas.len()]; self.snrs.len()];
             for (i, &t) in self.snrs.iter().enumerate() {
                 for (k, &b) in self.betas.iter().enumerate() {
-                    grid[i][k] = optimal_box(n, &decay_model(t, b, self.w, self.j)?)?.0 as f64 / n as f64;
+                    grid[i][k] = optimal_box(n, &conventions!(self).model(t, b, self.w, self.j)?)?.0 as f64 / n as f64;
                 }
             }
             let logs: Vec<Vec<f64>> = grid.iter().map(|r| r.iter().map(|x| x.ln()).collect()).collect();
@@ -231,6 +276,32 @@ impl Check for PinholeOptimalSize {
     }
 }
 
+/// Of which camera's MI a percent difference is taken.
+#[derive(Debug, Clone, Copy, Deserialize, serde::Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum PercentOf {
+    /// `100 (MI_edge - MI_box) / MI_edge`.
+    Edge,
+    /// `100 (MI_edge - MI_box) / MI_box`.
+    Pinhole,
+}
+
+/// The fraction `a/b` with `1 <= b <= max_den` nearest to `x` in `[0, 1]` (ties: the smaller
+/// denominator), as `(a, b)`.
+fn nearest_fraction(x: f64, max_den: u64) -> (u64, u64) {
+    let mut best = (0, 1, f64::INFINITY);
+    for b in 1..=max_den.max(1) {
+        for a in 0..=b {
+            let d = (x - a as f64 / b as f64).abs();
+            if d < best.2 - 1e-15 {
+                best = (a, b, d);
+            }
+        }
+    }
+    let g = num_integer::gcd(best.0, best.1).max(1);
+    (best.0 / g, best.1 / g)
+}
+
 /// `edge-vs-pinhole` (4.1.2, Fig 4-2).
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -240,9 +311,17 @@ pub struct EdgeVsPinhole {
     betas: Vec<f64>,
     w: f64,
     j: f64,
-    /// The fixed transmissivities compared; the thesis names `thesis_p`.
+    /// Fixed transmissivities shown as evidence beside the thesis' `thesis_p`.
     fixed_p: Vec<f64>,
     thesis_p: f64,
+    /// The thesis' `p` is a fraction of this denominator at most: the best width agrees with
+    /// it when it is nearer to it than to any other such fraction.
+    fraction_denominator: u64,
+    /// The percentage's reference: `edge` (100 (MI_edge - MI_box) / MI_edge) or `pinhole`.
+    percent_of: PercentOf,
+    normalisation: Normalisation,
+    exponent: DecayExponent,
+    z: DecayNormaliser,
 }
 
 impl Check for EdgeVsPinhole {
@@ -250,6 +329,9 @@ impl Check for EdgeVsPinhole {
         let n = self.n as usize;
         if !self.fixed_p.contains(&self.thesis_p) {
             return Err(out_of_range("fixed_p", "must contain thesis_p"));
+        }
+        if !(1..=64).contains(&self.fraction_denominator) {
+            return Err(out_of_range("fraction_denominator", "1..=64"));
         }
         // Percent difference of the edge camera against every box width, per condition.
         let conds: Vec<(f64, f64)> = self
@@ -262,11 +344,15 @@ impl Check for EdgeVsPinhole {
         let rows: Result<Vec<(f64, Vec<f64>)>, ClaimError> = conds
             .par_iter()
             .map(|&(t, b)| {
-                let m = decay_model(t, b, self.w, self.j)?;
+                let m = conventions!(self).model(t, b, self.w, self.j)?;
                 let e = edge_mi(n, &m)?;
                 let (_, opt) = optimal_box(n, &m)?;
+                let pct = |b: f64| match self.percent_of {
+                    PercentOf::Edge => 100.0 * (e - b) / e,
+                    PercentOf::Pinhole => 100.0 * (e - b) / b,
+                };
                 let diffs: Result<Vec<f64>, ClaimError> = (1..=n)
-                    .map(|w| Ok(100.0 * (e - mi_circulant(&box_aperture(n, w)?, &m)?.mi_bits) / e))
+                    .map(|w| Ok(pct(mi_circulant(&box_aperture(n, w)?, &m)?.mi_bits)))
                     .collect();
                 Ok((100.0 * (opt - e) / e, diffs?))
             })
@@ -313,6 +399,13 @@ impl Check for EdgeVsPinhole {
             "over every width, the pinhole closest to the edge camera on average has p = {:.4} ({best_w} cells, mean |difference| {best_d:.1}%)",
             best_w as f64 / n as f64
         ));
+        let p_best = best_w as f64 / n as f64;
+        let (fa, fb) = nearest_fraction(p_best, self.fraction_denominator);
+        let (ta, tb) = nearest_fraction(self.thesis_p, self.fraction_denominator);
+        ev.push(format!(
+            "the best width's p = {p_best:.4} is nearest to {fa}/{fb} among fractions of denominator at most {}; the thesis' p = {} is {ta}/{tb}; percentages of the {} camera's MI",
+            self.fraction_denominator, self.thesis_p, self.percent_of
+        ));
         let o = if beaten < rows.len() {
             Outcome::new(
                 Verdict::Refuted,
@@ -322,34 +415,27 @@ impl Check for EdgeVsPinhole {
                     rows.len()
                 ),
             )
-        } else if closest_fixed.0 == self.thesis_p {
+        } else if (fa, fb) == (ta, tb) {
             Outcome::new(
                 Verdict::Holds,
                 format!(
-                    "optimal pinhole beats the edge at {beaten}/{} conditions; of p in {:?} the edge is closest to p = {} (mean |difference| {thesis_d:.1}%; best width p = {:.3})",
-                    rows.len(),
-                    self.fixed_p,
-                    self.thesis_p,
-                    best_w as f64 / n as f64
+                    "optimal pinhole beats the edge at {beaten}/{} conditions (smallest margin {margin:.1}%); over every width the edge camera is closest on average to p = {p_best:.3} (mean |difference| {best_d:.1}%), nearest to the thesis' {fa}/{fb} (mean |difference| {thesis_d:.1}% there)",
+                    rows.len()
                 ),
             )
         } else {
             Outcome::new(
                 Verdict::HoldsCorrected,
                 format!(
-                    "optimal pinhole beats the edge at {beaten}/{} conditions; of p in {:?} the edge is closest to p = {}, not {}",
-                    rows.len(),
-                    self.fixed_p,
-                    closest_fixed.0,
-                    self.thesis_p
+                    "optimal pinhole beats the edge at {beaten}/{} conditions (smallest margin {margin:.1}%); over every width the edge camera is closest on average to p = {p_best:.3} ({fa}/{fb}, mean |difference| {best_d:.1}%), not {ta}/{tb} ({thesis_d:.1}%)",
+                    rows.len()
                 ),
             )
             .with_correction(format!(
-                "the edge camera performs most like a p = {} pinhole (mean |difference| {:.1}% against {thesis_d:.1}% for p = {}); over every width the closest is p = {:.3}",
-                closest_fixed.0,
-                closest_fixed.1,
+                "the edge camera performs most like a pinhole of p = {p_best:.3}, about {fa}/{fb} (mean |difference| {best_d:.1}% against {thesis_d:.1}% for p = {}); of the fixed sizes {:?} the closest is p = {}",
                 self.thesis_p,
-                best_w as f64 / n as f64
+                self.fixed_p,
+                closest_fixed.0
             ))
         };
         Ok(o.with_evidence(ev))
@@ -386,6 +472,13 @@ pub struct UraMenu {
     greedy_sweeps: u64,
     greedy_betas: Vec<f64>,
     greedy_snrs: Vec<f64>,
+    normalisation: Normalisation,
+    exponent: DecayExponent,
+    z: DecayNormaliser,
+    w: f64,
+    /// Local refinement stops when the worst gap moves by less than this (absolute).
+    refine_tolerance: f64,
+    max_refinements: u64,
 }
 
 impl UraMenu {
@@ -422,24 +515,73 @@ impl Check for UraMenu {
         let table = CirculantTable::new(n)?;
         let thetas = log_grid(self.snr_range[0], self.snr_range[1], self.snr_points as usize, true);
         let betas = log_grid(self.beta_range[0], self.beta_range[1], self.beta_points as usize, false);
-        let conds: Vec<(f64, f64)> = thetas
-            .iter()
-            .flat_map(|&t| betas.iter().map(move |&b| (t, b)))
-            .collect();
-        let rows: Result<Vec<(f64, f64, f64, usize)>, ClaimError> = conds
-            .par_iter()
-            .map(|&(t, b)| {
-                let m = decay_model(t, b, 1.0, self.j)?;
-                let (_, best_all) = table.best(&m)?;
-                let (bi, best_menu) = best_entry(&menu, &m)?;
-                Ok((t, b, (best_all - best_menu) / best_all, menu[bi].scale))
-            })
-            .collect();
-        let rows = rows?;
-        let worst = rows
-            .iter()
-            .copied()
-            .fold((0.0, 0.0, f64::NEG_INFINITY, 0), |a, r| if r.2 > a.2 { r } else { a });
+        // The worst relative gap of the best menu entry to the exhaustive optimum at a condition:
+        // (theta, beta, gap, scale of the best menu entry).
+        let gap_at = |t: f64, b: f64| -> Result<(f64, f64, f64, usize), ClaimError> {
+            let m = conventions!(self).model(t, b, self.w, self.j)?;
+            let (_, best_all) = table.best(&m)?;
+            let (bi, best_menu) = best_entry(&menu, &m)?;
+            Ok((t, b, (best_all - best_menu) / best_all, menu[bi].scale))
+        };
+        let over = |thetas: &[f64], betas: &[f64]| -> Result<Vec<(f64, f64, f64, usize)>, ClaimError> {
+            let conds: Vec<(f64, f64)> = thetas
+                .iter()
+                .flat_map(|&t| betas.iter().map(move |&b| (t, b)))
+                .collect();
+            conds.par_iter().map(|&(t, b)| gap_at(t, b)).collect()
+        };
+        let worst_of = |rows: &[(f64, f64, f64, usize)], start| {
+            rows.iter()
+                .copied()
+                .fold(start, |a: (f64, f64, f64, usize), r| if r.2 > a.2 { r } else { a })
+        };
+        let rows = over(&thetas, &betas)?;
+        let grid_worst = worst_of(&rows, (0.0, 0.0, f64::NEG_INFINITY, 0));
+        // The same over a grid twice as fine, so that a worst region between the coarse
+        // points is not missed; the worse of the two seeds the local refinement.
+        let fine = over(
+            &log_grid(
+                self.snr_range[0],
+                self.snr_range[1],
+                2 * self.snr_points as usize - 1,
+                true,
+            ),
+            &log_grid(
+                self.beta_range[0],
+                self.beta_range[1],
+                2 * self.beta_points as usize,
+                false,
+            ),
+        )?;
+        let fine_worst = worst_of(&fine, grid_worst);
+        // Refine around the worst grid point: its 8 neighbours at +-1 step (in log10 theta and
+        // log10 beta), moving to the worst and halving the step, max_refinements times; the
+        // figure has settled when the last two halvings move it by less than refine_tolerance
+        // (the figure's printed precision).
+        let (mut hs, mut hb) = (
+            self.snr_range[1] / (2 * self.snr_points.max(2) - 2) as f64,
+            self.beta_range[1] / (2 * self.beta_points.max(1)) as f64,
+        );
+        let mut worst = fine_worst;
+        let mut moves: Vec<f64> = Vec::new();
+        for _ in 0..self.max_refinements {
+            let (lt, lb) = (worst.0.log10(), worst.1.log10());
+            let pts: Vec<(f64, f64)> = (0..9)
+                .filter(|q| *q != 4)
+                .map(|q| {
+                    let (i, k) = ((q / 3) as f64 - 1.0, (q % 3) as f64 - 1.0);
+                    let t = (lt + hs * i).clamp(self.snr_range[0], self.snr_range[0] + self.snr_range[1]);
+                    let b = (lb + hb * k).min(0.0);
+                    (10f64.powf(t), 10f64.powf(b).min(1.0 - 1e-12))
+                })
+                .collect();
+            let local: Result<Vec<_>, ClaimError> = pts.par_iter().map(|&(t, b)| gap_at(t, b)).collect();
+            let next = worst_of(&local?, worst);
+            moves.push(next.2 - worst.2);
+            worst = next;
+            (hs, hb) = (hs / 2.0, hb / 2.0);
+        }
+        let refined = moves.len() >= 2 && moves[moves.len() - 2..].iter().all(|&d| d < self.refine_tolerance);
         let never_beats = rows.iter().all(|r| r.2 >= 0.0);
         let scales: Vec<usize> = {
             let mut s: Vec<usize> = menu.iter().map(|e| e.scale).collect();
@@ -452,8 +594,10 @@ impl Check for UraMenu {
             .collect();
         let mut ev = vec![
             format!(
-                "n = {n}, W = 1, J = {}, per pixel, exponential-decay prior (u_k = 2k/n, Z = 1); {} SNRs theta in [{:.0e}, {:.0e}] x {} betas; exhaustive over all {} nonzero masks; menu resampling {} ({} masks)",
+                "n = {n}, W = {}, J = {}, {}; {} SNRs theta in [{:.0e}, {:.0e}] x {} betas; exhaustive over all {} nonzero masks; menu resampling {} ({} masks)",
+                self.w,
                 self.j,
+                conventions!(self).describe(),
                 thetas.len(),
                 thetas[0],
                 thetas[thetas.len() - 1],
@@ -468,6 +612,30 @@ impl Check for UraMenu {
                 100.0 * worst.2,
                 worst.0,
                 worst.1
+            ),
+            format!(
+                "grid maximum {:.4}% at theta = {:.3e}, beta = {:.3e}; on the grid twice as fine ({} conditions) {:.4}% at theta = {:.3e}, beta = {:.3e}; local refinement ({} steps, moves {}) reaches {:.4}%, settled to {} over two halvings (refine_tolerance): {refined}",
+                100.0 * grid_worst.2,
+                grid_worst.0,
+                grid_worst.1,
+                fine.len(),
+                100.0 * fine_worst.2,
+                fine_worst.0,
+                fine_worst.1,
+                moves.len(),
+                moves.iter().map(|d| format!("{:.2e}", d)).collect::<Vec<_>>().join(", "),
+                100.0 * worst.2,
+                self.refine_tolerance
+            ),
+            format!(
+                "menu: {}",
+                menu.iter()
+                    .map(|e| {
+                        let bits: String = e.mask.iter().map(|&c| if c > 0.5 { '1' } else { '0' }).collect();
+                        format!("{} (scale {}, p = {:.3}, stretched mask {bits})", e.source, e.scale, e.p)
+                    })
+                    .collect::<Vec<_>>()
+                    .join("; ")
             ),
             format!("the menu never beats the exhaustive optimum: {never_beats}"),
         ];
@@ -484,7 +652,7 @@ impl Check for UraMenu {
             let res: Result<Vec<(f64, f64, f64, f64)>, ClaimError> = gconds
                 .par_iter()
                 .map(|&(t, b)| {
-                    let m = decay_model(t, b, 1.0, self.j)?;
+                    let m = conventions!(self).model(t, b, self.w, self.j)?;
                     let (wi, menu_mi) = best_entry(&gm, &m)?;
                     let sweeps = self.greedy_sweeps as usize;
                     let mut best = crate::design::greedy::greedy_mi(&gm[wi].mask, &m, sweeps)?.1;
@@ -524,10 +692,12 @@ impl Check for UraMenu {
         let mut o = Outcome::new(
             v,
             format!(
-                "worst gap of the menu ({} resampling) to the optimum at n = {n}: {:.3}% over {} conditions (the thesis: within {}%)",
+                "worst gap of the menu ({} resampling) to the optimum at n = {n}: {:.3}% (grid of {} conditions, then {} local halvings{}; the thesis: within {}%)",
                 self.resampling,
                 100.0 * worst.2,
                 rows.len(),
+                moves.len(),
+                if refined { ", settled" } else { ", not settled" },
                 100.0 * self.printed_gap
             ),
         );
@@ -567,11 +737,16 @@ pub struct EffectivePixels {
     low_snr_search: [i32; 2],
     low_snr_pixels: u64,
     high_snr_min_pixels: u64,
+    normalisation: Normalisation,
+    exponent: DecayExponent,
+    z: DecayNormaliser,
+    w: f64,
+    j: f64,
 }
 
 impl EffectivePixels {
     fn pixels(&self, menu: &[MenuEntry], t: f64, b: f64) -> Result<usize, ClaimError> {
-        let m = crate::design::design_model(t, b, 0.0)?;
+        let m = conventions!(self).model(t, b, self.w, self.j)?;
         let (i, _) = best_entry(menu, &m)?;
         Ok(match self.count {
             PixelCount::MenuScale => menu[i].scale,
@@ -590,7 +765,9 @@ impl Check for EffectivePixels {
         let thetas = log_grid(self.snr_range[0], self.snr_range[1], self.snr_points as usize, true);
         let betas = log_grid(self.beta_range[0], self.beta_range[1], self.beta_points as usize, false);
         let grid: Vec<Vec<usize>> = match self.count {
-            PixelCount::MenuScale => effective_pixel_map(&menu, &thetas, &betas)?,
+            PixelCount::MenuScale => effective_pixel_map(&menu, &thetas, &betas, &|t, b| {
+                conventions!(self).model(t, b, self.w, self.j)
+            })?,
             PixelCount::ResolvedModes => {
                 let mut g = Vec::new();
                 for &t in &thetas {
@@ -622,8 +799,11 @@ impl Check for EffectivePixels {
         let top = grid[thetas.len() - 1][0];
         let corr_high = top as u64 >= self.high_snr_min_pixels;
         let mut ev = vec![format!(
-            "n = {n}, menu scales {:?}, W = 1, J = 0, per pixel, exponential-decay prior (u_k = 2k/n, Z = 1); count {}; theta in [{:.0e}, {:.0e}] ({} points), beta in [{:.1e}, {:.1e}] ({} points)",
+            "n = {n}, menu scales {:?}, W = {}, J = {}, {}; count {}; theta in [{:.0e}, {:.0e}] ({} points), beta in [{:.1e}, {:.1e}] ({} points)",
             menu.iter().map(|m| m.scale).collect::<Vec<_>>(),
+            self.w,
+            self.j,
+            conventions!(self).describe(),
             self.count,
             thetas[0],
             thetas[thetas.len() - 1],
@@ -663,6 +843,8 @@ impl Check for EffectivePixels {
 }
 
 super::display_by_name!(Association);
+
+super::display_by_name!(PercentOf);
 
 super::display_by_name!(Resampling);
 

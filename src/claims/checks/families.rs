@@ -165,6 +165,12 @@ pub struct PaleyEuler {
 }
 
 impl Check for PaleyEuler {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        // Euler's criterion and the squares are O(p) per prime: 10^7 is minutes on 2 cores.
+        crate::claims::params::in_range("below", self.below, 4, 10_000_000)?;
+        crate::claims::params::in_range("one_mod_four_below", self.one_mod_four_below, 6, 10_000_000)
+    }
+
     fn run(&self) -> Result<Outcome, ClaimError> {
         let primes = Family::Paley.admissible_below(self.below);
         let mismatch = primes.par_iter().find_any(|&&q| {

@@ -5,7 +5,7 @@
 use crate::claims::params::{out_of_range, Check};
 use crate::claims::{ClaimError, Outcome, Verdict};
 use crate::design::menu::singer_menu_to;
-use crate::sim::averaged::{averaged_square, averaged_square_full};
+use crate::sim::averaged::{averaged_square, averaged_square_scene, continuum_operator};
 use crate::sim::glass::glass_operator;
 use crate::sim::operator::Operator;
 use crate::sim::plan::{point_sampled, Occluder};
@@ -83,9 +83,14 @@ fn random_cells(len: usize, seed: u64, stream: u64) -> Vec<f64> {
 pub enum Averaging {
     /// Over each observation pixel, the scene point-sampled (binary at halfway).
     ObservationPixel,
-    /// The full cell mean over observation and scene pixels.
-    FullCell,
+    /// Over each scene pixel, the observation point-sampled (binary at halfway).
+    ScenePixel,
 }
+
+/// One depth of `stretched-vs-averaged`: depth index `k`, stretched MI, the reading's averaged
+/// MI, the distances of (stretched, observation-pixel, scene-pixel) to the continuum, and the
+/// continuum's own change from `r` to `2r` sub-pixels.
+type DepthRow = (usize, f64, f64, [f64; 3], f64);
 
 /// Checker for `stretched-vs-averaged` (Fig 3-22).
 #[derive(Deserialize)]
@@ -97,8 +102,9 @@ pub struct StretchedVsAveraged {
     masks: u64,
     seed: u64,
     averaging: Averaging,
-    sub_points: u64,
     halfway_tolerance: f64,
+    /// Scene sub-pixels per pixel of the continuum reference.
+    continuum_refinement: u64,
 }
 
 impl Check for StretchedVsAveraged {
@@ -113,40 +119,123 @@ impl Check for StretchedVsAveraged {
             self.theta,
             self.averaging
         )];
-        // Per depth: the smallest ratio averaged / stretched over masks.
+        // Per depth: the smallest ratio averaged / stretched over masks; and, against the
+        // finely sampled continuum, the mean |MI - MI_continuum| of the stretched operator and
+        // of both square averages.
         let mut worst: Vec<(usize, f64)> = ks.iter().map(|&k| (k, f64::INFINITY)).collect();
+        let mut dist: Vec<[f64; 3]> = vec![[0.0; 3]; ks.len()];
         let mut halfway_gap = 0.0f64;
+        let mut refine_change = 0.0f64;
+        let r = self.continuum_refinement as usize;
         for m in 0..self.masks {
             let cells = random_cells(2 * n - 1, self.seed, m);
-            let rows: Result<Vec<(usize, f64, f64)>, ClaimError> = ks
+            let rows: Result<Vec<DepthRow>, ClaimError> = ks
                 .par_iter()
                 .map(|&k| {
                     let f = k as f64 / (2 * n) as f64;
                     let s = mi(&stretched(&cells, n, k), n, self.theta, None)?;
+                    let obs = mi(
+                        &Operator::Dense(averaged_square(&cells, n, false, f)),
+                        n,
+                        self.theta,
+                        None,
+                    )?;
+                    let scn = mi(
+                        &Operator::Dense(averaged_square_scene(&cells, n, false, f)),
+                        n,
+                        self.theta,
+                        None,
+                    )?;
                     let a = match self.averaging {
-                        Averaging::ObservationPixel => averaged_square(&cells, n, false, f),
-                        Averaging::FullCell => averaged_square_full(&cells, n, false, f, self.sub_points as usize),
+                        Averaging::ObservationPixel => obs,
+                        Averaging::ScenePixel => scn,
                     };
-                    Ok((k, s, mi(&Operator::Dense(a), n, self.theta, None)?))
+                    let cont = mi(
+                        &Operator::Dense(continuum_operator(&cells, n, false, f, r)),
+                        n,
+                        self.theta,
+                        None,
+                    )?;
+                    // The continuum's own convergence, on the first mask: r against 2r.
+                    let change = if m == 0 {
+                        let c2 = mi(
+                            &Operator::Dense(continuum_operator(&cells, n, false, f, 2 * r)),
+                            n,
+                            self.theta,
+                            None,
+                        )?;
+                        (c2 - cont).abs() / c2
+                    } else {
+                        0.0
+                    };
+                    Ok((
+                        k,
+                        s,
+                        a,
+                        [(s - cont).abs(), (obs - cont).abs(), (scn - cont).abs()],
+                        change,
+                    ))
                 })
                 .collect();
             let rows = rows?;
-            for (i, &(k, s, a)) in rows.iter().enumerate() {
+            for (i, &(k, s, a, d, change)) in rows.iter().enumerate() {
                 if k == n {
                     halfway_gap = halfway_gap.max((s - a).abs() / s);
                 }
                 worst[i].1 = worst[i].1.min(a / s);
+                for q in 0..3 {
+                    dist[i][q] += d[q] / self.masks as f64;
+                }
+                refine_change = refine_change.max(change);
             }
             if m == 0 {
                 ev.push(format!(
-                    "mask 1, MI in bits (stretched, averaged): {}",
+                    "mask 1, MI in bits (stretched, {} average): {}",
+                    self.averaging,
                     rows.iter()
-                        .map(|(k, s, a)| format!("k = {k}: {s:.2}, {a:.2}"))
+                        .map(|(k, s, a, _, _)| format!("k = {k}: {s:.2}, {a:.2}"))
                         .collect::<Vec<_>>()
                         .join("; ")
                 ));
             }
         }
+        // Which discretisation is closest to the continuum at each depth.
+        const NAMES: [&str; 3] = ["stretched", "observation-pixel average", "scene-pixel average"];
+        let closest: Vec<usize> = dist
+            .iter()
+            .map(|d| (0..3).min_by(|&a, &b| d[a].total_cmp(&d[b])).unwrap_or(0))
+            .collect();
+        let tally: Vec<String> = (0..3)
+            .map(|q| {
+                let at: Vec<String> = ks
+                    .iter()
+                    .zip(&closest)
+                    .filter(|(_, c)| **c == q)
+                    .map(|(k, _)| format!("{:.3}", *k as f64 / (2 * n) as f64))
+                    .collect();
+                format!("{} at {} depths [{}]", NAMES[q], at.len(), at.join(", "))
+            })
+            .collect();
+        ev.push(format!(
+            "continuum reference: n observation pixels (averaged) of a scene sampled at {r} sub-pixels per pixel, same scene density and noise; its MI moves by at most {refine_change:.1e} (relative) from {r} to {} sub-pixels",
+            2 * r
+        ));
+        ev.push(format!(
+            "mean |MI - MI_continuum| in bits by depth (stretched, observation-pixel, scene-pixel): {}",
+            ks.iter()
+                .zip(&dist)
+                .map(|(k, d)| format!(
+                    "{:.3}: {:.3}, {:.3}, {:.3}",
+                    *k as f64 / (2 * n) as f64,
+                    d[0],
+                    d[1],
+                    d[2]
+                ))
+                .collect::<Vec<_>>()
+                .join("; ")
+        ));
+        let closest_text = format!("closest to the continuum: {}", tally.join("; "));
+        ev.push(closest_text.clone());
         // At k = 1 and 2n - 1 the stretched operator has a single scene (observation) pixel and
         // carries one mode at most: those depths are reported, not counted.
         let counted: Vec<&(usize, f64)> = worst
@@ -179,7 +268,7 @@ impl Check for StretchedVsAveraged {
             (
                 Verdict::Holds,
                 format!(
-                    "{} averaging gives less MI than the stretched operator at every counted depth off halfway (as little as {:.0}% of it) and equal MI at halfway",
+                    "{} averaging gives less MI than the stretched operator at every counted depth off halfway (as little as {:.0}% of it) and equal MI at halfway; {closest_text}",
                     self.averaging,
                     100.0 * lowest
                 ),
@@ -188,7 +277,7 @@ impl Check for StretchedVsAveraged {
             (
                 Verdict::HoldsCorrected,
                 format!(
-                    "{} averaging gives less MI at every counted depth (as little as {:.0}%), halfway included ({:.1}% of the stretched MI there)",
+                    "{} averaging gives less MI at every counted depth (as little as {:.0}%), halfway included ({:.1}% of the stretched MI there); {closest_text}",
                     self.averaging,
                     100.0 * lowest,
                     100.0 * lowest_half
@@ -198,7 +287,7 @@ impl Check for StretchedVsAveraged {
             (
                 Verdict::HoldsCorrected,
                 format!(
-                    "{} averaging underestimates only at some depths: at or above the stretched MI at {} of {} depths, k/(2n) for k from {} to {}",
+                    "{} averaging underestimates only at some depths: at or above the stretched MI at {} of {} depths, k/(2n) for k from {} to {}; {closest_text}",
                     self.averaging,
                     over.len(),
                     counted.len(),
@@ -210,7 +299,7 @@ impl Check for StretchedVsAveraged {
             (
                 Verdict::Refuted,
                 format!(
-                    "{} averaging does not underestimate: over at k = {over:?}; halfway gap {halfway_gap:.1e}",
+                    "{} averaging does not underestimate: over at k = {over:?}; halfway gap {halfway_gap:.1e}; {closest_text}",
                     self.averaging
                 ),
             )
@@ -269,7 +358,9 @@ pub enum DepthCount {
     ResolvedModes,
 }
 
-/// Checker for `depth-robust` (Fig 3-23).
+/// Checker for `depth-robust` (Fig 3-23): per SNR, the depths at which the count first departs
+/// from its halfway value on either side (the crossover depths), with SNRs whose halfway count
+/// is saturated (the menu's top or bottom, where the count can move one way only) left out.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DepthRobust {
@@ -278,29 +369,62 @@ pub struct DepthRobust {
     beta: f64,
     thetas: Vec<f64>,
     count: DepthCount,
-    /// Depths (fractions) that count as "not far from halfway".
-    middle: [f64; 2],
-    /// Distance from either plane within which the count should fall.
+    w: f64,
+    j: f64,
+    /// The thesis' "far from halfway" (10% or 90% of the way): the count should keep its
+    /// halfway value over (ends, 1 - ends) and fall within `ends` of a plane.
     ends: f64,
-    /// "Changes little": within this factor of the halfway count.
-    steady_factor: f64,
+    /// The fewest unsaturated SNRs the verdict needs.
+    min_thetas: u64,
+}
+
+/// One SNR's depth scan.
+struct DepthScan {
+    theta: f64,
+    halfway: usize,
+    /// The innermost depth below and above halfway whose count differs from halfway's.
+    departs: (Option<f64>, Option<f64>),
+    falls: bool,
+}
+
+impl DepthScan {
+    /// Whether the count keeps its halfway value over the open band `(lo, hi)` of depths.
+    fn steady(&self, lo: f64, hi: f64) -> bool {
+        self.departs.0.is_none_or(|f| f <= lo) && self.departs.1.is_none_or(|f| f >= hi)
+    }
 }
 
 impl Check for DepthRobust {
     fn run(&self) -> Result<Outcome, ClaimError> {
+        if self.w != 1.0 || self.j != 0.0 {
+            return Err(out_of_range(
+                "w, j",
+                "the stretched-operator MI here is evaluated with W = 1, J = 0 (set w = 1, j = 0)",
+            ));
+        }
         let n = self.n as usize;
         let step = self.depth_step as usize;
         let menu = menu_cells(n)?;
         let ks: Vec<usize> = (1..2 * n).filter(|k| k % step == 0 || *k == n).collect();
+        let frac = |k: usize| k as f64 / (2 * n) as f64;
+        // The values the count can take at the extremes: a halfway count there can move one way only.
+        let (lo, hi) = match self.count {
+            DepthCount::MenuScale => (
+                menu.iter().map(|m| m.0).min().unwrap_or(1),
+                menu.iter().map(|m| m.0).max().unwrap_or(n),
+            ),
+            DepthCount::ResolvedModes => (0, n),
+        };
         let mut ev = vec![format!(
-            "n = {n}, menu scales {:?} (Singer masks stretched to n, repeated once), stretched operator at depth k/(2n), exponential-decay prior beta = {} referred to the nominal grid (the same continuous scene at every depth), W = 1, J = 0; count {}",
+            "n = {n}, menu scales {:?} (Singer masks stretched to n, repeated once), stretched operator at depths k/(2n) for k in {ks:?}, exponential-decay prior beta = {} referred to the nominal grid (the same continuous scene at every depth), W = {}, J = {}; count {}",
             menu.iter().map(|m| m.0).collect::<Vec<_>>(),
             self.beta,
+            self.w,
+            self.j,
             self.count
         )];
-        let mut steady_all = true;
-        let mut falls_all = true;
-        let mut per = vec![];
+        let mut scans = vec![];
+        let mut saturated = vec![];
         for &theta in &self.thetas {
             let rows: Result<Vec<(usize, usize, usize)>, ClaimError> = ks
                 .par_iter()
@@ -320,87 +444,116 @@ impl Check for DepthRobust {
                 })
                 .collect();
             let rows = rows?;
-            let frac = |k: usize| k as f64 / (2 * n) as f64;
-            let half = rows.iter().find(|w| w.0 == n).map_or(1, |w| w.1) as f64;
-            let middle: Vec<f64> = rows
+            let halfway = rows.iter().find(|w| w.0 == n).map_or(1, |w| w.1);
+            ev.push(format!(
+                "theta = {theta:e}: (depth, count, best menu scale) {:?}; halfway {halfway}",
+                rows.iter()
+                    .map(|w| (format!("{:.3}", frac(w.0)), w.1, w.2))
+                    .collect::<Vec<_>>()
+            ));
+            if halfway == lo || halfway == hi {
+                saturated.push((theta, halfway));
+                continue;
+            }
+            let below = rows
                 .iter()
-                .filter(|w| frac(w.0) >= self.middle[0] && frac(w.0) <= self.middle[1])
-                .map(|w| w.1 as f64)
-                .collect();
-            let ends: Vec<f64> = rows
+                .filter(|w| w.0 < n && w.1 != halfway)
+                .map(|w| frac(w.0))
+                .fold(None, |a: Option<f64>, f| Some(a.map_or(f, |x| x.max(f))));
+            let above = rows
+                .iter()
+                .filter(|w| w.0 > n && w.1 != halfway)
+                .map(|w| frac(w.0))
+                .fold(None, |a: Option<f64>, f| Some(a.map_or(f, |x| x.min(f))));
+            let falls = rows
                 .iter()
                 .filter(|w| frac(w.0) <= self.ends || frac(w.0) >= 1.0 - self.ends)
-                .map(|w| w.1 as f64)
-                .collect();
-            let spread = middle
-                .iter()
-                .map(|&c| (c / half).max(half / c.max(f64::MIN_POSITIVE)))
-                .fold(1.0, f64::max);
-            let steady = spread <= self.steady_factor;
-            let falls = ends.iter().any(|&e| e < half);
-            steady_all &= steady;
-            falls_all &= falls;
-            per.push((theta, half, spread, steady, falls));
-            ev.push(format!(
-                "theta = {theta:e}: (depth, count, best menu scale) {:?}; halfway {half}; in depths [{}, {}] the count stays within a factor {spread:.2} of halfway (steady: {steady}); lower within {} of a plane: {falls}",
-                rows.iter().map(|w| (format!("{:.3}", frac(w.0)), w.1, w.2)).collect::<Vec<_>>(),
-                self.middle[0],
-                self.middle[1],
-                self.ends
-            ));
+                .any(|w| w.1 < halfway);
+            scans.push(DepthScan {
+                theta,
+                halfway,
+                departs: (below, above),
+                falls,
+            });
         }
-        let table = per
+        let show = |f: Option<f64>| f.map_or("none".to_string(), |f| format!("{f:.3}"));
+        let table = scans
             .iter()
             .map(|p| {
                 format!(
-                    "theta {:e}: halfway {}, spread x{:.2}, falls near the planes {}",
-                    p.0, p.1, p.2, p.4
+                    "theta {:e}: halfway {}, first departs at {} and {}, lower near a plane {}",
+                    p.theta,
+                    p.halfway,
+                    show(p.departs.0),
+                    show(p.departs.1),
+                    p.falls
                 )
             })
             .collect::<Vec<_>>()
             .join("; ");
-        let (v, s) = if steady_all && falls_all {
+        ev.push(format!(
+            "left out as saturated (the halfway count is the measure's {lo} or {hi}, so it can move one way only): {saturated:?} (theta, count)"
+        ));
+        if (scans.len() as u64) < self.min_thetas {
+            return Ok(Outcome::new(
+                Verdict::Open,
+                format!(
+                    "only {} of {} SNRs leave the halfway count unsaturated (need {}): choose SNRs where the count can move",
+                    scans.len(),
+                    self.thetas.len(),
+                    self.min_thetas
+                ),
+            )
+            .with_evidence(ev));
+        }
+        // The depths next to halfway on the scanned grid: a count that already differs there
+        // is not steady near halfway at all.
+        let near = (
+            ks.iter().filter(|&&k| k < n).map(|&k| frac(k)).fold(0.0, f64::max),
+            ks.iter().filter(|&&k| k > n).map(|&k| frac(k)).fold(1.0, f64::min),
+        );
+        let (lo, hi) = (self.ends, 1.0 - self.ends);
+        let as_printed = scans.iter().all(|p| p.steady(lo, hi));
+        let near_halfway = scans
+            .iter()
+            .all(|p| p.departs.0.is_none_or(|f| f < near.0 - 1e-12) && p.departs.1.is_none_or(|f| f > near.1 + 1e-12));
+        let falls_all = scans.iter().all(|p| p.falls);
+        let bands: Vec<String> = scans
+            .iter()
+            .map(|p| format!("theta {:e}: ({}, {})", p.theta, show(p.departs.0), show(p.departs.1)))
+            .collect();
+        let (v, s) = if as_printed && falls_all {
             (
                 Verdict::Supported,
                 format!(
-                    "{}: steady in the middle depths and lower near the planes at every SNR ({table})",
-                    self.count
+                    "{}: the count keeps its halfway value over depths ({lo}, {hi}) and is lower within {} of a plane at every unsaturated SNR ({table})",
+                    self.count, self.ends
                 ),
             )
-        } else if steady_all {
+        } else if near_halfway {
             (
                 Verdict::HoldsCorrected,
                 format!(
-                    "{}: steady across depths, but it does not fall near the planes at every SNR ({table})",
-                    self.count
+                    "{}: the count keeps its halfway value near halfway but departs from it at depths (first departures) {} rather than only beyond {lo} and {hi} ({table})",
+                    self.count,
+                    bands.join(", ")
                 ),
             )
         } else {
             (
                 Verdict::Refuted,
                 format!(
-                    "{}: the count changes by more than a factor {} within the middle depths ({table})",
-                    self.count, self.steady_factor
+                    "{}: the count already departs from its halfway value at the depths next to halfway ({table})",
+                    self.count
                 ),
             )
         };
         let mut o = Outcome::new(v, s).with_evidence(ev);
         if v == Verdict::HoldsCorrected {
-            let flat: Vec<f64> = per.iter().filter(|p| !p.4).map(|p| p.0).collect();
             o = o.with_correction(format!(
-                "the {} count is insensitive to depth, but stays at its halfway value even within {} of a plane at theta = {flat:?}",
-                self.count, self.ends
-            ));
-        } else if v == Verdict::Refuted {
-            let bad: Vec<String> = per
-                .iter()
-                .filter(|p| !p.3)
-                .map(|p| format!("theta {:e}: x{:.2} (halfway {})", p.0, p.2, p.1))
-                .collect();
-            o = o.with_correction(format!(
-                "the count moves by more than x{} in the middle depths at {}",
-                self.steady_factor,
-                bad.join(", ")
+                "the effective pixel count is steady only over the depth bands between its first departures, {}, not until {lo} or {hi} of the way; lower within {} of a plane at every SNR: {falls_all}",
+                bands.join(", "),
+                self.ends
             ));
         }
         Ok(o)

@@ -33,6 +33,16 @@ fn as_i64(m: &[Vec<u8>]) -> Vec<Vec<i64>> {
 }
 
 impl Check for Bound01 {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        use crate::claims::params::in_range;
+        // 2^(n^2) matrices: n = 6 is 6.9e10 determinants; beyond, no run ends.
+        in_range("exhaustive_max_n", self.exhaustive_max_n, 1, 6)?;
+        in_range("random_max_n", self.random_max_n, 1, 200)?;
+        in_range("random_samples", self.random_samples, 1, 10_000_000)?;
+        in_range("doubling_samples", self.doubling_samples, 1, 10_000_000)?;
+        in_range("doubling_max_n", self.doubling_max_n, 1, 60)
+    }
+
     fn run(&self) -> Result<Outcome, ClaimError> {
         let mut ev = Vec::new();
         let mut maxima = Vec::new();

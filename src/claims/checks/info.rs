@@ -30,7 +30,7 @@ fn reported_mi(a: &[f64], m: &Model) -> Result<f64, ClaimError> {
     })
 }
 
-fn norm_name(n: Normalisation) -> &'static str {
+pub(super) fn norm_name(n: Normalisation) -> &'static str {
     match n {
         Normalisation::Total => "total (d_i = theta/n, I)",
         Normalisation::PerPixel => "per pixel (d_i = theta, I/n)",
@@ -374,11 +374,14 @@ pub struct SfLimitCorrelated {
     finite_n_tolerance: f64,
     beta_to_one: f64,
     beta_to_one_tolerance: f64,
+    /// Ambient and shot noise; each gamma is `theta / (W + J/2)`.
+    w: f64,
+    j: f64,
 }
 
 impl Check for SfLimitCorrelated {
     fn run(&self) -> Result<Outcome, ClaimError> {
-        let noise = Noise::new(1.0, 0.0)?;
+        let noise = Noise::new(self.w, self.j)?;
         let mut worst_q = 0.0f64;
         // The quadrature's own two-rule error estimate, reported beside the difference.
         let mut worst_q_estimate = 0.0f64;
@@ -391,7 +394,8 @@ impl Check for SfLimitCorrelated {
             for &beta in &self.betas {
                 let prior = Prior::exp_decay(beta, self.exponent, self.z)?;
                 for &gamma in &self.gammas {
-                    let m = Model::new(gamma, noise, prior, self.normalisation)?;
+                    // gamma_{1/2} = theta / (W + J/2) at the flat mask's p = 1/2 (to within its DC cell).
+                    let m = Model::new(gamma * noise.power(0.5), noise, prior, self.normalisation)?;
                     let own = match self.normalisation {
                         Normalisation::PerPixel => {
                             let c = gamma / 4.0 / prior.z();
@@ -513,7 +517,7 @@ fn mc_compare(
     let (mut corrected_ok, mut printed_ok) = (true, true);
     let mut evidence = Vec::new();
     for &[theta, w, j] in &c.conditions {
-        let m = model(theta, w, j, Prior::Iid, Normalisation::PerPixel)?;
+        let m = model(theta, w, j, Prior::Iid, c.normalisation)?;
         let gamma = theta / (w + p_open * j);
         let (corr, printed) = limits(gamma);
         for (i, &n) in c.n.iter().enumerate() {
@@ -547,6 +551,8 @@ struct McCommon {
     seed: u64,
     conditions: Vec<[f64; 3]>,
     relative_margin: f64,
+    /// The normalisation of the limits compared (Props 3.7.2, 3.7.3 are per pixel).
+    normalisation: Normalisation,
 }
 
 fn verdict_from(cmp: McComparison, what: &str, correction: String) -> Outcome {
@@ -574,12 +580,11 @@ pub struct RandomOnoffLimit {
     #[serde(flatten)]
     common: McCommon,
     p: Vec<f64>,
-    normalisation: Normalisation,
 }
 
 impl Check for RandomOnoffLimit {
     fn run(&self) -> Result<Outcome, ClaimError> {
-        if self.normalisation != Normalisation::PerPixel {
+        if self.common.normalisation != Normalisation::PerPixel {
             return Err(crate::claims::params::out_of_range(
                 "normalisation",
                 "the random on-off limit is a per-pixel statement",
@@ -619,10 +624,19 @@ pub struct RandomUniformLimit {
     common: McCommon,
     total_conditions: Vec<[f64; 3]>,
     total_tolerance: f64,
+    /// The normalisation of the printed total form (3.17).
+    total_form_normalisation: Normalisation,
 }
 
 impl Check for RandomUniformLimit {
     fn run(&self) -> Result<Outcome, ClaimError> {
+        if self.common.normalisation != Normalisation::PerPixel || self.total_form_normalisation != Normalisation::Total
+        {
+            return Err(crate::claims::params::out_of_range(
+                "normalisation, total_form_normalisation",
+                "(3.16) is a per-pixel limit and (3.17) its total form: per-pixel and total",
+            ));
+        }
         let mut cmp = mc_compare(RandomMask::Uniform, 0.5, &self.common, &|g| {
             (uniform_per_pixel(g), uniform_per_pixel_as_printed(g))
         })?;
@@ -633,7 +647,7 @@ impl Check for RandomUniformLimit {
             let e = mi_per_pixel(
                 RandomMask::Uniform,
                 n,
-                &model(theta, w, j, Prior::Iid, Normalisation::Total)?,
+                &model(theta, w, j, Prior::Iid, self.total_form_normalisation)?,
                 self.common.samples as usize,
                 self.common.seed,
             )?;
@@ -826,6 +840,7 @@ pub struct RandomOnoffCorrelated {
     condition: [f64; 3],
     exponent: DecayExponent,
     z: DecayNormaliser,
+    normalisation: Normalisation,
     half_widths: f64,
     relative_margin: f64,
     agreement_share: f64,
@@ -834,6 +849,12 @@ pub struct RandomOnoffCorrelated {
 impl Check for RandomOnoffCorrelated {
     fn run(&self) -> Result<Outcome, ClaimError> {
         let [w, j, theta] = self.condition;
+        if self.normalisation != Normalisation::PerPixel {
+            return Err(crate::claims::params::out_of_range(
+                "normalisation",
+                "the Monte Carlo, (3.23) and the limit (3.24) are compared per pixel: per-pixel",
+            ));
+        }
         let (mut agree, mut total, mut worst_lim) = (0usize, 0usize, 0.0f64);
         let mut ev = vec![format!(
             "per pixel, exponential-decay prior ({}, {}), W = {w}, J = {j}, theta = {theta}; p in {:?}",
@@ -842,7 +863,7 @@ impl Check for RandomOnoffCorrelated {
         for (&n, &m) in self.n.iter().zip(&self.masks) {
             for &beta in &self.betas {
                 let prior = Prior::exp_decay(beta, self.exponent, self.z)?;
-                let model = Model::new(theta, Noise::new(w, j)?, prior, Normalisation::PerPixel)?;
+                let model = Model::new(theta, Noise::new(w, j)?, prior, self.normalisation)?;
                 let mut line = format!("n = {n}, {m} masks, beta = {beta}:");
                 for &pp in &self.p {
                     let mc = mi_per_pixel(RandomMask::OnOff { p: pp }, n as usize, &model, m as usize, self.seed)?;

@@ -44,6 +44,12 @@ pub struct MaxdetTable {
 }
 
 impl Check for MaxdetTable {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        crate::claims::params::in_range("min_n", self.min_n, 1, crate::maxdet::result::MAX_N as u64)?;
+        crate::claims::params::in_range("max_n", self.max_n, self.min_n, crate::maxdet::result::MAX_N as u64)?;
+        crate::claims::params::in_range("subset_limit", self.subset_limit, 1, 1 << 40)
+    }
+
     fn run(&self) -> Result<Outcome, ClaimError> {
         let mut ev = vec![
             "n | max det {0,1} | ratio to (3.8) | classes | weights | max det {+-1} | certifying {0,1} row".to_string(),
@@ -206,6 +212,8 @@ impl Check for GreedyGap {
 pub struct Satellites {
     exact_min_n: u64,
     exact_max_n: u64,
+    /// Orders beyond the exhaustive range sampled from random local optima (none when absent).
+    #[serde(default)]
     sampled_n: Vec<u64>,
     samples: u64,
     seed: u64,

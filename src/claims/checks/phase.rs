@@ -19,67 +19,107 @@ pub enum Branch {
     Length,
 }
 
-/// Checker for `phase-array-flat`.
+/// Checker for `phase-array-flat`: the printed branch rule first; where it fails, the
+/// declared correction.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PhaseArrayFlat {
     max_n: u64,
-    branch: Branch,
+    /// The rule the thesis prints.
+    printed_branch: Branch,
+    /// The rule tried as the correction where the printed one fails.
+    corrected_branch: Branch,
+}
+
+/// The lengths `2..=max_n` at which the chirp of `branch` is not flat, and how many were tested.
+fn failures(max_n: u64, branch: Branch) -> (Vec<u64>, usize) {
+    let rule = match branch {
+        Branch::Index => ChirpRule::ByIndexParity,
+        Branch::Length => ChirpRule::ByLengthParity,
+    };
+    let res: Vec<(u64, PhaseFlatness)> = (2..=max_n)
+        .into_par_iter()
+        .map(|n| (n, phase_flatness(&chirp_exponents(n, rule), 2 * n)))
+        .collect();
+    let fails = res
+        .iter()
+        .filter(|(_, f)| *f != PhaseFlatness::Flat)
+        .map(|(n, _)| *n)
+        .collect();
+    (fails, res.len())
+}
+
+fn first(v: &[u64]) -> Vec<u64> {
+    v.iter().take(8).copied().collect()
 }
 
 impl Check for PhaseArrayFlat {
     fn run(&self) -> Result<Outcome, ClaimError> {
-        let rule = match self.branch {
-            Branch::Index => ChirpRule::ByIndexParity,
-            Branch::Length => ChirpRule::ByLengthParity,
-        };
-        let res: Vec<(u64, PhaseFlatness)> = (2..=self.max_n)
-            .into_par_iter()
-            .map(|n| (n, phase_flatness(&chirp_exponents(n, rule), 2 * n)))
-            .collect();
-        let fails: Vec<u64> = res
-            .iter()
-            .filter(|(_, f)| *f != PhaseFlatness::Flat)
-            .map(|(n, _)| *n)
-            .collect();
-        let ev = vec![
+        if !(2..=4096).contains(&self.max_n) {
+            return Err(crate::claims::params::out_of_range("max_n", "2..=4096"));
+        }
+        let (printed, total) = failures(self.max_n, self.printed_branch);
+        let mut ev = vec![
             format!(
-                "exact test in Z[zeta_2n] (remainder modulo the cyclotomic polynomial) for n = 2..{}, branch by the parity of the {}",
-                self.max_n, self.branch
+                "exact test in Z[zeta_2n] (remainder modulo the cyclotomic polynomial) for n = 2..{}",
+                self.max_n
             ),
             format!(
-                "not flat at {} of {} lengths{}",
-                fails.len(),
-                res.len(),
-                if fails.is_empty() {
+                "branch by the parity of the {} (as printed): not flat at {} of {total} lengths{}",
+                self.printed_branch,
+                printed.len(),
+                if printed.is_empty() {
                     String::new()
                 } else {
-                    format!(", first {:?}", fails.iter().take(8).collect::<Vec<_>>())
+                    format!(", first {:?}", first(&printed))
                 }
             ),
         ];
-        let o = if fails.is_empty() {
-            Outcome::new(
+        if printed.is_empty() {
+            return Ok(Outcome::new(
                 Verdict::Holds,
                 format!(
-                    "flat (|d_hat_j|^2 = n for every j, so |det| = n^(n/2)) for every n <= {} with the branch by the parity of the {}",
-                    self.max_n, self.branch
+                    "flat (|d_hat_j|^2 = n for every j, so |det| = n^(n/2)) for every n <= {} with the branch by the parity of the {}, as printed",
+                    self.max_n, self.printed_branch
                 ),
             )
+            .with_evidence(ev));
+        }
+        let (corrected, _) = failures(self.max_n, self.corrected_branch);
+        ev.push(format!(
+            "branch by the parity of the {} (the correction tried): not flat at {} of {total} lengths",
+            self.corrected_branch,
+            corrected.len()
+        ));
+        let o = if corrected.is_empty() {
+            Outcome::new(
+                Verdict::HoldsCorrected,
+                format!(
+                    "as printed (branch by the parity of the {}) not flat at {} of {total} lengths; with the branch by the parity of the {} flat at every n <= {}",
+                    self.printed_branch,
+                    printed.len(),
+                    self.corrected_branch,
+                    self.max_n
+                ),
+            )
+            .with_correction(format!(
+                "choose the quadratic by the parity of the {}, not of the {}: then |d_hat_j|^2 = n exactly for every n <= {} (the printed rule fails first at n = {:?})",
+                self.corrected_branch,
+                self.printed_branch,
+                self.max_n,
+                first(&printed)
+            ))
         } else {
             Outcome::new(
                 Verdict::Refuted,
                 format!(
-                    "with the branch by the parity of the {}, not flat at {} of {} lengths",
-                    self.branch,
-                    fails.len(),
-                    res.len()
+                    "not flat at {} of {total} lengths as printed, nor at {} with the branch by the parity of the {}",
+                    printed.len(),
+                    corrected.len(),
+                    self.corrected_branch
                 ),
             )
-            .with_correction(format!(
-                "not flat at n = {:?}",
-                fails.iter().take(8).collect::<Vec<_>>()
-            ))
+            .with_correction(format!("as printed, not flat at n = {:?}", first(&printed)))
         };
         Ok(o.with_evidence(ev))
     }

@@ -17,14 +17,54 @@ pub struct SfVsRandom {
     beta: f64,
     seeds: u64,
     samples: u64,
+    /// Exposure `t` of the MSE formula whose minimiser is the MSE-optimal pinhole.
+    mse_exposure: f64,
+    /// The simulator's conditions, declared: noise `(W, J)` and the prior's conventions, used
+    /// to size the optimal pinholes.
+    w: f64,
+    j: f64,
+    normalisation: crate::info::model::Normalisation,
+    exponent: crate::info::model::DecayExponent,
+    z: crate::info::model::DecayNormaliser,
 }
 
 impl Check for SfVsRandom {
     fn run(&self) -> Result<Outcome, ClaimError> {
         let n = self.n as usize;
-        let model = crate::design::design_model(10f64.powf(self.snr_db / 10.0), self.beta, 0.0)?;
-        let (m_opt, _) = crate::design::pinhole::optimal_box(n, &model)?;
-        let cands = candidates(&self.family, m_opt);
+        use crate::info::model::{DecayExponent, DecayNormaliser, Model, Noise, Normalisation, Prior};
+        // The simulator's scenes (sim::compare) are per pixel with u_k = 2k/n, Z = 1, W = 1,
+        // J = 0: the optimal pinholes are sized under the same conditions or not at all.
+        let simulator = (
+            1.0,
+            0.0,
+            Normalisation::PerPixel,
+            DecayExponent::TwoKOverN,
+            DecayNormaliser::One,
+        );
+        if (self.w, self.j, self.normalisation, self.exponent, self.z) != simulator {
+            return Err(crate::claims::params::out_of_range(
+                "w, j, normalisation, exponent, z",
+                "the simulator compares occluders at W = 1, J = 0, per pixel, u_k = 2k/n, Z = 1: declare these",
+            ));
+        }
+        let prior = Prior::exp_decay(self.beta, self.exponent, self.z)?;
+        let theta = self.w * 10f64.powf(self.snr_db / 10.0);
+        let model = Model::new(theta, Noise::new(self.w, self.j)?, prior, self.normalisation)?;
+        let (m_mi, _) = crate::design::pinhole::optimal_box(n, &model)?;
+        let (m_mse, _) = crate::design::pinhole::mse_optimal_box(n, &model, self.mse_exposure)?;
+        // The flat mask, random masks, the one-cell pinhole, then the MI-optimal and the
+        // MSE-optimal boxes (one entry when they coincide).
+        let mut cands = candidates(&self.family, m_mi);
+        let last = cands.len() - 1;
+        if m_mse == m_mi {
+            cands[last].0 = format!("MI- and MSE-optimal pinhole ({m_mi} cells)");
+        } else {
+            cands[last].0 = format!("MI-optimal pinhole ({m_mi} cells)");
+            cands.push((
+                format!("MSE-optimal pinhole ({m_mse} cells)"),
+                crate::sim::scene::OccluderSpec::open_box(m_mse),
+            ));
+        }
         let res = compare(
             1,
             &cands,

@@ -207,141 +207,121 @@ fn separable_rank1(p: &SeparableRank1) -> Result<Outcome, ClaimError> {
     Ok(Outcome::new(v, s).with_evidence(ev))
 }
 
-/// Checker for `equivalent-occluders`: the anti-doorway (three quadrants open) and the
-/// doorway (one open) have equal mixed differences `d2/dxdy M`; reconstruct a scene seen
-/// through the anti-doorway with the doorway's inverse and compare, exactly.
+/// Checker for `equivalent-occluders`: a random integer scene seen through the anti-doorway
+/// and reconstructed with the doorway's inverse ([`crate::sim::equivalent::substitute`]),
+/// exactly; the error is compared with its closed form, counted by place, and each wrong
+/// pixel's size set against `N` and `n` times the mean pixel (`N = n^2`).
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EquivalentOccluders {
     n_min: u64,
     n_max: u64,
-    /// "Wrong by about the pixel count": the error over (pixel count x mean pixel) lies within
-    /// this factor of 1 either way.
-    about_factor: f64,
+    /// Scene pixels are drawn uniformly from `0..pixel_max`.
+    pixel_max: u64,
 }
 
 impl Check for EquivalentOccluders {
     fn run(&self) -> Result<Outcome, ClaimError> {
+        if self.n_min < 3 || self.n_max < self.n_min || self.n_max > 24 {
+            return Err(out_of_range("n_min, n_max", "3 <= n_min <= n_max <= 24"));
+        }
+        if !(2..=1_000_000).contains(&self.pixel_max) {
+            return Err(out_of_range("pixel_max", "2..=1000000"));
+        }
         equivalent_occluders(self)
     }
 }
 
+/// `lo..hi` of a list of ratios, two decimals.
+fn span(v: &[f64]) -> String {
+    let lo = v.iter().cloned().fold(f64::INFINITY, f64::min);
+    let hi = v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    format!("{lo:.2} to {hi:.2}")
+}
+
 fn equivalent_occluders(p: &EquivalentOccluders) -> Result<Outcome, ClaimError> {
+    use crate::sim::equivalent::{predicted_error, substitute, BorderCount, LINE_NAMES};
     let (lo, hi) = (p.n_min as usize, p.n_max as usize);
     let mut ev = vec![];
-    let mut lines: Vec<&'static str> = vec![];
-    let mut interior_failures: Vec<String> = vec![];
-    let mut interior_exact = true;
-    let mut ratios = vec![];
+    let (mut exact_model, mut interior_exact, mut whole_border) = (true, true, true);
+    let (mut corner_big, mut rest_small, mut rest_big) = (vec![], vec![], vec![]);
+    // Which scale each wrong pixel is nearer to (log distance): N or n times the mean pixel.
+    let (mut near_big, mut near_small) = (0usize, 0usize);
+    let mut lines: Vec<Option<usize>> = vec![];
+    let mut others: Vec<(usize, usize)> = vec![];
     for n in lo..=hi {
-        let side = 2 * n - 1;
-        // Doorway: cells (a, b) with a, b <= n - 1 open. Anti-doorway: all open except a >= n, b <= n - 1.
-        let door: Vec<i128> = (0..side * side)
-            .map(|q| ((q / side) < n && (q % side) < n) as i128)
-            .collect();
-        let anti: Vec<i128> = (0..side * side)
-            .map(|q| !((q / side) >= n && (q % side) < n) as i128)
-            .collect();
-        let mixed = |m: &[i128], a: usize, b: usize| {
-            m[a * side + b] - m[(a - 1) * side + b] - m[a * side + b - 1] + m[(a - 1) * side + b - 1]
-        };
-        let same_mixed = (1..side).all(|a| (1..side).all(|b| mixed(&door, a, b) == mixed(&anti, a, b)));
         let mut rng = ChaCha8Rng::seed_from_u64(n as u64);
-        let x: Vec<i128> = (0..n * n).map(|_| rng.random_range(0..10) as i128).collect();
-        // Y = A_anti X exactly.
-        let y: Vec<i128> = (0..n * n)
-            .map(|i| (0..n * n).map(|j| tensor_entry(&anti, n, false, i, j) * x[j]).sum())
-            .collect();
-        // The doorway tensor is L (x) L with L lower-triangular ones, so its inverse is
-        // D (x) D with D the first difference: X_hat = D Y D^T.
-        let d = |v: &dyn Fn(usize) -> i128, k: usize| if k == 0 { v(0) } else { v(k) - v(k - 1) };
-        let rows: Vec<i128> = (0..n * n).map(|q| d(&|k| y[k * n + q % n], q / n)).collect();
-        let xh: Vec<i128> = (0..n * n).map(|q| d(&|k| rows[(q / n) * n + k], q % n)).collect();
-        // Check that the doorway tensor really is L (x) L (so D (x) D is its inverse).
-        let door_ok = (0..n.pow(4)).all(|q| {
-            let (i, j) = (q / (n * n), q % (n * n));
-            tensor_entry(&door, n, false, i, j) == ((j / n <= i / n) && (j % n <= i % n)) as i128
-        });
-        let mut wrong = vec![];
-        for q in 0..n * n {
-            if xh[q] != x[q] {
-                wrong.push((q / n, q % n));
+        let x: Vec<i128> = (0..n * n).map(|_| rng.random_range(0..p.pixel_max) as i128).collect();
+        let s = substitute(n, &x);
+        let closed = predicted_error(n, &x) == s.error;
+        let count = BorderCount::of(&s.error, n);
+        exact_model &= s.equal_mixed && s.door_is_kronecker && closed;
+        interior_exact &= count.interior == 0;
+        whole_border &= count.wrong == 4 * n - 4;
+        lines.push(count.containing_line());
+        others.push((n, count.wrong - (s.error[0] != 0) as usize));
+        let mean = x.iter().sum::<i128>() as f64 / (n * n) as f64;
+        let (big, small) = (mean * (n * n) as f64, mean * n as f64);
+        for (q, &e) in s.error.iter().enumerate().filter(|(_, e)| **e != 0) {
+            let a = (e as f64).abs();
+            if (a / big).ln().abs() < (a / small).ln().abs() {
+                near_big += 1;
+            } else {
+                near_small += 1;
+            }
+            if q == 0 {
+                corner_big.push(a / big);
+            } else {
+                rest_small.push(a / small);
+                rest_big.push(a / big);
             }
         }
-        let edge = |&(r, c): &(usize, usize)| r == 0 || c == 0 || r == n - 1 || c == n - 1;
-        let interior_ok = wrong.iter().all(edge);
-        if let Some(w) = wrong.iter().find(|w| !edge(w)) {
-            interior_failures.push(format!("n = {n}: pixel {w:?}"));
-        }
-        for (name, on) in [
-            ("first row", wrong.iter().any(|w| w.0 == 0)),
-            ("last row", wrong.iter().any(|w| w.0 == n - 1)),
-            ("first column", wrong.iter().any(|w| w.1 == 0)),
-            ("last column", wrong.iter().any(|w| w.1 == n - 1)),
-        ] {
-            if on && !lines.contains(&name) {
-                lines.push(name);
-            }
-        }
-        interior_exact &= interior_ok && same_mixed && door_ok;
-        let mean_x = x.iter().map(|v| v.abs()).sum::<i128>() as f64 / (n * n) as f64;
-        let worst = (0..n * n).map(|q| (xh[q] - x[q]).abs()).max().unwrap_or(0) as f64;
-        ratios.push((n, worst / mean_x / (n * n) as f64));
         ev.push(format!(
-            "n = {n}: equal mixed differences {same_mixed}; doorway tensor is L (x) L {door_ok}; {} of {} pixels wrong, all on the border {interior_ok} (at {:?}); largest error {worst} = {:.2} x (pixel count) x (mean |pixel|)",
-            wrong.len(),
-            n * n,
-            &wrong[..wrong.len().min(6)],
-            worst / mean_x / (n * n) as f64
+            "n = {n}: equal mixed differences {}; doorway tensor is L (x) L {}; error equals the closed form (S - c_0 at the corner, -c_j on the rest of the first row) {closed}; {}",
+            s.equal_mixed,
+            s.door_is_kronecker,
+            count.describe()
         ));
     }
-    let r: Vec<f64> = ratios.iter().map(|r| r.1).collect();
-    let scale_ok = r.iter().all(|&v| v >= 1.0 / p.about_factor && v <= p.about_factor);
-    let (rmin, rmax) = (
-        r.iter().cloned().fold(f64::INFINITY, f64::min),
-        r.iter().cloned().fold(0.0, f64::max),
-    );
-    let pts: Vec<(f64, f64)> = ratios
-        .iter()
-        .map(|&(n, q)| ((n * n) as f64, q * (n * n) as f64))
-        .collect();
-    let growth = super::Rate::fit(&pts);
     ev.push(format!(
-        "largest error / mean |pixel| grows like (pixel count)^e: e = {}; wrong pixels only on the {}",
-        growth.describe().replacen("n^", "", 1),
-        lines.join(", ")
+        "corner (0, 0): |error| = {} x N x mean pixel; the other wrong pixels: {} x n x mean pixel ({} x N x mean); nearer N x mean: {near_big} pixels, nearer n x mean: {near_small}",
+        span(&corner_big),
+        span(&rest_small),
+        span(&rest_big)
     ));
-    let (v, s) = if interior_exact && scale_ok {
-        (
-            Verdict::Holds,
-            format!(
-                "n = {lo}..{hi}: every interior pixel of A_door^-1 A_anti X equals X exactly; the wrong pixels lie on the {} and are off by {rmin:.2} to {rmax:.2} times the pixel count times the mean pixel",
-                lines.join(", ")
-            ),
-        )
-    } else if interior_exact {
-        (
-            Verdict::HoldsCorrected,
-            format!(
-                "interior pixels are exact, but the border error is {rmin:.2} to {rmax:.2} times the pixel count times the mean pixel, outside a factor {} of it",
-                p.about_factor
-            ),
-        )
-    } else {
-        (
+    if !(exact_model && interior_exact) {
+        return Ok(Outcome::new(
             Verdict::Refuted,
             format!(
-                "interior pixels differ from the scene: {}",
-                interior_failures.join(", ")
+                "n = {lo}..{hi}: the reconstruction differs from the scene off the border, or from the closed form (closed form and tensors exact: {exact_model}; interior exact: {interior_exact})"
             ),
         )
-    };
-    let mut o = Outcome::new(v, s).with_evidence(ev);
-    if v == Verdict::HoldsCorrected {
-        o = o.with_correction(format!(
-            "the border pixels are wrong by {rmin:.2} to {rmax:.2} times the pixel count times the mean pixel (exponent {})",
-            growth.describe()
-        ));
+        .with_evidence(ev));
     }
-    Ok(o)
+    // One border line holding every wrong pixel at every n, or the border as a whole.
+    let line = match lines.first().copied().flatten() {
+        Some(k) if lines.iter().all(|l| *l == Some(k)) => LINE_NAMES[k].to_string(),
+        _ => "border".to_string(),
+    };
+    let per_n = if others.iter().all(|&(n, k)| k == n - 1) {
+        "n - 1".to_string()
+    } else {
+        format!("{others:?} (n, count)")
+    };
+    let summary = format!(
+        "n = {lo}..{hi}: every pixel off the {line} equals X exactly; wrong are the corner (0, 0), off by {} x N x mean pixel (S - c_0), and the other {per_n} pixels of the {line}, off by {} x n x mean (minus their column sums)",
+        span(&corner_big),
+        span(&rest_small)
+    );
+    if whole_border && near_small == 0 {
+        return Ok(Outcome::new(Verdict::Holds, summary).with_evidence(ev));
+    }
+    let correction = format!(
+        "of the border only the {line} is wrong, and only its corner is off by about the pixel count N times the mean pixel ({}); its other {per_n} pixels are off by about n = sqrt(N) times the mean ({})",
+        span(&corner_big),
+        span(&rest_small)
+    );
+    Ok(Outcome::new(Verdict::HoldsCorrected, summary)
+        .with_correction(correction)
+        .with_evidence(ev))
 }

@@ -39,12 +39,29 @@ pub struct Xor2dFlat {
     printed_ac_denominator: i64,
 }
 
-/// One pair's exact results.
+/// One pair's exact results, for the XOR product and its complement (XNOR).
 struct Pair {
     n: u64,
     m: u64,
-    ac_ok: bool,
-    weight: u64,
+    ac_ok: [bool; 2],
+    weight: [u64; 2],
+}
+
+/// The exact affine law `|C_00| = s mn + o` over all pairs, if one holds: fitted on two pairs
+/// of different `mn` and verified on every pair.
+fn dc_law(results: &[Pair], k: usize) -> Option<(Ratio<i64>, Ratio<i64>)> {
+    let fit = results.iter().find_map(|r1| {
+        results.iter().find(|r2| r2.n * r2.m != r1.n * r1.m).map(|r2| {
+            let (x1, x2) = ((r1.n * r1.m) as i64, (r2.n * r2.m) as i64);
+            let slope = Ratio::new(r2.weight[k] as i64 - r1.weight[k] as i64, x2 - x1);
+            let offset = Ratio::from_integer(r1.weight[k] as i64) - slope * x1;
+            (slope, offset)
+        })
+    })?;
+    results
+        .iter()
+        .all(|r| fit.0 * Ratio::from_integer((r.n * r.m) as i64) + fit.1 == Ratio::from_integer(r.weight[k] as i64))
+        .then_some(fit)
 }
 
 impl Check for Xor2dFlat {
@@ -66,42 +83,48 @@ impl Check for Xor2dFlat {
             .map(|&(i, j)| {
                 let (n, a) = (seqs[i].0, &seqs[i].1);
                 let (m, b) = (seqs[j].0, &seqs[j].1);
-                let s = spectrum_2d(&xor_outer(a, b), n as usize, m as usize);
-                let ac_ok = s.four_level
-                    && s.ac_ac.map(|v| q * v) == Some(((n + 1) * (m + 1)) as i64)
-                    && s.dc_ac.map(|v| q * v) == Some((m + 1) as i64)
-                    && s.ac_dc.map(|v| q * v) == Some((n + 1) as i64);
-                Pair {
+                let xor = xor_outer(a, b);
+                let xnor: Vec<u8> = xor.iter().map(|&c| 1 - c).collect();
+                let mut out = Pair {
                     n,
                     m,
-                    ac_ok,
-                    weight: s.weight,
+                    ac_ok: [false; 2],
+                    weight: [0; 2],
+                };
+                for (k, c) in [xor, xnor].iter().enumerate() {
+                    let s = spectrum_2d(c, n as usize, m as usize);
+                    out.ac_ok[k] = s.four_level
+                        && s.ac_ac.map(|v| q * v) == Some(((n + 1) * (m + 1)) as i64)
+                        && s.dc_ac.map(|v| q * v) == Some((m + 1) as i64)
+                        && s.ac_dc.map(|v| q * v) == Some((n + 1) as i64);
+                    out.weight[k] = s.weight;
                 }
+                out
             })
             .collect();
         let lengths: Vec<u64> = seqs.iter().map(|(n, _)| *n).collect();
-        let ac_fail: Vec<(u64, u64)> = results.iter().filter(|r| !r.ac_ok).map(|r| (r.n, r.m)).collect();
+        let ac_fail: Vec<(u64, u64)> = results.iter().filter(|r| !r.ac_ok[0]).map(|r| (r.n, r.m)).collect();
+        let xnor_ac = results.iter().all(|r| r.ac_ok[1]);
         let [pa, pb] = self.printed_dc;
-        let dc_printed = results.iter().all(|r| r.weight as i64 == pa * (r.n * r.m) as i64 + pb);
-        // The DC magnitude as an exact affine function of mn, fitted on two pairs with different
-        // mn and verified on every pair.
-        let fit = results.iter().find_map(|r1| {
-            results.iter().find(|r2| r2.n * r2.m != r1.n * r1.m).map(|r2| {
-                let (x1, x2) = ((r1.n * r1.m) as i64, (r2.n * r2.m) as i64);
-                let slope = Ratio::new(r2.weight as i64 - r1.weight as i64, x2 - x1);
-                let offset = Ratio::from_integer(r1.weight as i64) - slope * x1;
-                (slope, offset)
-            })
-        });
-        let fit_holds = fit.is_some_and(|(s, o)| {
+        let printed = (Ratio::from_integer(pa), Ratio::from_integer(pb));
+        let fits_printed = |k: usize| {
             results
                 .iter()
-                .all(|r| s * Ratio::from_integer((r.n * r.m) as i64) + o == Ratio::from_integer(r.weight as i64))
-        });
+                .all(|r| r.weight[k] as i64 == pa * (r.n * r.m) as i64 + pb)
+        };
+        let (xor_law, xnor_law) = (dc_law(&results, 0), dc_law(&results, 1));
+        let law = |l: Option<(Ratio<i64>, Ratio<i64>)>| match l {
+            Some((s, o)) => format!("|C_00| = {}", affine(s, o)),
+            None => "no affine law in mn".to_string(),
+        };
+        // How the printed law relates to the XNOR one: a common factor, if there is one.
+        let factor = xnor_law
+            .filter(|(s, _)| *s != Ratio::from_integer(0))
+            .and_then(|(s, o)| Some(printed.0 / s).filter(|k| printed.1 == *k * o));
         let ev = vec![
             format!("all {} pairs of flat sequences with lengths in {lengths:?}", results.len()),
             format!(
-                "AC-AC, DC-AC and AC-DC squared magnitudes equal (n+1)(m+1)/{q}, (m+1)/{q}, (n+1)/{q} exactly: {}",
+                "XOR product: AC-AC, DC-AC and AC-DC squared magnitudes equal (n+1)(m+1)/{q}, (m+1)/{q}, (n+1)/{q} exactly: {}; XNOR product (the complement): the same for every pair {xnor_ac}",
                 if ac_fail.is_empty() {
                     "every pair".to_string()
                 } else {
@@ -109,11 +132,12 @@ impl Check for Xor2dFlat {
                 }
             ),
             format!(
-                "DC term |C_00| (the number of ones): equals the printed {pa} mn + {pb} for every pair: {dc_printed}; exact fit over all pairs: {}",
-                match fit {
-                    Some((s, o)) if fit_holds => format!("|C_00| = {}", affine(s, o)),
-                    _ => "no affine law in mn".to_string(),
-                }
+                "DC term |C_00| (the number of ones): XOR {} (the printed {} for every pair: {}), XNOR {} (printed: {})",
+                law(xor_law),
+                affine(printed.0, printed.1),
+                fits_printed(0),
+                law(xnor_law),
+                fits_printed(1)
             ),
         ];
         let outcome = if !ac_fail.is_empty() {
@@ -122,24 +146,31 @@ impl Check for Xor2dFlat {
                 format!("a stated AC magnitude is wrong for {} pairs", ac_fail.len()),
             )
             .with_correction(format!("pairs {ac_fail:?}"))
-        } else if dc_printed {
+        } else if fits_printed(0) {
             Outcome::new(
                 Verdict::Holds,
                 format!("every stated magnitude exact for all {} pairs", results.len()),
             )
-        } else if let (Some((s, o)), true) = (fit, fit_holds) {
+        } else if let (Some((s, o)), Some((xs, xo))) = (xor_law, xnor_law) {
+            let relation = match factor {
+                Some(k) => format!("; the printed value is {k} times the XNOR one"),
+                None => String::new(),
+            };
             Outcome::new(
                 Verdict::HoldsCorrected,
                 format!(
-                    "AC magnitudes exact as stated for all {} pairs; the DC magnitude is {}",
+                    "AC magnitudes exact as stated for all {} pairs; the DC magnitude is {} for the XOR product ({} for XNOR), not {}",
                     results.len(),
-                    affine(s, o)
+                    affine(s, o),
+                    affine(xs, xo),
+                    affine(printed.0, printed.1)
                 ),
             )
             .with_correction(format!(
-                "the DC-DC term is |C_00| = {} (the number of ones) for every pair, not {} as printed",
+                "the DC-DC term (the number of ones) is |C_00| = {} for the XOR product and {} for the XNOR product (its complement, with the same AC magnitudes), for every pair; the printed {} fits neither{relation}",
                 affine(s, o),
-                affine(Ratio::from_integer(pa), Ratio::from_integer(pb))
+                affine(xs, xo),
+                affine(printed.0, printed.1)
             ))
         } else {
             Outcome::new(
@@ -147,7 +178,7 @@ impl Check for Xor2dFlat {
                 format!(
                     "the DC magnitude of the {} pairs follows neither the printed {} nor an affine law in mn",
                     results.len(),
-                    affine(Ratio::from_integer(pa), Ratio::from_integer(pb))
+                    affine(printed.0, printed.1)
                 ),
             )
         };
