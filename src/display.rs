@@ -24,14 +24,36 @@ pub fn num(x: f64) -> String {
 /// A float with ten digits after the point, in plain decimal for `1e-4 <= |x| < 1e6` (and
 /// zero) and in scientific notation otherwise (`3.0000000000e41`, not 42 digits).
 pub fn ten(x: f64) -> String {
+    fixed(x, 10)
+}
+
+/// A float with `digits` digits after the point, in plain decimal for `1e-4 <= |x| < 1e6` (and
+/// zero) and in scientific notation otherwise, so that `1e-300` is not printed as `0.000000000`.
+pub fn fixed(x: f64, digits: usize) -> String {
     let a = x.abs();
     if !x.is_finite() {
         num(x)
     } else if a == 0.0 || (1e-4..1e6).contains(&a) {
-        format!("{x:.10}")
+        format!("{x:.digits$}")
     } else {
-        format!("{x:.10e}")
+        format!("{x:.digits$e}")
     }
+}
+
+/// A parser's message for a person: every line cut to at most 240 characters (a TOML error
+/// quotes the offending line, which may be a 200 KB array).
+pub fn clip_lines(msg: &str) -> String {
+    msg.lines()
+        .map(|l| {
+            if l.chars().count() > 240 {
+                let head: String = l.chars().take(240).collect();
+                format!("{head} ... ({} characters in all)", l.chars().count())
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 #[cfg(test)]

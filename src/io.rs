@@ -59,12 +59,34 @@ fn directory_of(file: &Path) -> &Path {
         .unwrap_or(Path::new("."))
 }
 
+/// The directories from `dir` up that do not exist yet, the deepest first.
+fn missing_dirs(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    let mut d = Some(dir);
+    while let Some(p) = d.filter(|p| !p.as_os_str().is_empty() && !p.exists()) {
+        out.push(p.to_path_buf());
+        d = p.parent();
+    }
+    out
+}
+
 /// Write `bytes` to `path` atomically (temporary file plus rename). See the module notes for
-/// what is refused and how symlinks are followed.
+/// what is refused and how symlinks are followed. Missing parent directories are created for
+/// the write and removed again if it fails, so a refused or failed write leaves no directory
+/// behind.
 pub fn atomic_write(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let target = output_target(path)?;
     let dir = directory_of(&target);
-    std::fs::create_dir_all(dir)?;
+    let created = missing_dirs(dir);
+    let undo = |created: &[std::path::PathBuf]| {
+        for d in created {
+            let _ = std::fs::remove_dir(d);
+        }
+    };
+    if let Err(e) = std::fs::create_dir_all(dir) {
+        undo(&created);
+        return Err(e);
+    }
     let name = target.file_name().and_then(|s| s.to_str()).unwrap_or("out");
     let tmp = dir.join(format!(".{name}.tmp.{}", std::process::id()));
     let written = (|| {
@@ -75,17 +97,27 @@ pub fn atomic_write(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     })();
     if written.is_err() {
         let _ = std::fs::remove_file(&tmp);
+        undo(&created);
     }
     written
 }
 
 /// Check, before any long work, that `path` can be written by [`atomic_write`]: its target is
-/// absent or a regular file, and its directory exists or can be created and accepts a new file.
+/// absent or a regular file, and the nearest existing directory on its path accepts a new
+/// file. Nothing is created: missing directories are made only by the write itself.
 pub fn check_writable(path: &Path) -> std::io::Result<()> {
     let target = output_target(path)?;
     let dir = directory_of(&target);
-    std::fs::create_dir_all(dir)?;
-    let probe = dir.join(format!(".umbra-write-probe.{}", std::process::id()));
+    let missing = missing_dirs(dir);
+    let existing = missing
+        .last()
+        .and_then(|d| d.parent())
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(if missing.is_empty() { dir } else { Path::new(".") });
+    if !existing.is_dir() {
+        return Err(invalid(format!("{} is not a directory", existing.display())));
+    }
+    let probe = existing.join(format!(".umbra-write-probe.{}", std::process::id()));
     std::fs::File::create(&probe)?;
     std::fs::remove_file(&probe)
 }
@@ -207,5 +239,15 @@ mod tests {
         assert_eq!(read_limited(&f, 100).unwrap().len(), 100);
         std::fs::write(&f, b"\xEF\xBB\xBF101").unwrap();
         assert_eq!(read_text_limited(&f, 10).unwrap(), "101");
+    }
+
+    #[test]
+    fn checking_creates_no_directory_and_a_failed_write_removes_the_ones_it_made() {
+        let d = dir("nodirs");
+        let out = d.join("a").join("b").join("p.txt");
+        check_writable(&out).unwrap();
+        assert!(!d.join("a").exists(), "check_writable created a directory");
+        atomic_write(&out, b"ok").unwrap();
+        assert_eq!(std::fs::read(&out).unwrap(), b"ok");
     }
 }

@@ -28,6 +28,16 @@ fn json(args: &[&str]) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
+/// `[Li2(-c beta) - Li2(-c)] / (ln(1/beta) ln 2)` at 320 bits: the correlated flat limit.
+fn flat_correlated_reference(r: &mut Reference, c: f64, b: f64) -> f64 {
+    let cb = r.mul(&r.num(c), &r.num(b)).neg();
+    let (l1, l2) = (r.li2_big(&cb), r.li2(-c));
+    let l = r.ln(&r.num(b)).neg();
+    let ln2 = r.ln2();
+    let v = r.div(&r.sub(&l1, &l2), &r.mul(&l, &ln2));
+    r.to_f64(&v)
+}
+
 // --- The defects, each at its reported point -------------------------------------------------
 
 #[test]
@@ -121,14 +131,7 @@ fn the_correlated_flat_limit_does_not_overflow_at_huge_c() {
     // Just above the old branch switch (`--theta 4e12 --beta 0.999`), against the reference.
     let mut r = Reference::new();
     let (c, b) = (1e12, 0.999);
-    let want = {
-        let cb = r.mul(&r.num(c), &r.num(b)).neg();
-        let (l1, l2) = (r.li2_big(&cb), r.li2(-c));
-        let l = r.ln(&r.num(b)).neg();
-        let ln2 = r.ln2();
-        let v = r.div(&r.sub(&l1, &l2), &r.mul(&l, &ln2));
-        r.to_f64(&v)
-    };
+    let want = flat_correlated_reference(&mut r, c, b);
     assert!(rel(limits::flat_correlated_per_pixel(c, b), want) < 2e-15);
 }
 
@@ -202,14 +205,7 @@ proptest! {
     fn flat_correlated_limit_within_its_documented_bound(e in -12.0f64..300.0, b in 1e-9f64..(1.0 - 1e-9)) {
         let c = 10f64.powf(e);
         let mut r = Reference::new();
-        let want = {
-            let cb = r.mul(&r.num(c), &r.num(b)).neg();
-            let (l1, l2) = (r.li2_big(&cb), r.li2(-c));
-            let l = r.ln(&r.num(b)).neg();
-            let ln2 = r.ln2();
-            let v = r.div(&r.sub(&l1, &l2), &r.mul(&l, &ln2));
-            r.to_f64(&v)
-        };
+        let want = flat_correlated_reference(&mut r, c, b);
         prop_assert!(rel(limits::flat_correlated_per_pixel(c, b), want) <= 2e-15, "c = {}, beta = {}", c, b);
     }
 
@@ -326,4 +322,39 @@ proptest! {
         };
         prop_assert!(rel(prior.z(), want) <= 2e-15, "beta = {}", beta);
     }
+}
+
+/// Issue 20: the correlated flat limit lost 3.7e-14 relative for c about 2-100 with beta below
+/// 1e-3 (theta 7, p 1/2, beta 1e-9: 0.09021699303948627 against 0.090216993039482948), where
+/// the integrand's argument crosses 1; the uniform property test rarely drew such a beta. A
+/// log-spaced grid over that region, and the reported point from the command line.
+#[test]
+fn correlated_flat_limit_where_the_argument_crosses_one() {
+    let mut worst = (0.0f64, 0.0, 0.0);
+    for i in 0..12 {
+        for k in 0..7 {
+            let c = 10f64.powf(0.01 + 3.0 * i as f64 / 11.0);
+            let b = 10f64.powf(-9.0 + k as f64);
+            let mut r = Reference::new();
+            let want = flat_correlated_reference(&mut r, c, b);
+            let e = rel(limits::flat_correlated_per_pixel(c, b), want);
+            if e > worst.0 {
+                worst = (e, c, b);
+            }
+        }
+    }
+    assert!(
+        worst.0 <= 2e-15,
+        "worst {:.2e} at c = {}, beta = {}",
+        worst.0,
+        worst.1,
+        worst.2
+    );
+    let v = json(&[
+        "limit", "flat", "--theta", "7", "--p", "0.5", "--beta", "1e-9", "--json",
+    ]);
+    assert!(
+        rel(v["mi_bits"].as_f64().unwrap(), 0.090_216_993_039_482_948) < 2e-15,
+        "{v}"
+    );
 }

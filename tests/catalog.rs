@@ -521,3 +521,18 @@ fn empty_and_unbounded_claim_ranges_are_refused_before_anything_runs() {
         assert!(e.to_string().contains(says), "{id}: {e}");
     }
 }
+
+/// Issue 20: a claim file's bad `expected` names the accepted verdicts (an untagged enum's
+/// message named none), and a huge offending line is not echoed whole.
+#[test]
+fn claim_file_messages_name_what_is_accepted_and_stay_short() {
+    let text = format!("id = \"a\"\n{HEAD}expected = \"holdz\"\n[tiers.quick]\n[tiers.full]\n");
+    let dir = write_dir("expected-word", &[("a.toml", &text)]);
+    let e = load_catalog(&dir).unwrap_err().to_string();
+    assert!(e.contains("holds-corrected") && e.contains("holdz"), "{e}");
+    let deep = format!("{}1{}", "[".repeat(100_000), "]".repeat(100_000));
+    let text = format!("id = \"a\"\n{HEAD}x = {deep}\n[tiers.quick]\n[tiers.full]\n");
+    let dir = write_dir("deep", &[("a.toml", &text)]);
+    let e = load_catalog(&dir).unwrap_err().to_string();
+    assert!(e.len() < 2000, "{} characters", e.len());
+}

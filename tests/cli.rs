@@ -199,3 +199,141 @@ fn mi_of_masks_with_exact_spectral_zeros_is_exact_at_huge_snr() {
         assert!((bits - want).abs() < 0.05, "{args:?}: {bits} against {want}");
     }
 }
+
+/// Issue 20: an output path's missing directories are created only when the write succeeds;
+/// a refused run leaves none behind (a `--checkpoint /nonexistent/dir/cp.json` once created a
+/// directory at the filesystem root).
+#[test]
+fn a_refused_run_creates_no_output_directory() {
+    let base = std::env::temp_dir().join(format!("umbra-nodir-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    std::fs::create_dir_all(&base).unwrap();
+    let out = base.join("a").join("b").join("p.npy");
+    // n = 8 is not a Paley length: refused after the output path was checked.
+    let (code, _, err) = umbra(&["construct", "paley", "8", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        !base.join("a").exists(),
+        "a refused run created {}",
+        base.join("a").display()
+    );
+    let (code, _, err) = umbra(&["construct", "paley", "7", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.is_file());
+}
+
+/// Issue 20: `--help` and `--version` into a full device fail with exit code 2; `--shard`
+/// beyond what `maxdet merge` accepts is refused by `search` too.
+#[test]
+fn help_to_a_full_device_fails_and_shard_limits_agree() {
+    if std::path::Path::new("/dev/full").exists() {
+        for args in [["--help"], ["--version"]] {
+            let f = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+            let st = std::process::Command::new(env!("CARGO_BIN_EXE_umbra"))
+                .args(args)
+                .stdout(f)
+                .status()
+                .unwrap();
+            assert_eq!(st.code(), Some(2), "{args:?}");
+        }
+    }
+    let (code, _, err) = umbra(&["maxdet", "search", "--n", "12", "--shard", "1/1048577"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("1048576"), "{err}");
+}
+
+/// Issue 20: `simulate` printed `MI inf bits` when sigma^2 underflowed (w = 1e-310) while
+/// `mi` gives a finite value for the same mask and conditions; and a tiled mask with exact
+/// spectral zeros at huge theta reported an expected MSE 10^8 below its empirical one.
+#[test]
+fn simulate_mi_stays_finite_and_exact_zeros_carry_no_gain() {
+    let dir = std::env::temp_dir().join(format!("umbra-sim-tiny-w-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = |w: &str, theta: &str, seq: &str| {
+        format!(
+            "[geometry]\ndistance = 1000.0\ndepth = 0.5\n\n[occluder]\nkind = \"seq\"\nseq = \"{seq}\"\nrepeat = true\n\n[scene]\nprior = \"iid\"\n\n[noise]\nw = {w}\ntheta = {theta}\n\n[run]\nn = {}\nseed = 1\nsamples = 4\n",
+            seq.len()
+        )
+    };
+    let f = dir.join("tiny.toml");
+    std::fs::write(&f, scene("1e-310", "1.0", "1110100")).unwrap();
+    let (code, out, err) = umbra(&["simulate", f.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let mi = v["report"]["mi_bits"].as_f64().unwrap_or_else(|| panic!("{out}"));
+    assert!(mi.is_finite() && mi > 0.0, "{out}");
+    let f = dir.join("tiled.toml");
+    std::fs::write(&f, scene("1.0", "1e40", "111010011101001110100")).unwrap();
+    let (code, out, err) = umbra(&["simulate", f.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let r = &v["report"];
+    let (exp, emp) = (
+        r["expected_mse_per_pixel"].as_f64().unwrap(),
+        r["mse_per_pixel"][0].as_f64().unwrap(),
+    );
+    assert!((emp / exp).ln().abs() < 2.0, "expected {exp}, empirical {emp}: {out}");
+}
+
+/// Issue 20: finite limits that were refused: the total form of the on-off limit at W = 0
+/// (the supremum theta / (J ln 2) as p -> 0) and the total flat limit under a correlated prior
+/// (log2(1 + gamma/4) + (gamma/4) m / ln 2, m = (1 - beta)/ln(1/beta)); and p*'s sqrt(W/J)
+/// approximation at W = 1e-300, J = 1e300 (was printed as 0).
+#[test]
+fn finite_limits_are_computed_not_refused() {
+    let get = |args: &[&str]| -> serde_json::Value {
+        let (code, out, err) = umbra(args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        serde_json::from_str(&out).unwrap()
+    };
+    let v = get(&[
+        "limit",
+        "onoff",
+        "--normalisation",
+        "total",
+        "--w",
+        "0",
+        "--j",
+        "1",
+        "--theta",
+        "10",
+        "--json",
+    ]);
+    let want = 10.0 / std::f64::consts::LN_2;
+    assert!((v["mi_bits"].as_f64().unwrap() - want).abs() < 1e-12 * want, "{v}");
+    assert!(v["gamma_p"].is_null(), "{v}");
+    let v = get(&[
+        "limit",
+        "flat",
+        "--normalisation",
+        "total",
+        "--beta",
+        "0.5",
+        "--theta",
+        "10",
+        "--json",
+    ]);
+    let m = 0.5 / 2f64.ln();
+    let want = (1.0f64 + 2.5).log2() + 2.5 * m / std::f64::consts::LN_2;
+    assert!((v["mi_bits"].as_f64().unwrap() - want).abs() < 1e-12 * want, "{v}");
+    let v = get(&["pstar", "--w", "1e-300", "--j", "1e300", "--json"]);
+    let a = &v["approximations"][1];
+    assert_eq!(a["applies"], serde_json::json!(true), "{v}");
+    let got = a["value"].as_f64().unwrap();
+    assert!((got / 1e-300 - 1.0).abs() < 1e-12, "{v}");
+}
+
+/// Issue 20: at theta near 1e-300 intermediate values went subnormal (0.57% error in the on-off
+/// correlated limit, 3.1e-7 in mse_total): the range is refused with a message naming theta and
+/// what to do.
+#[test]
+fn subnormal_theta_is_refused_with_the_remedy() {
+    for args in [
+        vec!["limit", "onoff", "--theta", "1e-300", "--beta", "0.5"],
+        vec!["mi", "--seq", "1110100", "--theta", "1e-300"],
+    ] {
+        let (code, _, err) = umbra(&args);
+        assert_eq!(code, 2, "{args:?}");
+        assert!(err.contains("theta") && err.contains("1e-200"), "{args:?}: {err}");
+    }
+}

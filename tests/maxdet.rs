@@ -194,3 +194,43 @@ fn plus_minus_one_maxima_match_oeis_a215723() {
         assert_eq!(r.best_pm.unwrap().value, A215723[n - 1], "n = {n}");
     }
 }
+
+/// Issue 20: a resumed search trusts nothing in its checkpoint that it can check: a partial
+/// best value its row does not have, a `done` list that does not match the partial count, an
+/// inner `n` that differs from the run's.
+#[test]
+fn a_tampered_checkpoint_is_refused_on_resume() {
+    let n = 13;
+    let dir = std::env::temp_dir().join(format!("umbra-maxdet-tamper-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cp = dir.join("cp.json");
+    let _ = std::fs::remove_file(&cp);
+    let opts = SearchOptions {
+        checkpoint: Some(cp.clone()),
+        checkpoint_every: 0.0,
+        ..SearchOptions::new(n)
+    };
+    search(&opts, &|_, _| {}).unwrap();
+    let good: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&cp).unwrap()).unwrap();
+    type Edit = Box<dyn Fn(&mut serde_json::Value)>;
+    let edits: Vec<(&str, Edit)> = vec![
+        (
+            "partial best value",
+            Box::new(|v| v["partial"]["best01"]["value"] = serde_json::json!("123456789")),
+        ),
+        (
+            "done list short",
+            Box::new(|v| {
+                v["done"].as_array_mut().unwrap().pop();
+            }),
+        ),
+        ("inner n", Box::new(|v| v["partial"]["n"] = serde_json::json!(12))),
+    ];
+    for (label, edit) in edits {
+        let mut v = good.clone();
+        edit(&mut v);
+        std::fs::write(&cp, v.to_string()).unwrap();
+        let e = search(&opts, &|_, _| {}).unwrap_err().to_string();
+        assert!(e.contains("delete it"), "{label}: {e}");
+    }
+}

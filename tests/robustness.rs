@@ -353,6 +353,35 @@ fn a_garbage_checkpoint_is_refused_not_overwritten() {
     );
 }
 
+/// Issue 20: a resumed simulate trusted every saved sample error after the first, and more
+/// samples than the scene asks for.
+#[test]
+fn a_tampered_simulate_checkpoint_is_refused() {
+    let d = scratch("cptamper");
+    std::fs::write(
+        d.join("s.toml"),
+        "[occluder]\nkind = \"pinhole\"\n[noise]\nsnr_db = 10\n[run]\nn = 8\nsamples = 4\n",
+    )
+    .unwrap();
+    let (code, _, err) = run_in(&d, &["simulate", "s.toml", "--checkpoint", "cp.json"]);
+    assert_eq!(code, 0, "{err}");
+    let good: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("cp.json")).unwrap()).unwrap();
+    for label in ["last error edited", "more samples"] {
+        let mut v = good.clone();
+        let errs = v["errors"].as_array_mut().unwrap();
+        if label == "more samples" {
+            errs.push(serde_json::json!(0.5));
+        } else {
+            let last = errs.len() - 1;
+            errs[last] = serde_json::json!(errs[last].as_f64().unwrap() * 0.5);
+        }
+        std::fs::write(d.join("cp.json"), v.to_string()).unwrap();
+        let (code, _, err) = run_in(&d, &["simulate", "s.toml", "--checkpoint", "cp.json"]);
+        assert_eq!(code, 2, "{label}: {err}");
+        assert!(err.contains("delete it"), "{label}: {err}");
+    }
+}
+
 #[test]
 fn a_checkpoint_from_a_changed_mask_file_names_the_change() {
     let d = scratch("cpmask");
@@ -405,6 +434,31 @@ fn maxdet_merge_validates_every_field() {
         (
             "row changed",
             Box::new(|v| v["best01"]["row"][0] = serde_json::json!(1 - v["best01"]["row"][0].as_u64().unwrap())),
+        ),
+        // Issue 20: fields that were carried into results unchecked.
+        (
+            "complete with chunks left",
+            Box::new(|v| v["chunks_done"] = serde_json::json!(v["chunks"].as_u64().unwrap() - 1)),
+        ),
+        (
+            "classes zeroed",
+            Box::new(|v| v["best01"]["classes"] = serde_json::json!(0)),
+        ),
+        (
+            "classes inflated",
+            Box::new(|v| v["best01"]["classes"] = serde_json::json!(1u64 << 60)),
+        ),
+        (
+            "weights edited",
+            Box::new(|v| v["best01"]["weights"] = serde_json::json!([0])),
+        ),
+        (
+            "weights emptied",
+            Box::new(|v| v["best01"]["weights"] = serde_json::json!([])),
+        ),
+        (
+            "weights searched edited",
+            Box::new(|v| v["weights_searched"] = serde_json::json!([0])),
         ),
     ];
     for (label, edit) in edits {
@@ -711,4 +765,64 @@ fn progress_only_when_watched_or_asked() {
     let (code, _, err) = run_in(&d, &["det", "--row", &row, "--progress"]);
     assert_eq!(code, 0);
     assert!(err.contains("primes"), "asked-for progress: {err:?}");
+}
+
+/// Issue 20: a 389 KB PNG of 20000 x 20000 decoded to 4.6 GB before any check. The size is now
+/// read from the header and refused before decoding; here a PNG whose header declares
+/// 20000 x 20000 pixels and whose data is missing.
+#[test]
+fn a_huge_image_is_refused_from_its_header() {
+    fn crc32(bytes: &[u8]) -> u32 {
+        let mut c = 0xffff_ffffu32;
+        for &b in bytes {
+            c ^= b as u32;
+            for _ in 0..8 {
+                c = if c & 1 != 0 { 0xedb8_8320 ^ (c >> 1) } else { c >> 1 };
+            }
+        }
+        !c
+    }
+    let mut png = b"\x89PNG\r\n\x1a\n".to_vec();
+    let mut ihdr = b"IHDR".to_vec();
+    ihdr.extend(20000u32.to_be_bytes());
+    ihdr.extend(20000u32.to_be_bytes());
+    ihdr.extend([8, 0, 0, 0, 0]);
+    png.extend(13u32.to_be_bytes());
+    png.extend(&ihdr);
+    png.extend(crc32(&ihdr).to_be_bytes());
+    // An empty IDAT and IEND: the header is complete, the pixel data missing.
+    for name in [&b"IDAT"[..], &b"IEND"[..]] {
+        png.extend(0u32.to_be_bytes());
+        png.extend(name);
+        png.extend(crc32(name).to_be_bytes());
+    }
+    let d = scratch("hugepng");
+    std::fs::write(d.join("big.png"), &png).unwrap();
+    std::fs::write(
+        d.join("s.toml"),
+        "[occluder]\nkind = \"pinhole\"\n[scene]\nimage = \"big.png\"\n[noise]\nsnr_db = 10\n[run]\nn = 8\nsamples = 1\n",
+    )
+    .unwrap();
+    let (code, _, err) = run_in(&d, &["simulate", "s.toml"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("20000 x 20000") && err.contains("more than"), "{err}");
+}
+
+/// Issue 20: the 1 GiB dense-operator limit was checked per plane, so an 11 KB scene with 1000
+/// planes reached 8 GB; it is now checked for the stack as a whole.
+#[test]
+fn a_thousand_dense_planes_are_refused_as_a_whole() {
+    let d = scratch("planes");
+    let dists: Vec<String> = (0..1000).map(|i| format!("{:.4}", 1.5 + i as f64 * 0.001)).collect();
+    std::fs::write(
+        d.join("s.toml"),
+        format!(
+            "[geometry]\ndistance = 1.0\ndepth = 0.5\nextra_scene_distances = [{}]\n[occluder]\nkind = \"pinhole\"\n[noise]\nsnr_db = 10\n[run]\nn = 400\nsamples = 1\n",
+            dists.join(", ")
+        ),
+    )
+    .unwrap();
+    let (code, _, err) = run_in(&d, &["simulate", "s.toml"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("dense planes together"), "{err}");
 }

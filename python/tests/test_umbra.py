@@ -579,3 +579,10 @@ def test_huge_masks_are_refused_before_conversion():
     big = np.zeros(2**26 + 1, dtype=np.uint8)
     with pytest.raises(ValueError, match="2\\^26"):
         umbra.mi(big, theta=1.0)
+
+
+def test_a_scene_dict_with_a_bad_run_size_names_the_key():
+    for bad in (-8, 8.0, "8"):
+        scene = {"occluder": {"kind": "pinhole"}, "noise": {"snr_db": 10}, "run": {"n": bad}}
+        with pytest.raises(ValueError, match="run.n"):
+            umbra.simulate(scene)

@@ -92,6 +92,67 @@ pub fn measure<A: Clone>(
     }
 }
 
+/// [`measure`] over a grid that refines itself where the error is largest: after the seed
+/// grid, each of `rounds` rounds adds the 8 neighbours (at `+-h` in `log10` of each coordinate,
+/// `h` halving from `h0` each round, clamped into the domain by `clamp`) of the 4 worst points
+/// so far. The table's maximum is then the maximum over the refined set, not only over the
+/// seed (issue 20: a seed grid that missed the worst region reported 18x too small a maximum).
+#[allow(clippy::too_many_arguments)]
+pub fn measure_adaptive(
+    what: (&str, &str, f64),
+    seed: &[(f64, f64)],
+    (h0, rounds): (f64, usize),
+    clamp: impl Fn((f64, f64)) -> (f64, f64),
+    label: impl Fn(&(f64, f64)) -> String,
+    f: impl Fn(&(f64, f64)) -> f64,
+    mut reference: impl FnMut(&mut Reference, &(f64, f64)) -> f64,
+    r: &mut Reference,
+) -> FunctionTable {
+    let err = |r: &mut Reference, a: &(f64, f64), reference: &mut dyn FnMut(&mut Reference, &(f64, f64)) -> f64| {
+        let (v, want) = (f(a), reference(r, a));
+        let e = if want == 0.0 {
+            v.abs()
+        } else {
+            ((v - want) / want).abs()
+        };
+        if e.is_nan() {
+            f64::INFINITY
+        } else {
+            e
+        }
+    };
+    let mut pts: Vec<((f64, f64), f64)> = seed.iter().map(|a| (*a, err(r, a, &mut reference))).collect();
+    let mut h = h0;
+    for _ in 0..rounds {
+        let mut worst: Vec<(f64, f64)> = {
+            let mut by: Vec<&((f64, f64), f64)> = pts.iter().collect();
+            by.sort_by(|a, b| b.1.total_cmp(&a.1));
+            by.iter().take(4).map(|p| p.0).collect()
+        };
+        worst.dedup();
+        for (x, y) in worst {
+            for q in 0..9 {
+                if q == 4 {
+                    continue;
+                }
+                let (i, k) = ((q / 3) as f64 - 1.0, (q % 3) as f64 - 1.0);
+                let a = clamp((x * 10f64.powf(h * i), y * 10f64.powf(h * k)));
+                if !pts.iter().any(|p| p.0 == a) {
+                    let e = err(r, &a, &mut reference);
+                    pts.push((a, e));
+                }
+            }
+        }
+        h /= 2.0;
+    }
+    let args: Vec<(f64, f64)> = pts.iter().map(|p| p.0).collect();
+    let grid = format!(
+        "{}; refined adaptively ({rounds} rounds around the worst points)",
+        what.1
+    );
+    measure((what.0, &grid, what.2), &args, label, f, reference, r)
+}
+
 fn big_log2_1p(r: &mut Reference, x: &Big) -> f64 {
     let one = r.num(1.0);
     let s = r.add(&one, x);
@@ -469,20 +530,43 @@ pub fn tables_with(quick: bool, progress: &mut dyn FnMut(usize, &str)) -> Vec<Fu
         ),
     );
 
-    // Correlated flat limit: c from 1e-12 to 1e300, beta from 1e-9 to 1 - 1e-9.
-    let betas = [1e-9, 1e-3, 0.1, 0.3678, 0.3679, 0.5, 0.9, 0.999, 0.999999, 1.0 - 1e-9];
-    let cs = logspace(-12.0, 300.0, 10 * k);
-    let cb: Vec<(f64, f64)> = cs.iter().flat_map(|&c| betas.iter().map(move |&b| (c, b))).collect();
+    // Correlated flat limit: c from 1e-12 to 1e300, beta from 1e-9 to 1 - 1e-9, with every
+    // branch switch of the implementation seeded: ln(1/beta) = 1, c = 1, and c beta = 1 (where
+    // the integrand's argument starts to cross 1), then refined around the worst points.
+    let betas = [
+        1e-9,
+        1e-6,
+        1e-3,
+        0.1,
+        0.3678,
+        0.3679,
+        0.5,
+        0.9,
+        0.999,
+        0.999999,
+        1.0 - 1e-9,
+    ];
+    let mut cs = logspace(-12.0, 300.0, 10 * k);
+    cs.extend(logspace(0.0, 3.0, 7 * k));
+    cs.extend([1.0 - 1e-12, 1.0, 1.0 + 1e-12]);
+    let mut cb: Vec<(f64, f64)> = cs.iter().flat_map(|&c| betas.iter().map(move |&b| (c, b))).collect();
+    for &b in &betas {
+        for f in [1.0 - 1e-9, 1.0, 1.0 + 1e-9] {
+            cb.push((f / b, b));
+        }
+    }
     step(
         &mut out,
         progress,
-        measure(
+        measure_adaptive(
             (
                 "info::limits::flat_correlated_per_pixel",
-                "c in [1e-12, 1e300] x beta in [1e-9, 1 - 1e-9], both sides of ln(1/beta) = 1",
+                "c in [1e-12, 1e300] x beta in [1e-9, 1 - 1e-9], both sides of ln(1/beta) = 1, c = 1 and c beta = 1",
                 2e-15,
             ),
             &cb,
+            (0.5, 6 * k),
+            |(c, b)| (c.clamp(1e-12, 1e300), b.clamp(1e-9, 1.0 - 1e-9)),
             |(c, b)| format!("c = {c:.1e}, beta = {b}"),
             |&(c, b)| limits::flat_correlated_per_pixel(c, b),
             |r, &(c, b)| {
@@ -503,18 +587,20 @@ pub fn tables_with(quick: bool, progress: &mut dyn FnMut(usize, &str)) -> Vec<Fu
     // accuracy statement; the documented bound is the tolerance it is called with).
     let cb2: Vec<(f64, f64)> = logspace(-12.0, 12.0, 5 * k)
         .into_iter()
-        .flat_map(|c| [1e-9, 0.1, 0.9, 0.999].into_iter().map(move |b| (c, b)))
+        .flat_map(|c| [1e-9, 1e-4, 0.1, 0.9, 0.999].into_iter().map(move |b| (c, b)))
         .collect();
     step(
         &mut out,
         progress,
-        measure(
+        measure_adaptive(
             (
                 "info::limits::onoff_correlated_per_pixel",
-                "c in [1e-12, 1e12] x beta in {1e-9, 0.1, 0.9, 0.999}",
+                "c in [1e-12, 1e12] x beta in {1e-9, 1e-4, 0.1, 0.9, 0.999}",
                 1e-15,
             ),
             &cb2,
+            (0.5, 4 * k),
+            |(c, b)| (c.clamp(1e-12, 1e12), b.clamp(1e-9, 0.999)),
             |(c, b)| format!("c = {c:.1e}, beta = {b}"),
             |&(c, b)| limits::onoff_correlated_per_pixel(c, b).map_or(f64::NAN, |q| q.value),
             |r, &(c, b)| {

@@ -210,7 +210,11 @@ pub fn limit(aperture: &str, cond: &Conditions, p: Option<f64>, n: usize) -> Res
     // (value, form, quadrature error estimate).
     let (value, form, error) = match (aperture, beta, total) {
         ("flat", None, false) => (limits::flat_per_pixel(p, gp), "lim I/n = log2(1 + p(1-p) gamma_p)", None),
-        ("flat", None, true) => (limits::flat_total(p, gp), "lim I = log2(1 + p^2 gamma_p) + p(1-p) gamma_p / ln 2", None),
+        ("flat" | "onoff", _, true) => (
+            limits::parseval_total(p, theta, &model.noise, &model.prior),
+            "lim I = log2(1 + p^2 gamma_p) + p(1-p) gamma_p m / ln 2, m the prior's AC mean (1 IID; (1-beta)/(Z ln(1/beta)) exponential decay)",
+            None,
+        ),
         ("flat", Some(b), false) => (
             limits::flat_correlated_per_pixel(p * (1.0 - p) * gp / z, b),
             "lim I/n = [Li2(-c beta) - Li2(-c)]/(ln(1/beta) ln 2)",
@@ -221,7 +225,6 @@ pub fn limit(aperture: &str, cond: &Conditions, p: Option<f64>, n: usize) -> Res
             let r = limits::onoff_correlated_per_pixel(c_onoff / z, b)?;
             (r.value, "lim I/n = int_0^1 E log2(1 + c beta^u E) du (quadrature)", Some(r.error))
         }
-        ("onoff", None, true) => (limits::flat_total(p, gp), "lim I = log2(1 + p^2 gamma_p) + p(1-p) gamma_p / ln 2", None),
         ("uniform", None, false) => (limits::uniform_per_pixel(model.noise.gamma(theta, 0.5)), "lim I/n = E log2(1 + gamma E / 12)", None),
         ("uniform", None, true) => (limits::uniform_total(model.noise.gamma(theta, 0.5)), "lim I = log2(1 + gamma/4) + gamma/(12 ln 2)", None),
         ("pinhole", None, true) => (limits::pinhole_total(n, theta, w, j), "I = n log2(1 + theta/(n(nW + J))) (exact)", None),
@@ -243,11 +246,13 @@ pub fn limit(aperture: &str, cond: &Conditions, p: Option<f64>, n: usize) -> Res
     }
     // p and gamma_p are shown only for the apertures whose formulas use them.
     let uses_p = matches!(aperture, "flat" | "onoff");
+    // gamma_p is infinite at p = 0 with W = 0 (the supremum the note explains): not shown.
     let gamma_shown = match aperture {
         "flat" | "onoff" => Some(gp),
         "uniform" => Some(model.noise.gamma(theta, 0.5)),
         _ => None,
-    };
+    }
+    .filter(|g| g.is_finite());
     let note = (aperture == "onoff" && w == 0.0 && !p_given).then(|| {
         "W = 0: p* = 0 is a supremum, approached as p -> 0; the value is the limit there (c = theta/J)".to_string()
     });
@@ -306,8 +311,8 @@ pub fn pstar(w: f64, j: f64) -> Result<PstarReport, ApiError> {
         form,
         applies_when,
         applies,
-        value: applies.then_some(v),
-        value_outside_range: (!applies).then_some(v),
+        value: (applies && v.is_finite()).then_some(v),
+        value_outside_range: (!applies && v.is_finite()).then_some(v),
     };
     Ok(PstarReport {
         w,

@@ -42,13 +42,41 @@ pub struct Claim {
 }
 
 /// The expected verdict: one for the claim, or one per reading (by reading name).
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Eq)]
+#[derive(Debug, Clone, Serialize, PartialEq, Eq)]
 #[serde(untagged)]
 pub enum Expected {
     /// The combined verdict.
     All(Verdict),
     /// The verdict of each reading.
     PerReading(BTreeMap<String, Verdict>),
+}
+
+/// The verdict words a claim file may use.
+const VERDICT_WORDS: &str = "holds, holds-corrected, refuted, supported, open, depends-on-reading";
+
+impl<'de> Deserialize<'de> for Expected {
+    /// A verdict word or a table from reading name to verdict word; anything else is refused
+    /// naming the accepted words (an untagged enum's message names none).
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let word = |v: &toml::Value| -> Result<Verdict, D::Error> {
+            v.as_str()
+                .and_then(|w| Verdict::deserialize(toml::Value::String(w.to_string())).ok())
+                .ok_or_else(|| D::Error::custom(format!("expected: {v} is not a verdict; one of {VERDICT_WORDS}")))
+        };
+        match toml::Value::deserialize(d)? {
+            v @ toml::Value::String(_) => word(&v).map(Expected::All),
+            toml::Value::Table(t) => t
+                .iter()
+                .map(|(k, v)| word(v).map(|w| (k.clone(), w)))
+                .collect::<Result<_, _>>()
+                .map(Expected::PerReading),
+            other => Err(D::Error::custom(format!(
+                "expected: a {} is not accepted; give a verdict ({VERDICT_WORDS}) or a table from reading name to verdict",
+                other.type_str()
+            ))),
+        }
+    }
 }
 
 /// A declared constant or threshold: its value and why it has that value.
@@ -349,7 +377,7 @@ pub fn load_catalog(dir: &Path) -> Result<Vec<Claim>, ClaimError> {
 pub fn parse_claim(file: &str, stem: &str, text: &str) -> Result<Claim, ClaimError> {
     let claim: Claim = toml::from_str(text).map_err(|e| ClaimError::Parse {
         file: file.to_string(),
-        message: e.to_string(),
+        message: crate::display::clip_lines(&e.to_string()),
     })?;
     if claim.id != stem {
         return Err(ClaimError::Parse {

@@ -235,7 +235,12 @@ pub fn limit(a: LimitArgs) -> i32 {
         return print_json(&r);
     }
     let params = match (r.p, r.gamma_p) {
-        (Some(p), Some(g)) => format!(" (p = {p:.6}, gamma_p = {})", umbra::display::num(g)),
+        (Some(p), Some(g)) => format!(
+            " (p = {}, gamma_p = {})",
+            umbra::display::fixed(p, 6),
+            umbra::display::num(g)
+        ),
+        (Some(p), None) => format!(" (p = {})", umbra::display::fixed(p, 6)),
         (None, Some(g)) => format!(" (gamma = {})", umbra::display::num(g)),
         _ => String::new(),
     };
@@ -285,12 +290,12 @@ pub fn pstar(a: PstarArgs) -> i32 {
     let show = |x: &umbra::api::info::PstarApproximation| {
         x.value
             .map_or(format!("not applicable unless {}", x.applies_when), |v| {
-                format!("{v:.9}")
+                umbra::display::fixed(v, 9)
             })
     };
     outln!(
-        "p* = {:.9}   (W >> J: 1/2 - J/(8W) = {}; J >> W: sqrt(W/J) = {})",
-        r.p,
+        "p* = {}   (W >> J: 1/2 - J/(8W) = {}; J >> W: sqrt(W/J) = {})",
+        umbra::display::fixed(r.p, 9),
         show(&r.approximations[0]),
         show(&r.approximations[1])
     );

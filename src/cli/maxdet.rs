@@ -70,8 +70,11 @@ fn parse_shard(s: &str) -> Result<(usize, usize), String> {
             .parse()
             .map_err(|_| format!("--shard {s:?}: N is not a number"))?,
     );
-    if n == 0 || k == 0 || k > n {
-        return Err(format!("--shard {s:?}: need 1 <= K <= N"));
+    let most = umbra::maxdet::checkpoint::MAX_SHARDS;
+    if n == 0 || k == 0 || k > n || n > most {
+        return Err(format!(
+            "--shard {s:?}: need 1 <= K <= N <= {most} (merge accepts no more shards)"
+        ));
     }
     Ok((k, n))
 }
@@ -211,6 +214,13 @@ fn table(to: usize, greedy_to: usize, restarts: usize, random: usize, sat_to: us
     if restarts == 0 || random == 0 {
         return fail(format!(
             "--restarts {restarts}, --random {random}: each must be at least 1 (a mean of no runs is undefined)"
+        ));
+    }
+    // Each run is a greedy search; the table's means are over at most this many per n.
+    const MAX_RUNS: usize = 1_000_000;
+    if restarts > MAX_RUNS || random > MAX_RUNS {
+        return fail(format!(
+            "--restarts {restarts}, --random {random}: each must be at most {MAX_RUNS} (runs per n of the greedy and random rows)"
         ));
     }
     let command = format!(

@@ -115,9 +115,23 @@ pub fn run() -> i32 {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
-            let code = if e.use_stderr() { 2 } else { 0 };
-            let _ = e.print();
-            return code;
+            // --help and --version print to stdout: a write that fails (a full device) is an
+            // error, exit 2, like every other output of umbra.
+            if e.use_stderr() {
+                let _ = e.print();
+                return 2;
+            }
+            use std::io::Write;
+            let text = e.render().to_string();
+            let mut out = std::io::stdout().lock();
+            return match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+                Ok(()) => 0,
+                Err(err) if err.kind() == std::io::ErrorKind::BrokenPipe => 0,
+                Err(err) => {
+                    eprintln!("error: cannot write the help text to standard output: {err}");
+                    2
+                }
+            };
         }
     };
     progress::set_asked(cli.progress);

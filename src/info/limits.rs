@@ -114,7 +114,9 @@ pub fn pstar(w: f64, j: f64) -> Result<f64, InfoError> {
 /// The two approximations of (3.15): `1/2 - J/(8W)` (W >> J) and `sqrt(W/J)` (J >> W). Each
 /// is accurate only at its end: the first to `O((J/W)^2)`, the second to `O(W/J)` relative.
 pub fn pstar_approximations(w: f64, j: f64) -> (f64, f64) {
-    (0.5 - j / w / 8.0, (w / j).sqrt())
+    // sqrt(W)/sqrt(J), not sqrt(W/J): the ratio underflows (W = 1e-300, J = 1e300) where the
+    // quotient of the roots does not.
+    (0.5 - (j / 8.0) / w, w.sqrt() / j.sqrt())
 }
 
 /// `c = p(1-p) gamma_p = p(1-p) theta / (W + pJ)`, the effective SNR of a random on-off mask,
@@ -135,9 +137,13 @@ pub fn onoff_c(p: f64, theta: f64, noise: &super::model::Noise) -> f64 {
 /// - `l < 1`: the integral itself by 24-point Gauss-Legendre (the integrand is analytic within
 ///   `|Im u| < pi/l` of `[0, 1]`, so the rule is exact to rounding); the difference quotient of
 ///   dilogarithms would lose `1e-16 / l`;
-/// - `l >= 1`, `c > 1`: the inversion `Li2(-x) = -pi^2/6 - ln^2(x)/2 - Li2(-1/x)` turns the
-///   quotient into `ln c - l/2 - [Li2(-1/(c beta)) - Li2(-1/c)] / l`, free of the `ln^2 c`
-///   cancellation;
+/// - `l >= 1`, `c beta >= 1` (the integrand's argument stays above 1): the inversion
+///   `Li2(-x) = -pi^2/6 - ln^2(x)/2 - Li2(-1/x)` turns the quotient into
+///   `ln c - l/2 - [Li2(-1/(c beta)) - Li2(-1/c)] / l`, free of the `ln^2 c` cancellation;
+/// - `l >= 1`, `c > 1 > c beta` (the argument crosses 1): the integral split at the crossing,
+///   `[pi^2/6 + ln^2(c)/2 + Li2(-c beta) + Li2(-1/c)] / l`, every term of moderate size (the
+///   inversion form would cancel `l/2` against the quotient here: 3.7e-14 at c = 1.75,
+///   beta = 1e-9);
 /// - `l >= 1`, `c <= 1`: the quotient as written.
 ///
 /// As `beta -> 1` this is the IID value `log2(1 + c)`. Accuracy (measured, `docs/accuracy.md`):
@@ -147,9 +153,14 @@ pub fn flat_correlated_per_pixel(c: f64, beta: f64) -> f64 {
     if l < 1.0 {
         return super::quad::gauss_legendre(|u| (c * (-l * u).exp()).ln_1p(), 0.0, 1.0, 1) / LN_2;
     }
-    if c > 1.0 {
+    if c > 1.0 && c * beta >= 1.0 {
         let q = (li2(-1.0 / (c * beta)) - li2(-1.0 / c)) / l;
         return (c.ln() - 0.5 * l - q) / LN_2;
+    }
+    if c > 1.0 {
+        let lc = c.ln();
+        let head = std::f64::consts::PI * std::f64::consts::PI / 6.0 + 0.5 * lc * lc;
+        return (head + li2(-1.0 / c) + li2(-c * beta)) / (l * LN_2);
     }
     (li2(-c * beta) - li2(-c)) / (l * LN_2)
 }
@@ -207,9 +218,16 @@ pub fn prior_ac_mean(prior: &super::model::Prior) -> f64 {
 /// mean ([`prior_ac_mean`]). Every AC term is small, so only the mean of the spectrum counts;
 /// the DC term keeps its full value. At `p = 1/2`, IID: (3.11); exponential decay, `Z = 1`:
 /// (3.20).
+///
+/// Written as `p^2 gamma_p = p theta / (W/p + J)` and `p(1-p) gamma_p = `[`onoff_c`] so that it
+/// stays finite as `p -> 0` with `W = 0` (where it tends to `theta m / (J ln 2)`).
 pub fn parseval_total(p: f64, theta: f64, noise: &super::model::Noise, prior: &super::model::Prior) -> f64 {
-    let g = noise.gamma(theta, p);
-    (p * p * g).ln_1p() / LN_2 + p * (1.0 - p) * g * prior_ac_mean(prior) / LN_2
+    let dc = if p == 0.0 {
+        0.0
+    } else {
+        p * theta / (noise.w / p + noise.j)
+    };
+    dc.ln_1p() / LN_2 + onoff_c(p, theta, noise) * prior_ac_mean(prior) / LN_2
 }
 
 /// Finite-`n` prediction of the per-pixel MI from an AC limit: `(n-1)/n` of the AC limit

@@ -179,10 +179,23 @@ pub struct Model {
     pub normalisation: Normalisation,
 }
 
+/// The smallest scene variance a [`Model`] accepts (see [`Model::new`]).
+pub const MIN_THETA: f64 = 1e-200;
+
 impl Model {
-    /// Validated model.
+    /// Validated model. `theta` must lie in [[`MIN_THETA`], finite): below it the scaled scene
+    /// spectrum (`theta / n`, `theta beta^u`) and the SNR terms go subnormal and lose digits
+    /// (0.57% in the correlated on-off limit at `theta = 1e-300`); rescale `theta`, `W` and
+    /// `J` together instead, which leaves every SNR unchanged.
     pub fn new(theta: f64, noise: Noise, prior: Prior, normalisation: Normalisation) -> Result<Model, InfoError> {
         positive("theta", theta)?;
+        if theta < MIN_THETA {
+            return Err(InfoError::Domain {
+                name: "theta",
+                value: theta,
+                accepted: "at least 1e-200 (below it intermediate values go subnormal; scale theta, W and J up together, which leaves every SNR unchanged)",
+            });
+        }
         Ok(Model {
             theta,
             noise,

@@ -124,6 +124,13 @@ pub fn parse_npy_raw(bytes: &[u8]) -> Result<RawArray, MaskError> {
 fn dict_value<'a>(header: &'a str, key: &str) -> Result<&'a str, MaskError> {
     let pat1 = format!("'{key}'");
     let pat2 = format!("\"{key}\"");
+    // A key given twice is ambiguous (numpy's literal_eval keeps the last, a reader that
+    // stops at the first keeps the other): refuse it.
+    if header.matches(&pat1).count() + header.matches(&pat2).count() > 1 {
+        return Err(err(format!(
+            "header gives the '{key}' key more than once: a .npy header names each key once"
+        )));
+    }
     let pos = header
         .find(&pat1)
         .or_else(|| header.find(&pat2))
@@ -276,6 +283,16 @@ pub fn npy_bytes(descr: &str, fortran: bool, shape: &str, data: &[u8]) -> Vec<u8
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_key_given_twice_is_refused() {
+        // numpy keeps the last 'shape' (here (2, 3)); a reader that kept the first would read
+        // a (6,) sequence: the header is ambiguous and refused.
+        let cells = [1u8, 0, 1, 1, 0, 0];
+        let bytes = npy_bytes("|u1", false, "(6,), 'shape': (2, 3)", &cells);
+        let e = parse_npy(&bytes).unwrap_err().to_string();
+        assert!(e.contains("more than once"), "{e}");
+    }
 
     #[test]
     fn reads_every_supported_dtype() {

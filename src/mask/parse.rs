@@ -34,6 +34,18 @@ fn parse_line(line: &str, line_no: usize, row: usize) -> Result<Vec<f64>, MaskEr
             value: c.to_string(),
         });
     }
+    // Between commas or semicolons every field must hold a value: "1,,0,1" is four fields, one
+    // of them missing, not three cells (spaces and tabs may repeat).
+    if line.contains([',', ';']) {
+        for field in line.split([',', ';']) {
+            if field.trim_matches([' ', '\t']).is_empty() {
+                return Err(MaskError::BadToken {
+                    line: line_no,
+                    token: "(an empty field between separators)".into(),
+                });
+            }
+        }
+    }
     line.split([',', ' ', '\t', ';'])
         .filter(|t| !t.is_empty())
         .map(|tok| parse_token(tok, line_no))
@@ -46,6 +58,19 @@ fn parse_token(tok: &str, line_no: usize) -> Result<f64, MaskError> {
         "true" => Ok(1.0),
         "nan" | "+nan" | "-nan" => Ok(f64::NAN),
         t => match t.parse::<f64>() {
+            // A nonzero value that rounds to 0 (1e-400) is refused like one that overflows
+            // (1e400): either would be read as a different number.
+            Ok(x)
+                if x == 0.0
+                    && t.split(['e', 'E'])
+                        .next()
+                        .is_some_and(|m| m.bytes().any(|b| (b'1'..=b'9').contains(&b))) =>
+            {
+                Err(MaskError::BadToken {
+                    line: line_no,
+                    token: tok.to_string(),
+                })
+            }
             Ok(x) if x.is_finite() => Ok(x),
             _ => Err(MaskError::BadToken {
                 line: line_no,
@@ -62,6 +87,19 @@ pub fn parse_text_raw(text: &str) -> Result<RawArray, MaskError> {
         let line = raw.split('#').next().unwrap_or("").trim();
         if line.is_empty() {
             continue;
+        }
+        // Count the line's cells before any is stored: a 476 MiB one-line file once became
+        // 3.3 GB of values before its cell count was refused.
+        let so_far = rows.len() * rows.first().map_or(0, Vec::len);
+        let count = if !line.contains([',', ' ', '\t', ';']) {
+            line.len()
+        } else {
+            line.split([',', ' ', '\t', ';']).filter(|t| !t.is_empty()).count()
+        };
+        if so_far.saturating_add(count) > super::MAX_CELLS {
+            return Err(MaskError::TooLarge {
+                cells: so_far.saturating_add(count),
+            });
         }
         let cells = parse_line(line, i + 1, rows.len())?;
         if let Some(first) = rows.first() {
@@ -137,5 +175,15 @@ mod tests {
         ));
         // 0 with -1 mixes the two alphabets.
         assert!(matches!(parse_text("1 0 -1"), Err(MaskError::BadValue { col: 2, .. })));
+    }
+
+    #[test]
+    fn empty_fields_and_underflowing_values_are_refused() {
+        assert!(parse_text("1,,0,1\n").is_err(), "1,,0,1 is not three cells");
+        assert!(parse_text("1;0;;1\n").is_err());
+        assert!(parse_text("1e-400 1 0\n").is_err(), "1e-400 is not 0");
+        assert!(parse_text("1e400 1 0\n").is_err());
+        assert_eq!(parse_text("1  0\t1\n").unwrap().cells, vec![1, 0, 1]);
+        assert_eq!(parse_text("0e5, 1, 0.0e-400\n").unwrap().cells, vec![0, 1, 0]);
     }
 }

@@ -97,11 +97,8 @@ pub struct ReadOptions {
 }
 
 fn describe_value(x: f64) -> String {
-    if x.is_nan() {
-        "NaN".into()
-    } else {
-        format!("{x}")
-    }
+    // 5e-324 or 1e300 stay short (not hundreds of digits); NaN by name.
+    crate::display::num(x)
 }
 
 /// Decide how a raw array is a 0/1 mask; see the module documentation for the rules.

@@ -88,6 +88,19 @@ pub fn validate_part(p: &SearchResult) -> Result<(), SearchError> {
     if p.chunks_done > p.chunks {
         return Err(bad(format!("{} of {} chunks done", p.chunks_done, p.chunks)));
     }
+    if p.complete != (p.chunks_done == p.chunks) {
+        return Err(bad(format!(
+            "complete = {} with {} of {} chunks done: the flag must say whether every chunk is done",
+            p.complete, p.chunks_done, p.chunks
+        )));
+    }
+    if p.weights_searched.iter().any(|&k| k == 0 || 2 * k > p.n) {
+        return Err(bad(format!(
+            "weights searched {:?}: each must lie in 1..={} (the search enumerates weights up to n/2)",
+            p.weights_searched,
+            p.n / 2
+        )));
+    }
     let check = |b: &Option<Best>, pm: bool| -> Result<(), SearchError> {
         let Some(b) = b else { return Ok(()) };
         let v: BigInt = b
@@ -96,6 +109,24 @@ pub fn validate_part(p: &SearchResult) -> Result<(), SearchError> {
             .map_err(|_| bad(format!("value {:?} is not an exact integer", b.value)))?;
         if b.row.len() != p.n || b.row.iter().any(|&x| x > 1) {
             return Err(bad(format!("the certifying row is not a 0/1 row of length {}", p.n)));
+        }
+        // The weights at which the value is attained: the certifying row's own weight among
+        // them, each one a searched weight or its complement (the {0,1} rows of weight n - k
+        // certify the words of weight k), and at least one class per weight, no more classes
+        // than words screened.
+        let w = b.row.iter().filter(|&&x| x == 1).count();
+        let searched = |x: usize| p.weights_searched.contains(&x) || p.weights_searched.contains(&(p.n - x.min(p.n)));
+        if b.weights.is_empty() || !b.weights.contains(&w) || b.weights.iter().any(|&x| x > p.n || !searched(x)) {
+            return Err(bad(format!(
+                "weights {:?} do not fit the certifying row (weight {w}) and the weights searched {:?}",
+                b.weights, p.weights_searched
+            )));
+        }
+        if b.classes == 0 || b.classes < b.weights.len() as u64 / 2 || b.classes > p.words.max(1) * 2 {
+            return Err(bad(format!(
+                "{} classes attain the value with weights {:?} after {} words: not a count the search can produce",
+                b.classes, b.weights, p.words
+            )));
         }
         let row: Vec<i64> = b
             .row

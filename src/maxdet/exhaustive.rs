@@ -255,7 +255,35 @@ pub fn search(opts: &SearchOptions, progress: &(dyn Fn(usize, usize) + Sync)) ->
     let mut done: BTreeSet<usize> = BTreeSet::new();
     if let Some(path) = &opts.checkpoint {
         if let Some(c) = checkpoint::load(path, &fp, n, (sk, sn))? {
-            done = c.done.into_iter().collect();
+            // Nothing of a checkpoint is trusted that can be checked: its partial result is
+            // validated like a shard output (every value against the exact determinant of
+            // its row), and it must describe this search and the chunks it lists as done.
+            let bad =
+                |m: String| SearchError::Checkpoint(format!("{}: {m}; delete it to start afresh", path.display()));
+            checkpoint::validate_part(&c.partial).map_err(|e| bad(e.to_string()))?;
+            let p = &c.partial;
+            if p.n != n
+                || p.shard != (sk, sn)
+                || p.fingerprint != fp
+                || p.chunks != mine.len()
+                || p.weights_searched != ks
+            {
+                return Err(bad(format!(
+                    "its partial result (n = {}, shard {}/{}, {} chunks, weights {:?}) is not this search's (n = {n}, shard {sk}/{sn}, {} chunks, weights {ks:?})",
+                    p.n, p.shard.0, p.shard.1, p.chunks, p.weights_searched, mine.len()
+                )));
+            }
+            let listed: BTreeSet<usize> = c.done.iter().copied().collect();
+            if listed.len() != c.done.len() || listed.len() != p.chunks_done || listed.iter().any(|i| !mine.contains(i))
+            {
+                return Err(bad(format!(
+                    "it lists {} done chunks ({} distinct) where its partial result counts {}, or chunks outside shard {sk}/{sn}",
+                    c.done.len(),
+                    listed.len(),
+                    p.chunks_done
+                )));
+            }
+            done = listed;
             state = c.partial;
         }
     }

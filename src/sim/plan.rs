@@ -278,6 +278,12 @@ pub const RULES: &[Rule] = &[
                 .map(|d| (h / d, paraxial_error(d) > g.paraxial_tolerance))
                 .collect();
             let fast = |&(f, pnear): &(f64, bool)| (f - 0.5).abs() <= 1e-12 && !pnear;
+            // The dense blocks together must fit: the 1 GiB limit is on the whole stack, not per
+            // plane (an 11 KB scene with 1000 planes once reached 8 GB).
+            let dense_planes = parts.iter().filter(|p| !fast(p)).count();
+            if let Err(e) = check_dense(m, m.saturating_mul(dense_planes)) {
+                return refuse(format!("{dense_planes} dense planes together: {e}"));
+            }
             let fast_cost = if two_d {
                 let pad = crate::fft::good_size(3 * n - 2);
                 Cost::fft(pad * pad, 2)

@@ -184,6 +184,14 @@ impl<'a> Reconstructor<'a> {
                 let d = prior.spectrum(n);
                 let mut fa = fft::complex(row);
                 fft::forward(&mut fa);
+                // Exact zeros of an integer mask are exactly zero (info::mi::floor_exact_zeros):
+                // FFT round-off there would otherwise be amplified by the gain dk / (dk p + s2).
+                let half = crate::info::mi::half_power_spectrum(row);
+                for (k, f) in fa.iter_mut().enumerate() {
+                    if half[k.min(n - k)] == 0.0 {
+                        *f = rustfft::num_complex::Complex64::new(0.0, 0.0);
+                    }
+                }
                 Ok(Self::wiener(op, &fa, &d, n as f64, sigma2, None))
             }
             Operator::Circulant2D { rows, cols, mask } if rows == cols => {
@@ -212,7 +220,13 @@ impl<'a> Reconstructor<'a> {
                 });
                 let mi = (0..m1)
                     .flat_map(|i| (0..m2).map(move |j| (i, j)))
-                    .map(|(i, j)| (theta * s1.eigenvalues[i].max(0.0) * s2.eigenvalues[j].max(0.0) / sigma2).ln_1p())
+                    .map(|(i, j)| {
+                        crate::info::mi::ln1p_ratio(
+                            theta,
+                            s1.eigenvalues[i].max(0.0) * s2.eigenvalues[j].max(0.0),
+                            sigma2,
+                        )
+                    })
                     .sum::<f64>()
                     / ln2;
                 Ok(Self::Kron {
@@ -282,7 +296,9 @@ impl<'a> Reconstructor<'a> {
             .map(|(a, &dk)| {
                 let lam = a.conj() / scale;
                 let p = lam.norm_sqr();
-                mi += (dk * p / sigma2).ln_1p();
+                // ln(1 + dk p / sigma^2) assembled from logarithms where the ratio would
+                // overflow (a subnormal sigma^2): finite whenever the terms are.
+                mi += crate::info::mi::ln1p_ratio(dk, p, sigma2);
                 sse += 1.0 / (1.0 / dk + p / sigma2);
                 lam.conj() * dk / (dk * p + sigma2)
             })

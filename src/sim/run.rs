@@ -85,6 +85,45 @@ pub const MAX_CHECKPOINT_BYTES: u64 = 64 << 20;
 /// Load an image or a NumPy array as the scene: luminance (16-bit TIFF and PNG keep their
 /// precision), the middle row in 1D (a 1D array as it is), resized by nearest pixel to `n` (per
 /// side), rescaled to the prior's mean and variance.
+/// The most pixels an image scene may have (8192 x 8192), checked from the header before the
+/// image is decoded: a small compressed file can decode to gigabytes.
+pub const MAX_IMAGE_PIXELS: u64 = 1 << 26;
+
+/// Decode an image file's bytes to grey levels, refusing from its header an image of more than
+/// [`MAX_IMAGE_PIXELS`] and naming the problem in words (not the decoder's internal error).
+fn decode_image(bytes: &[u8]) -> Result<image::ImageBuffer<image::Luma<f32>, Vec<f32>>, String> {
+    let reader = || {
+        image::io::Reader::new(std::io::Cursor::new(bytes))
+            .with_guessed_format()
+            .map_err(|e| format!("cannot read it: {e}"))
+    };
+    let kinds = "PNG, JPEG, 8/16-bit TIFF, PGM or a .npy array";
+    let r = reader()?;
+    let Some(format) = r.format() else {
+        return Err(format!("not an image umbra reads ({kinds})"));
+    };
+    let (w, h) = r
+        .into_dimensions()
+        .map_err(|_| format!("its {format:?} header is corrupt or truncated"))?;
+    if u64::from(w) * u64::from(h) > MAX_IMAGE_PIXELS {
+        return Err(format!(
+            "{w} x {h} pixels (from its header) is more than the {MAX_IMAGE_PIXELS} pixels an image scene may have; downscale it first"
+        ));
+    }
+    let mut r = reader()?;
+    let mut limits = image::io::Limits::default();
+    limits.max_alloc = Some(16 * MAX_IMAGE_PIXELS);
+    r.limits(limits);
+    match r.decode() {
+        Ok(img) => Ok(img.to_luma32f()),
+        Err(image::ImageError::Unsupported(_)) => Err(format!(
+            "this {format:?} file uses a feature umbra's decoder does not read (a compression or colour type); convert it to 8- or 16-bit PNG"
+        )),
+        Err(image::ImageError::Limits(_)) => Err(format!("decoding this {format:?} file would need more memory than allowed")),
+        Err(_) => Err(format!("this {format:?} file is corrupt or truncated")),
+    }
+}
+
 fn image_scene(path: &std::path::Path, n: usize, two_d: bool, prior: &ScenePrior) -> Result<Vec<f64>, SceneError> {
     let bytes = crate::io::read_limited(path, MAX_IMAGE_FILE_BYTES)
         .map_err(|e| SceneError(format!("scene.image: cannot read {}: {e}", path.display())))?;
@@ -101,14 +140,7 @@ fn image_scene(path: &std::path::Path, n: usize, two_d: bool, prior: &ScenePrior
         }
         (a.cols, a.rows, a.values)
     } else {
-        let img = image::load_from_memory(&bytes)
-            .map_err(|e| {
-                SceneError(format!(
-                    "scene.image: cannot read {} as an image (PNG, JPEG, 8/16-bit TIFF, PGM) or a .npy array: {e}",
-                    path.display()
-                ))
-            })?
-            .to_luma32f();
+        let img = decode_image(&bytes).map_err(|e| SceneError(format!("scene.image: {}: {e}", path.display())))?;
         let (w, h) = (img.width() as usize, img.height() as usize);
         (w, h, img.pixels().map(|p| p.0[0] as f64).collect())
     };
@@ -246,12 +278,21 @@ pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Out
         Some(p) => Some(image_scene(p, pl.n_scene, two_d, &prior)?),
         None => None,
     };
+    if done.len() > s.run.samples {
+        return Err(SceneError(format!(
+            "the checkpoint holds {} samples but the scene asks for run.samples = {}: it is not this run's; delete it",
+            done.len(),
+            s.run.samples
+        )));
+    }
     let mut errs: Vec<f64> = done.clone();
     let mut first: Option<Traces> = None;
     let mut last_save = std::time::Instant::now();
     let mut cg: Option<crate::sim::reconstruct::CgStatus> = None;
     for k in 0..s.run.samples {
-        if k > 0 && k < done.len() {
+        // Saved samples are re-derived and compared bit for bit at the first, the last and
+        // every eighth (a checkpoint edited there is refused); the others are taken as saved.
+        if k > 0 && k < done.len() && k + 1 != done.len() && k % 8 != 0 {
             continue;
         }
         // An image is one fixed scene: every sample observes it with its own noise draw.

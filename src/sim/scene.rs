@@ -456,7 +456,8 @@ impl SceneFile {
 
     /// Parse and validate TOML text. `base` resolves relative file paths.
     pub fn parse(text: &str, base: &Path) -> Result<SceneFile, SceneError> {
-        let s: SceneFile = toml::from_str(text).map_err(|e| SceneError(format!("scene file: {e}")))?;
+        let s: SceneFile = toml::from_str(text)
+            .map_err(|e| SceneError(format!("scene file: {}", crate::display::clip_lines(&e.to_string()))))?;
         s.validated(base)
     }
 

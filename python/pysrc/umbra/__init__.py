@@ -384,11 +384,21 @@ def _plain(v: Any, key: str) -> Any:
     return v
 
 
+# The whole-number keys of a scene's [run] table, with their ranges (docs/scenes.md).
+_RUN_INTS = {"n": (2, 4194304), "seed": (0, 2**64 - 1), "samples": (1, 2**32)}
+
+
 def _scene(scene: Union[str, "os.PathLike[str]", Dict[str, Any]]) -> Any:
     if isinstance(scene, (str, os.PathLike)):
         return os.fspath(scene)
     if isinstance(scene, dict):
-        return _plain(scene, "")
+        plain = _plain(scene, "")
+        run = plain.get("run")
+        if isinstance(run, dict):
+            for key, (lo, hi) in _RUN_INTS.items():
+                if key in run:
+                    _whole(f"scene run.{key}", run[key], lo, hi)
+        return plain
     raise TypeError(
         "scene must be a path to a scene file or a dict with the scene file's tables "
         "(occluder, scene, noise, run, geometry: docs/scenes.md)"
