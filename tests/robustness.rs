@@ -826,3 +826,26 @@ fn a_thousand_dense_planes_are_refused_as_a_whole() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("dense planes together"), "{err}");
 }
+
+/// Issue 20: the simulate checkpoint's fingerprint depended on how the scene path was spelled
+/// (absolute or `./`): it is of the contents, so a run resumed under another spelling resumes.
+#[test]
+fn a_checkpoint_resumes_whatever_the_scene_path_spelling() {
+    let d = scratch("cpspelling");
+    std::fs::write(
+        d.join("s.toml"),
+        "[occluder]\nkind = \"pinhole\"\n[noise]\nsnr_db = 10\n[run]\nn = 8\nsamples = 3\n",
+    )
+    .unwrap();
+    let (code, out1, err) = run_in(&d, &["simulate", "./s.toml", "--checkpoint", "cp.json", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let abs = d.join("s.toml");
+    let (code, out2, err) = run_in(
+        &d,
+        &["simulate", abs.to_str().unwrap(), "--checkpoint", "cp.json", "--json"],
+    );
+    assert_eq!(code, 0, "{err}");
+    let v1: serde_json::Value = serde_json::from_str(&out1).unwrap();
+    let v2: serde_json::Value = serde_json::from_str(&out2).unwrap();
+    assert_eq!(v1["report"]["mse_per_pixel"], v2["report"]["mse_per_pixel"]);
+}

@@ -242,13 +242,15 @@ pub fn tables_with(quick: bool, progress: &mut dyn FnMut(usize, &str)) -> Vec<Fu
     step(
         &mut out,
         progress,
-        measure(
+        measure_adaptive(
             (
                 "info::limits::flat_per_pixel",
                 "p in [1e-6, 1 - 1e-6] x gamma in [1e-12, 1e12]",
                 1e-15,
             ),
             &pg,
+            (0.5, 4 * k),
+            |(p, g)| (p.clamp(1e-6, 1.0 - 1e-6), g.clamp(1e-12, 1e12)),
             |(p, g)| format!("p = {p}, gamma = {g:.1e}"),
             |&(p, g)| limits::flat_per_pixel(p, g),
             |r, &(p, g)| {
@@ -261,13 +263,15 @@ pub fn tables_with(quick: bool, progress: &mut dyn FnMut(usize, &str)) -> Vec<Fu
     step(
         &mut out,
         progress,
-        measure(
+        measure_adaptive(
             (
                 "info::limits::flat_total",
                 "p in [1e-6, 1 - 1e-6] x gamma in [1e-12, 1e12]",
                 1e-15,
             ),
             &pg,
+            (0.5, 4 * k),
+            |(p, g)| (p.clamp(1e-6, 1.0 - 1e-6), g.clamp(1e-12, 1e12)),
             |(p, g)| format!("p = {p}, gamma = {g:.1e}"),
             |&(p, g)| limits::flat_total(p, g),
             |r, &(p, g)| {
@@ -284,13 +288,15 @@ pub fn tables_with(quick: bool, progress: &mut dyn FnMut(usize, &str)) -> Vec<Fu
     step(
         &mut out,
         progress,
-        measure(
+        measure_adaptive(
             (
                 "info::limits::onoff_per_pixel",
                 "p in [1e-6, 1 - 1e-6] x gamma in [1e-12, 1e12]",
                 2e-15,
             ),
             &pg,
+            (0.5, 4 * k),
+            |(p, g)| (p.clamp(1e-6, 1.0 - 1e-6), g.clamp(1e-12, 1e12)),
             |(p, g)| format!("p = {p}, gamma = {g:.1e}"),
             |&(p, g)| limits::onoff_per_pixel(p, g),
             |r, &(p, g)| {
@@ -343,13 +349,15 @@ pub fn tables_with(quick: bool, progress: &mut dyn FnMut(usize, &str)) -> Vec<Fu
     step(
         &mut out,
         progress,
-        measure(
+        measure_adaptive(
             (
                 "info::limits::parseval_total",
                 "p in [1e-6, 1 - 1e-6] x gamma in [1e-12, 1e12], W = 1, J = 0, IID",
                 1e-15,
             ),
             &pg,
+            (0.5, 4 * k),
+            |(p, g)| (p.clamp(1e-6, 1.0 - 1e-6), g.clamp(1e-12, 1e12)),
             |(p, g)| format!("p = {p}, gamma = {g:.1e}"),
             |&(p, g)| {
                 limits::parseval_total(
@@ -511,13 +519,15 @@ pub fn tables_with(quick: bool, progress: &mut dyn FnMut(usize, &str)) -> Vec<Fu
     step(
         &mut out,
         progress,
-        measure(
+        measure_adaptive(
             (
                 "info::limits::pstar",
                 "W = 1, J in [1e-300, 1e300]; W = J at both extremes of scale",
                 1e-15,
             ),
             &wj,
+            (2.0, 4 * k),
+            |(w, j)| (w.clamp(1e-300, 1e308), j.clamp(1e-300, 1e308)),
             |(w, j)| format!("W = {w:.1e}, J = {j:.1e}"),
             |&(w, j)| limits::pstar(w, j).unwrap_or(f64::NAN),
             |r, &(w, j)| {

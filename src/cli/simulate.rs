@@ -55,11 +55,13 @@ pub fn run(a: Args) -> i32 {
     }
     let cp = match &a.checkpoint {
         Some(path) => {
-            // The fingerprint covers the scene file, every file it names, and umbra's version.
+            // The fingerprint covers the contents of the scene file and of every file it names
+            // (in order, not by how their paths are spelled: `./s.toml` and `/abs/s.toml` are
+            // the same run), and umbra's version.
             let mut text = format!("{}\n", env!("CARGO_PKG_VERSION"));
-            for f in std::iter::once(a.scene.clone()).chain(s.input_files()) {
+            for (i, f) in std::iter::once(a.scene.clone()).chain(s.input_files()).enumerate() {
                 match umbra::io::read_limited(&f, 512 << 20) {
-                    Ok(b) => text.push_str(&format!("{}:{}\n", f.display(), umbra::io::fingerprint_bytes(&b))),
+                    Ok(b) => text.push_str(&format!("file {i}:{}\n", umbra::io::fingerprint_bytes(&b))),
                     Err(e) => return fail(format!("cannot read {}: {e}", f.display())),
                 }
             }

@@ -115,7 +115,18 @@ pub fn parse_npy_raw(bytes: &[u8]) -> Result<RawArray, MaskError> {
         } else {
             (idx / cols.max(1), idx % cols.max(1))
         };
-        out[i * cols + j] = read_value(chunk, dtype);
+        let v = read_value(chunk, dtype);
+        // An integer cell beyond 2^53 would be rounded by the f64 it is read into (and then
+        // reported rounded): it is not a mask value anyway, so refuse it exactly here.
+        if v.abs() > 9_007_199_254_740_992.0 && matches!(dtype.kind, Kind::Int | Kind::Uint) {
+            let exact = exact_int(chunk, dtype);
+            return Err(MaskError::BadValue {
+                row: i,
+                col: j,
+                value: exact,
+            });
+        }
+        out[i * cols + j] = v;
     }
     RawArray::new(rows, cols, one_dimensional, out)
 }
@@ -214,6 +225,18 @@ fn raw_u64(chunk: &[u8], big: bool) -> u64 {
     }
 }
 
+/// An integer cell's exact decimal value.
+fn exact_int(chunk: &[u8], d: Dtype) -> String {
+    let raw = raw_u64(chunk, d.big_endian);
+    match d.kind {
+        Kind::Int => {
+            let shift = 64 - 8 * d.size as u32;
+            (((raw << shift) as i64) >> shift).to_string()
+        }
+        _ => raw.to_string(),
+    }
+}
+
 fn read_value(chunk: &[u8], d: Dtype) -> f64 {
     let raw = raw_u64(chunk, d.big_endian);
     match d.kind {
@@ -283,6 +306,22 @@ pub fn npy_bytes(descr: &str, fortran: bool, shape: &str, data: &[u8]) -> Vec<u8
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn integer_extremes_are_reported_exactly() {
+        for (descr, bytes, want) in [
+            ("<i8", i64::MAX.to_le_bytes(), "9223372036854775807"),
+            ("<i8", i64::MIN.to_le_bytes(), "-9223372036854775808"),
+            ("<u8", u64::MAX.to_le_bytes(), "18446744073709551615"),
+        ] {
+            let mut data = bytes.to_vec();
+            data.extend(1u64.to_le_bytes());
+            let e = parse_npy(&npy_bytes(descr, false, "(2,)", &data))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(want), "{descr}: {e}");
+        }
+    }
 
     #[test]
     fn a_key_given_twice_is_refused() {
