@@ -32,11 +32,7 @@ pub fn table(results: &[ClaimResult]) -> String {
 fn role(r: &super::runner::ReadingResult) -> &'static str {
     if r.primary {
         "primary"
-    } else if r
-        .departures
-        .iter()
-        .all(|d| d.status == super::catalog::AxisStatus::Open)
-    {
+    } else if r.admissible() {
         "open alternative"
     } else {
         "sensitivity"

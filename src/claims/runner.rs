@@ -74,6 +74,14 @@ pub struct ClaimResult {
     pub seconds: f64,
 }
 
+impl ReadingResult {
+    /// Whether the reading departs from the thesis' setting only on open axes (the rule of
+    /// [`crate::claims::catalog::Reading::admissible`], on the result).
+    pub fn admissible(&self) -> bool {
+        self.departures.iter().all(|d| d.status == AxisStatus::Open)
+    }
+}
+
 impl ClaimResult {
     /// The primary reading's result.
     pub fn primary(&self) -> &ReadingResult {
@@ -151,14 +159,13 @@ pub fn combine(readings: &[ReadingResult]) -> (Verdict, String) {
     if readings.len() == 1 {
         return (pv, primary.outcome.summary.clone());
     }
-    let admissible = |r: &ReadingResult| r.departures.iter().all(|d| d.status == AxisStatus::Open);
     let open_split: Vec<&ReadingResult> = readings
         .iter()
-        .filter(|r| !r.primary && admissible(r) && r.outcome.verdict != pv)
+        .filter(|r| !r.primary && r.admissible() && r.outcome.verdict != pv)
         .collect();
     let sensitive: Vec<&ReadingResult> = readings
         .iter()
-        .filter(|r| !admissible(r) && r.outcome.verdict != pv)
+        .filter(|r| !r.admissible() && r.outcome.verdict != pv)
         .collect();
     let sensitivity = if sensitive.is_empty() {
         String::new()
@@ -202,7 +209,7 @@ pub fn combine(readings: &[ReadingResult]) -> (Verdict, String) {
     }
     let split: Vec<String> = readings
         .iter()
-        .filter(|r| admissible(r))
+        .filter(|r| r.admissible())
         .map(|r| {
             format!(
                 "{}{}: {}",

@@ -91,8 +91,7 @@ pub fn cyclotomic(d: usize) -> Result<Vec<i128>, CyclotomicError> {
 /// `budget` caps the operations of the division.
 pub fn dft_vanishes(a: &[i64], k: usize, budget: u128) -> Result<bool, CyclotomicError> {
     let n = a.len();
-    let d = n / gcd(n, k % n.max(1));
-    let d = d.max(1);
+    let d = (n / num_integer::gcd(n, k % n.max(1))).max(1);
     let mut b = vec![0i128; d];
     for (j, &x) in a.iter().enumerate() {
         b[j % d] += x as i128;
@@ -126,14 +125,6 @@ pub fn dft_vanishes(a: &[i64], k: usize, budget: u128) -> Result<bool, Cyclotomi
         }
     }
     Ok(b[..deg].iter().all(|&c| c == 0))
-}
-
-fn gcd(a: usize, b: usize) -> usize {
-    if b == 0 {
-        a
-    } else {
-        gcd(b, a % b)
-    }
 }
 
 #[cfg(test)]

@@ -118,7 +118,7 @@ pub fn floor_exact_zeros(a: &[f64], half: &mut [f64]) {
         if *s > bound2 {
             continue;
         }
-        let d = n / gcd(n, k);
+        let d = n / num_integer::gcd(n, k);
         let zero = match decided.iter().find(|e| e.0 == d) {
             Some(e) => e.1,
             None => {
@@ -130,14 +130,6 @@ pub fn floor_exact_zeros(a: &[f64], half: &mut [f64]) {
         if zero {
             *s = 0.0;
         }
-    }
-}
-
-fn gcd(a: usize, b: usize) -> usize {
-    if b == 0 {
-        a
-    } else {
-        gcd(b, a % b)
     }
 }
 

@@ -186,7 +186,8 @@ impl<'a> Reconstructor<'a> {
                 fft::forward(&mut fa);
                 // Exact zeros of an integer mask are exactly zero (info::mi::floor_exact_zeros):
                 // FFT round-off there would otherwise be amplified by the gain dk / (dk p + s2).
-                let half = crate::info::mi::half_power_spectrum(row);
+                let mut half: Vec<f64> = fa[..=n / 2].iter().map(|c| c.norm_sqr()).collect();
+                crate::info::mi::floor_exact_zeros(row, &mut half);
                 for (k, f) in fa.iter_mut().enumerate() {
                     if half[k.min(n - k)] == 0.0 {
                         *f = rustfft::num_complex::Complex64::new(0.0, 0.0);
