@@ -35,18 +35,18 @@ fn bench(c: &mut Criterion) {
     });
     // Separable (doorway) reconstruction at 64 x 64: Kronecker route against the dense tensor.
     let door = scene("[geometry]\ndimension = 2\n[occluder]\nkind = \"doorway\"\nrepeat = false\n[scene]\nprior = \"exp-decay\"\nbeta = 0.05\n[noise]\nsnr_db = 20.0\n[run]\nn = 64\n");
-    let pl = umbra::sim::plan::plan(&door).unwrap();
+    let op = umbra::sim::plan::plan(&door).unwrap().build().unwrap();
     let prior = ScenePrior::new(umbra::sim::scene::PriorKind::ExpDecay, Some(0.05), door.theta(), 0.0).unwrap();
     let sigma2 = 1.0 / (64.0 * 64.0);
     let x = prior.sample(64, 1, true, 1, 1);
-    let y = pl.operator.apply(&x);
+    let y = op.apply(&x);
     g.bench_function("separable_64_prepare_and_solve", |b| {
         b.iter(|| {
-            let r = Reconstructor::new(&pl.operator, &prior, sigma2, Some(64)).unwrap();
+            let r = Reconstructor::new(&op, &prior, sigma2, Some(64)).unwrap();
             r.solve(black_box(&y), 0.0)
         })
     });
-    let a = pl.operator.to_dense().unwrap();
+    let a = op.to_dense().unwrap();
     let d = prior.spectrum_2d(64);
     // The dense 2D prior covariance, column by column through the 2D FFT.
     let mut q = DMatrix::zeros(4096, 4096);
@@ -96,9 +96,9 @@ fn bench(c: &mut Criterion) {
     let cg = first.report.cg.expect("the off-halfway 2D scene is solved by CG");
     eprintln!(
         "offhalfway_2d_256_cg_run: scene {0} x {0}, {1} CG iterations, relative residual {2:.2e} (tolerance {3:.0e}), converged {4}",
-        first.plan.n_scene, cg.iterations, cg.relative_residual, cg.tolerance, cg.converged
+        first.plan.discretisation.grids.n_scene, cg.iterations, cg.relative_residual, cg.tolerance, cg.converged
     );
-    assert!(cg.converged && first.plan.n_scene == 256);
+    assert!(cg.converged && first.plan.discretisation.grids.n_scene == 256);
     g.bench_function("offhalfway_2d_256_cg_run", |b| {
         b.iter(|| umbra::sim::run::run(black_box(&off)).unwrap())
     });

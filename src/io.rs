@@ -251,3 +251,53 @@ mod tests {
         assert_eq!(std::fs::read(&out).unwrap(), b"ok");
     }
 }
+
+/// Exact integers in files and reports as decimal strings (`#[serde(with = "crate::io::decimal")]`):
+/// JSON numbers are doubles to most readers, so a 40-digit determinant is written as text, and
+/// read back refusing anything that is not an integer (never read as 0).
+pub mod decimal {
+    use num_bigint::BigInt;
+    use serde::{de::Error, Deserialize, Deserializer, Serializer};
+
+    /// Write `v` in decimal.
+    pub fn serialize<S: Serializer>(v: &BigInt, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&v.to_str_radix(10))
+    }
+
+    /// Read a decimal integer, refusing any other text.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<BigInt, D::Error> {
+        let text = String::deserialize(d)?;
+        parse(&text).map_err(D::Error::custom)
+    }
+
+    /// A decimal integer (optional sign, digits only).
+    pub fn parse(text: &str) -> Result<BigInt, String> {
+        let digits = text.strip_prefix('-').unwrap_or(text);
+        if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
+            return Err(format!("{text:?} is not a decimal integer"));
+        }
+        text.parse().map_err(|_| format!("{text:?} is not a decimal integer"))
+    }
+
+    /// The same for an optional integer (`null` when absent).
+    pub mod option {
+        use num_bigint::BigInt;
+        use serde::{Deserialize, Deserializer, Serializer};
+
+        /// Write `v` in decimal, or `null`.
+        pub fn serialize<S: Serializer>(v: &Option<BigInt>, s: S) -> Result<S::Ok, S::Error> {
+            match v {
+                Some(v) => super::serialize(v, s),
+                None => s.serialize_none(),
+            }
+        }
+
+        /// Read a decimal integer or `null`.
+        pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<BigInt>, D::Error> {
+            match Option::<String>::deserialize(d)? {
+                Some(t) => super::parse(&t).map(Some).map_err(serde::de::Error::custom),
+                None => Ok(None),
+            }
+        }
+    }
+}

@@ -152,12 +152,17 @@ fn simulate_explains_writes_a_png_and_refuses_bad_scenes() {
     std::fs::create_dir_all(&dir).unwrap();
     let png = dir.join("run.png");
     let ex = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/off-halfway.toml");
-    let (code, stdout, _) = umbra(&["simulate", ex, "--explain", "--png", png.to_str().unwrap()]);
+    let (code, stdout, _) = umbra(&["simulate", ex, "--explain"]);
     assert_eq!(code, 0);
     assert!(
         stdout.contains("[x] off halfway") && stdout.contains("stretched rectangular Toeplitz"),
         "{stdout}"
     );
+    // The plan is printed without simulating: an output of a run is refused beside it.
+    let (code, _, err) = umbra(&["simulate", ex, "--explain", "--png", png.to_str().unwrap()]);
+    assert!(code == 2 && err.contains("--png") && !png.exists(), "{err}");
+    let (code, _, _) = umbra(&["simulate", ex, "--png", png.to_str().unwrap()]);
+    assert_eq!(code, 0);
     assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
     let (code, stdout, _) = umbra(&["simulate", ex, "--json"]);
     assert_eq!(code, 0);

@@ -44,21 +44,21 @@ fn exhaustive_agrees_with_brute_force_up_to_20() {
         let r = search(&SearchOptions::new(n), &|_, _| {}).unwrap();
         let (m01, rows01, mpm, rowspm) = brute(n);
         let b01 = r.best01.as_ref().unwrap();
-        assert_eq!(b01.value, m01.to_string(), "n={n} {{0,1}}");
+        assert_eq!(b01.value.to_string(), m01.to_string(), "n={n} {{0,1}}");
         // Attaining rows are aperiodic, so each rotation class has exactly n rows.
         assert_eq!(b01.classes * n as u64, rows01, "n={n} {{0,1}} classes");
         match r.best_pm.as_ref() {
             // n = 2: every +-1 circulant is singular; the search reports no positive maximum.
             None => assert_eq!(mpm, 0, "n={n}"),
             Some(bpm) => {
-                assert_eq!(bpm.value, mpm.to_string(), "n={n} +-1");
+                assert_eq!(bpm.value.to_string(), mpm.to_string(), "n={n} +-1");
                 assert_eq!(bpm.classes * n as u64, rowspm, "n={n} +-1 classes");
             }
         }
         // The certifying row reproduces the maximum exactly.
         assert_eq!(
-            umbra::maxdet::greedy::exact_abs_det(&b01.row),
-            b01.value.parse::<BigInt>().unwrap()
+            umbra::maxdet::greedy::exact_abs_det(&b01.row).unwrap(),
+            b01.value.clone()
         );
     }
 }
@@ -127,7 +127,7 @@ fn class_counts_are_unions_of_multiplier_orbits() {
     for n in [11usize, 13, 14, 15, 16] {
         let r = search(&SearchOptions::new(n), &|_, _| {}).unwrap();
         let b = r.best01.unwrap();
-        let target: BigInt = b.value.parse().unwrap();
+        let target: BigInt = b.value.clone();
         let canon = |row: &[u8]| {
             (0..n)
                 .map(|s| row[s..].iter().chain(&row[..s]).copied().collect::<Vec<u8>>())
@@ -140,7 +140,7 @@ fn class_counts_are_unions_of_multiplier_orbits() {
             for (i, &x) in b.row.iter().enumerate() {
                 m[(u * i) % n] = x;
             }
-            assert_eq!(umbra::maxdet::greedy::exact_abs_det(&m), target, "n={n} u={u}");
+            assert_eq!(umbra::maxdet::greedy::exact_abs_det(&m).unwrap(), target, "n={n} u={u}");
             orbit.insert(canon(&m));
         }
         assert!(
@@ -191,7 +191,7 @@ const A215723: [&str; 28] = [
 fn plus_minus_one_maxima_match_oeis_a215723() {
     for n in 3..=28usize {
         let r = search(&SearchOptions::new(n), &|_, _| {}).unwrap();
-        assert_eq!(r.best_pm.unwrap().value, A215723[n - 1], "n = {n}");
+        assert_eq!(r.best_pm.unwrap().value.to_string(), A215723[n - 1], "n = {n}");
     }
 }
 
@@ -225,6 +225,19 @@ fn a_tampered_checkpoint_is_refused_on_resume() {
             }),
         ),
         ("inner n", Box::new(|v| v["partial"]["n"] = serde_json::json!(12))),
+        // A value that is not a decimal integer is refused when read, never taken as 0.
+        (
+            "non-integer value",
+            Box::new(|v| v["partial"]["best01"]["value"] = serde_json::json!("1.5e3")),
+        ),
+        (
+            "numeric value",
+            Box::new(|v| v["partial"]["best01"]["value"] = serde_json::json!(1500)),
+        ),
+        (
+            "empty value",
+            Box::new(|v| v["partial"]["best01"]["value"] = serde_json::json!("")),
+        ),
     ];
     for (label, edit) in edits {
         let mut v = good.clone();

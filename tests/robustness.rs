@@ -849,3 +849,31 @@ fn a_checkpoint_resumes_whatever_the_scene_path_spelling() {
     let v2: serde_json::Value = serde_json::from_str(&out2).unwrap();
     assert_eq!(v1["report"]["mse_per_pixel"], v2["report"]["mse_per_pixel"]);
 }
+
+/// The front ends' error is structured: its kind, the key it is about, and the library error
+/// it came from kept as its source (not flattened into a string).
+#[test]
+fn api_errors_name_their_key_and_keep_their_source() {
+    use std::error::Error;
+    use umbra::api::{Conditions, ErrorKind};
+    let e = umbra::api::info::limit("nope", &Conditions::at(10.0), None, 10).unwrap_err();
+    assert_eq!((e.kind, e.key.as_deref()), (ErrorKind::Value, Some("aperture")));
+    assert!(e.to_string().contains("onoff"), "{e}");
+    let e = umbra::api::mask::det(&[1, 2, 3], "gauss", &|_, _| {}).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("method"));
+    // A library error converted on the way up keeps its type as the source.
+    let e = umbra::api::mask::construct("singer", "8").unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("n"));
+    assert!(e.source().is_some(), "{e}");
+    let bad = umbra::sim::scene::SceneFile::parse(
+        "[occluder]\nkind = \"open\"\n[noise]\ntheta = 1.0\n[run]\nn = 1\n",
+        std::path::Path::new("."),
+    );
+    if let Err(se) = bad {
+        let e = umbra::api::ApiError::from(se);
+        let src = e.source().expect("the scene error is kept");
+        assert!(src.downcast_ref::<umbra::sim::scene::SceneError>().is_some());
+    } else {
+        panic!("n = 1 was accepted");
+    }
+}

@@ -263,23 +263,25 @@ fn a_dense_operator_is_built_only_when_an_effect_requires_it() {
         ("[geometry]\ndistance = 100.0\nextra_scene_distances = [150.0]\n", true),
     ];
     for (geom, dense) in cases {
-        let p = plan(&scene(&format!("{geom}{BASE}"))).unwrap();
-        let has_dense = match &p.operator {
+        let p = plan(&scene(&format!("{geom}{BASE}"))).unwrap().build().unwrap();
+        let has_dense = match &p {
             Operator::Dense(_) => true,
             Operator::Stack(parts) => parts.iter().any(|q| matches!(q, Operator::Dense(_))),
             _ => false,
         };
-        assert_eq!(has_dense, dense, "{geom:?}: {}", p.operator.kind());
+        assert_eq!(has_dense, dense, "{geom:?}: {}", p.kind());
     }
     let nr = plan(&scene(
         &BASE
             .replace("n = 63", "n = 64")
             .replace("family = \"singer\"", "family = \"singer\"\nrepeat = false"),
     ))
+    .unwrap()
+    .build()
     .unwrap();
-    assert!(matches!(nr.operator, Operator::Toeplitz { .. }));
-    let sep = plan(&scene("[geometry]\ndimension = 2\n[occluder]\nkind = \"doorway\"\nrepeat = false\n[noise]\ntheta = 1.0\n[run]\nn = 8\n")).unwrap();
-    assert!(matches!(sep.operator, Operator::Separable { .. }));
+    assert!(matches!(nr, Operator::Toeplitz { .. }));
+    let sep = plan(&scene("[geometry]\ndimension = 2\n[occluder]\nkind = \"doorway\"\nrepeat = false\n[noise]\ntheta = 1.0\n[run]\nn = 8\n")).unwrap().build().unwrap();
+    assert!(matches!(sep, Operator::Separable { .. }));
 }
 
 #[test]
@@ -373,12 +375,12 @@ proptest! {
 fn every_reconstruction_route_agrees_with_the_dense_solve() {
     let prior2 = ScenePrior::new(PriorKind::ExpDecay, Some(0.2), 30.0, 0.5).unwrap();
     let n = 7;
-    let door = plan(&scene("[geometry]\ndimension = 2\n[occluder]\nkind = \"doorway\"\nrepeat = false\n[noise]\ntheta = 1.0\n[run]\nn = 7\n")).unwrap();
-    let xor = plan(&scene("[geometry]\ndimension = 2\n[occluder]\nkind = \"family\"\nfamily = \"singer\"\n[noise]\ntheta = 1.0\n[run]\nn = 7\n")).unwrap();
+    let door = plan(&scene("[geometry]\ndimension = 2\n[occluder]\nkind = \"doorway\"\nrepeat = false\n[noise]\ntheta = 1.0\n[run]\nn = 7\n")).unwrap().build().unwrap();
+    let xor = plan(&scene("[geometry]\ndimension = 2\n[occluder]\nkind = \"family\"\nfamily = \"singer\"\n[noise]\ntheta = 1.0\n[run]\nn = 7\n")).unwrap().build().unwrap();
     for p in [&door, &xor] {
         let x = prior2.sample(n, 1, true, 3, 1);
-        let y = p.operator.apply(&x);
-        let fast = Reconstructor::new(&p.operator, &prior2, 0.01, Some(n)).unwrap();
+        let y = p.apply(&x);
+        let fast = Reconstructor::new(p, &prior2, 0.01, Some(n)).unwrap();
         assert_ne!(fast.route(), "dense Cholesky");
         // The dense route needs the 2D prior as a dense matrix: build Q column by column.
         let d = prior2.spectrum_2d(n);
@@ -393,7 +395,7 @@ fn every_reconstruction_route_agrees_with_the_dense_solve() {
                 q[(i, j)] = e[i].re;
             }
         }
-        let a = p.operator.to_dense().unwrap();
+        let a = p.to_dense().unwrap();
         let mean = nalgebra::DVector::from_element(n * n, 0.5);
         let r = nalgebra::DVector::from_vec(y.clone()) - &a * &mean;
         let s = &a * &q * a.transpose() + nalgebra::DMatrix::identity(n * n, n * n) * 0.01;
@@ -409,7 +411,7 @@ fn every_reconstruction_route_agrees_with_the_dense_solve() {
             "2D dense route"
         );
         let cg2 = Reconstructor::Cg {
-            op: &p.operator,
+            op: p,
             prior: prior2.clone(),
             sigma2: 0.01,
             tol: 1e-12,
@@ -501,7 +503,7 @@ fn glass_frames_and_image_scenes_run() {
             .replace("n = 63", "n = 32")
     ));
     let p = plan(&glass).unwrap();
-    assert!(matches!(p.operator, Operator::Dense(_)));
+    assert!(matches!(p.build().unwrap(), Operator::Dense(_)));
     assert!(p.effects.iter().any(|e| e.name == "flat glass" && e.present));
     // All light is kept: every column sums as for the open near-field aperture.
     let open = point_sampled(
@@ -510,7 +512,7 @@ fn glass_frames_and_image_scenes_run() {
         Some(1.0),
     )
     .unwrap();
-    let a = p.operator.to_dense().unwrap();
+    let a = p.build().unwrap().to_dense().unwrap();
     for j in 0..32 {
         assert!((a.column(j).sum() - open.column(j).sum()).abs() < 1e-12);
     }
@@ -886,11 +888,16 @@ proptest! {
                 prop_assert!(c.cost.unwrap().flops <= r.cost.unwrap().flops, "{} costlier than {}", c.rule, r.rule);
             }
         }
-        let all = umbra::sim::plan::every_proposal(&s).unwrap();
-        let reference = p.operator.to_dense().unwrap();
-        for (name, _, prop) in &all {
-            if prop.operator.rows() == p.operator.rows() && prop.operator.cols() == p.operator.cols() {
-                let d = prop.operator.to_dense().unwrap();
+        let all = umbra::sim::plan::every_candidate(&s).unwrap();
+        let chosen_op = p.build().unwrap();
+        let reference = chosen_op.to_dense().unwrap();
+        for (name, cand, op) in &all {
+            // Each recipe describes the operator it builds: shape, name and product cost.
+            prop_assert_eq!(cand.recipe.shape(), (op.rows(), op.cols()), "{}", name);
+            prop_assert_eq!(cand.recipe.kind(), op.kind(), "{}", name);
+            prop_assert_eq!(cand.recipe.product_cost(), op.cost(), "{}", name);
+            if op.rows() == chosen_op.rows() && op.cols() == chosen_op.cols() {
+                let d = op.to_dense().unwrap();
                 let gap = (&d - &reference).abs().max();
                 prop_assert!(gap < 1e-12, "{name} differs from the chosen {} by {gap}", c.rule);
             }
@@ -1020,7 +1027,7 @@ fn two_scene_planes_in_2d_sum_their_shadows() {
         assert_eq!(pl.planes, 2);
         let chosen = pl.rules.iter().find(|r| r.chosen).unwrap();
         assert_eq!(chosen.rule, "depth stack");
-        let a = pl.operator.to_dense().unwrap();
+        let a = pl.build().unwrap().to_dense().unwrap();
         assert_eq!((a.nrows(), a.ncols()), (49, 98));
         let occ = Occluder::from_scene(&s).unwrap();
         let p1 = umbra::sim::plan::point_sampled_2d(&occ, 0.5, None).unwrap();
@@ -1074,7 +1081,27 @@ fn explain_lists_every_rule_with_costs_for_every_example() {
             );
             assert!(!r["reason"].as_str().unwrap().is_empty());
         }
-        assert!(v["report"]["solver"]["route"].is_string(), "{}", p.display());
+        assert!(v["solver"]["route"].is_string(), "{}", p.display());
+        // The CLI prints the library's plan: the same value, field for field, and nothing was
+        // run to get it (no report).
+        let s = SceneFile::load(&p).unwrap();
+        let lib = serde_json::to_value(umbra::api::sim::explain(&s).unwrap()).unwrap();
+        assert_eq!(v, lib, "{}", p.display());
+        assert!(v.get("report").is_none(), "{}", p.display());
+        // The plan's solver is the one the run uses, and its discretisation the run's noise.
+        let run = umbra::api::sim::simulate(&s, None).unwrap();
+        assert_eq!(
+            serde_json::to_value(&run.report.solver).unwrap(),
+            v["solver"],
+            "{}",
+            p.display()
+        );
+        assert_eq!(
+            run.report.sigma2,
+            v["discretisation"]["sigma2"].as_f64().unwrap(),
+            "{}",
+            p.display()
+        );
         // The text form prints the same table.
         let text = Command::new(env!("CARGO_BIN_EXE_umbra"))
             .args(["simulate", "--explain"])
@@ -1089,6 +1116,13 @@ fn explain_lists_every_rule_with_costs_for_every_example() {
             p.display()
         );
         assert!(t.contains("flops"), "{}:\n{t}", p.display());
+        let lines: Vec<&str> = v["text"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|l| l.as_str().unwrap())
+            .collect();
+        assert_eq!(t.lines().collect::<Vec<_>>(), lines, "{}", p.display());
     }
 }
 
@@ -1160,5 +1194,62 @@ fn equivalent_occluders_wrong_pixels_match_an_independent_solve() {
         let c = BorderCount::of(&s.error, n);
         assert_eq!(c.containing_line(), Some(0), "n = {n}: {}", c.describe());
         assert_eq!((c.wrong, c.on_line, c.interior), (n, [n, 0, 1, 1], 0), "n = {n}");
+    }
+}
+
+/// docs/architecture.md's table of the planner's rules is held to the code: every rule of
+/// `RULES` in order with its `handles` text, and the recipe each rule is seen to propose on the
+/// example scenes and a few more (every rule must be seen accepting).
+#[test]
+fn the_architecture_table_lists_every_rule_and_its_recipe() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let doc = std::fs::read_to_string(root.join("docs/architecture.md")).unwrap();
+    let table: Vec<Vec<String>> = doc
+        .split("## The planner")
+        .nth(1)
+        .unwrap()
+        .lines()
+        .skip_while(|l| !l.starts_with("| rule |"))
+        .skip(2)
+        .take_while(|l| l.starts_with('|'))
+        .map(|l| {
+            l.trim_matches('|')
+                .split(" | ")
+                .map(|c| c.trim().trim_matches('`').to_string())
+                .collect()
+        })
+        .collect();
+    let names: Vec<&str> = umbra::sim::plan::RULES.iter().map(|r| r.name).collect();
+    assert_eq!(table.iter().map(|r| r[0].as_str()).collect::<Vec<_>>(), names);
+    for (row, rule) in table.iter().zip(umbra::sim::plan::RULES) {
+        assert_eq!(row[1], rule.handles, "{}", rule.name);
+    }
+    let mut scenes: Vec<SceneFile> = std::fs::read_dir(root.join("examples"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .map(|p| SceneFile::load(&p).unwrap())
+        .collect();
+    for extra in [
+        "[occluder]\nkind = \"random\"\np = 0.5\nrepeat = false\n[noise]\ntheta = 10.0\n[run]\nn = 16\n",
+        "[geometry]\ndimension = 2\n[occluder]\nkind = \"random\"\np = 0.5\nrepeat = true\n[noise]\ntheta = 10.0\n[run]\nn = 8\n",
+        "[geometry]\ndimension = 2\n[occluder]\nkind = \"doorway\"\nrepeat = false\n[noise]\ntheta = 1.0\n[run]\nn = 8\n",
+    ] {
+        scenes.push(scene(extra));
+    }
+    let mut seen: std::collections::BTreeMap<&str, std::collections::BTreeSet<String>> = Default::default();
+    for s in &scenes {
+        for (name, cand, _) in umbra::sim::plan::every_candidate(s).unwrap() {
+            let v = serde_json::to_value(&cand.recipe).unwrap();
+            seen.entry(name)
+                .or_default()
+                .insert(v["recipe"].as_str().unwrap().to_string());
+        }
+    }
+    for row in &table {
+        let got = seen
+            .get(row[0].as_str())
+            .unwrap_or_else(|| panic!("rule {} never accepted", row[0]));
+        assert_eq!(got.iter().collect::<Vec<_>>(), vec![&row[2]], "rule {}", row[0]);
     }
 }

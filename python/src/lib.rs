@@ -11,7 +11,7 @@
 //! - Bad input raises `ValueError` with umbra's message; a panic (a bug) raises `RuntimeError`.
 
 use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
-use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
+use pyo3::exceptions::{PyOSError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::time::Duration;
@@ -23,6 +23,17 @@ mod catalog {
 
 fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
+}
+
+/// The Python exception of an API error, by its kind.
+fn api_error(e: ApiError) -> PyErr {
+    let msg = e.to_string();
+    match e.kind {
+        api::ErrorKind::Value => PyValueError::new_err(msg),
+        api::ErrorKind::Type => PyTypeError::new_err(msg),
+        api::ErrorKind::Io => PyOSError::new_err(msg),
+        api::ErrorKind::Internal => PyRuntimeError::new_err(msg),
+    }
 }
 
 /// Run `f` without the GIL on a worker thread, polling for Ctrl-C; a panic becomes RuntimeError.
@@ -47,7 +58,7 @@ fn interruptible<T: Send + 'static>(
         });
         rx = back;
         match got {
-            Ok(Ok(r)) => return r.map_err(value_error),
+            Ok(Ok(r)) => return r.map_err(api_error),
             Ok(Err(panic)) => {
                 let msg = panic
                     .downcast_ref::<String>()
@@ -122,7 +133,7 @@ fn array_input(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<api::mask::ArrayI
 }
 
 fn to_py<'py, T: serde::Serialize>(py: Python<'py>, v: &T) -> PyResult<Bound<'py, PyAny>> {
-    let value = api::to_json(v).map_err(value_error)?;
+    let value = api::to_json(v).map_err(api_error)?;
     pythonize::pythonize(py, &value).map_err(|e| PyRuntimeError::new_err(format!("cannot convert the result: {e}")))
 }
 
@@ -130,7 +141,7 @@ fn to_py<'py, T: serde::Serialize>(py: Python<'py>, v: &T) -> PyResult<Bound<'py
 /// null and a NaN `beta` would silently mean "no beta"); `model()` then checks every value.
 fn conditions(cond: &Bound<'_, PyAny>) -> PyResult<Conditions> {
     let c: Conditions = pythonize::depythonize(cond).map_err(|e| value_error(format!("conditions: {e}")))?;
-    c.model().map_err(value_error)?;
+    c.model().map_err(api_error)?;
     Ok(c)
 }
 
@@ -200,7 +211,7 @@ fn with_mask<T: Send>(
             let (rows, cols) = seq_or_2d(rows, cols, cells.len());
             return py
                 .detach(|| f(api::info::MaskRef { cells, rows, cols }))
-                .map_err(value_error);
+                .map_err(api_error);
         }
     }
     let (shape, cells) = values_of(mask)?;
@@ -213,7 +224,7 @@ fn with_mask<T: Send>(
             cols,
         })
     })
-    .map_err(value_error)
+    .map_err(api_error)
 }
 
 /// MI of a periodic mask: see `umbra.mi`.
@@ -248,14 +259,14 @@ fn limit<'py>(
     n: usize,
 ) -> PyResult<Bound<'py, PyAny>> {
     let cond = conditions(cond)?;
-    let r = api::info::limit(aperture, &cond, p, n).map_err(value_error)?;
+    let r = api::info::limit(aperture, &cond, p, n).map_err(api_error)?;
     to_py(py, &r)
 }
 
 /// Optimal transmissivity: see `umbra.pstar`.
 #[pyfunction]
 fn pstar(py: Python<'_>, w: f64, j: f64) -> PyResult<Bound<'_, PyAny>> {
-    let r = api::info::pstar(w, j).map_err(value_error)?;
+    let r = api::info::pstar(w, j).map_err(api_error)?;
     to_py(py, &r)
 }
 
@@ -299,7 +310,7 @@ fn det<'py>(py: Python<'py>, row: &Bound<'py, PyAny>, method: String) -> PyResul
 /// A family's mask with its provenance: see `umbra.construct`.
 #[pyfunction]
 fn construct<'py>(py: Python<'py>, family: &str, arg: &str) -> PyResult<Bound<'py, PyAny>> {
-    let c = api::mask::construct(family, arg).map_err(value_error)?;
+    let c = api::mask::construct(family, arg).map_err(api_error)?;
     to_py(py, &c)
 }
 
@@ -316,34 +327,26 @@ fn design<'py>(
     seed: u64,
 ) -> PyResult<(Bound<'py, PyAny>, Vec<f64>)> {
     let cond = conditions(cond)?;
-    let mut opt = umbra::design::rank::Options {
+    let opt = umbra::design::rank::Options {
         t,
         p_requests: p,
         seed,
         ..Default::default()
     };
-    let mut shape2d = None;
-    let n = match (n, mask) {
-        (Some(_), Some(_)) => return Err(value_error("give n or mask, not both (a mask sets n)")),
-        (None, None) => return Err(value_error("give n (the resolution) or mask (your mask, 1D or 2D)")),
-        (Some(n), None) => n,
-        (None, Some(m)) => {
+    let user = match mask {
+        Some(m) => {
             let (rows, cols, cells) = mi_mask(m)?;
-            if rows > 1 {
-                shape2d = Some((rows, cols));
-            }
-            let len = cells.len();
-            opt.user_mask = Some(("the given array".into(), cells));
-            len
+            Some(api::design::UserMask {
+                name: "the given array".into(),
+                rows,
+                cols,
+                cells,
+            })
         }
+        None => None,
     };
     let r = interruptible(py, move || {
-        let model = cond.model()?;
-        let r = match shape2d {
-            Some((rows, cols)) => umbra::design::rank2d::rank_2d(rows, cols, &model, &opt)?,
-            None => umbra::design::rank::rank(n, &model, &opt)?,
-        };
-        Ok(r.in_convention(cond.convention()))
+        api::design::design(&cond.model()?, cond.convention(), opt, n, user)
     })?;
     let best = r.candidates[r.recommended].mask.clone().unwrap_or_default();
     Ok((to_py(py, &r)?, best))
@@ -364,17 +367,12 @@ fn scene_of(scene: &Bound<'_, PyAny>) -> PyResult<umbra::sim::scene::SceneFile> 
     ))
 }
 
-/// The plan of a scene: see `umbra.explain`.
+/// The plan of a scene, nothing run: see `umbra.explain`.
 #[pyfunction]
 fn explain<'py>(py: Python<'py>, scene: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     let s = scene_of(scene)?;
-    let plan = umbra::sim::plan::plan(&s).map_err(value_error)?;
-    let d = PyDict::new(py);
-    d.set_item("effects", to_py(py, &plan.effects)?)?;
-    d.set_item("rules", to_py(py, &plan.rules)?)?;
-    d.set_item("operator", plan.operator.kind())?;
-    d.set_item("representation", &plan.representation)?;
-    Ok(d.into_any())
+    let e = umbra::api::sim::explain(&s).map_err(value_error)?;
+    to_py(py, &e)
 }
 
 /// Run a scene: see `umbra.simulate`.
@@ -382,21 +380,14 @@ fn explain<'py>(py: Python<'py>, scene: &Bound<'py, PyAny>) -> PyResult<Bound<'p
 fn simulate<'py>(py: Python<'py>, scene: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     let s = scene_of(scene)?;
     let two_d = s.geometry.dimension == 2;
-    let out = interruptible(py, move || Ok(umbra::sim::run::run(&s)?))?;
-    let d = PyDict::new(py);
-    d.set_item("effects", to_py(py, &out.plan.effects)?)?;
-    d.set_item("rules", to_py(py, &out.plan.rules)?)?;
-    d.set_item("report", to_py(py, &out.report)?)?;
-    for (name, v) in [
-        ("scene", &out.traces.scene),
-        ("observation", &out.traces.observation),
-        ("reconstruction", &out.traces.reconstruction),
-    ] {
+    let out = interruptible(py, move || Ok(umbra::api::sim::simulate(&s, None)?))?;
+    let d = to_py(py, &out)?;
+    for (name, v) in umbra::api::sim::trace_files(&out.traces) {
         let shape = umbra::sim::run::Traces::shape(v.len(), two_d);
         let a = numpy::PyArray1::from_vec(py, v.clone()).reshape(shape)?;
-        d.set_item(name, a)?;
+        d.set_item(name.trim_end_matches(".npy"), a)?;
     }
-    Ok(d.into_any())
+    Ok(d)
 }
 
 /// Run the claims catalogue: see `umbra.verify`.
@@ -409,18 +400,11 @@ fn verify<'py>(
     catalog: Option<std::path::PathBuf>,
 ) -> PyResult<Bound<'py, PyList>> {
     let results = interruptible(py, move || {
-        let mut claims = match &catalog {
+        let claims = match &catalog {
             Some(dir) => umbra::claims::load_catalog(dir)?,
             None => umbra::claims::catalog::catalog_from_texts(catalog::CLAIMS)?,
         };
-        if let Some(bad) = only.iter().find(|id| !claims.iter().any(|c| &c.id == *id)) {
-            return Err(umbra::claims::ClaimError::UnknownClaim(bad.clone()).into());
-        }
-        if !only.is_empty() {
-            claims.retain(|c| only.contains(&c.id));
-        }
-        umbra::claims::runner::validate(&claims, &tier)?;
-        Ok(umbra::claims::runner::run_claims(&claims, &tier, &|_, _, _| {})?)
+        api::claims::verify(claims, &only, &tier, &|_, _, _| {})
     })?;
     let list = PyList::empty(py);
     for r in &results {

@@ -340,6 +340,26 @@ def scene_dict(name):
         return tomllib.load(f)
 
 
+def test_explain_prints_the_plan_the_command_line_prints_for_every_example():
+    # The plan, nothing run: the same value as `umbra simulate --explain --json`, field for
+    # field, and the same lines as `umbra simulate --explain`, on every example scene.
+    examples = sorted((REPO / "examples").glob("*.toml"))
+    assert len(examples) >= 10
+    for path in examples:
+        got = umbra.explain(path)
+        assert got == cli_json("simulate", "--explain", "--json", str(path)), path.name
+        r = subprocess.run([umbra_bin(), "simulate", "--explain", str(path)], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        assert r.stdout.splitlines() == got["text"], path.name
+        assert "report" not in got
+        assert sum(1 for x in got["rules"] if x["chosen"]) == 1
+        assert got["operator"]["recipe"]["recipe"], path.name
+        assert got["solver"]["route"] and got["discretisation"]["sigma2"] > 0
+    # The run reports the plan it ran: the same plan as explain.
+    run = umbra.simulate(REPO / "examples" / "off-halfway.toml")
+    assert run["plan"] == umbra.explain(REPO / "examples" / "off-halfway.toml")
+
+
 def test_simulate_a_file_and_the_same_scene_as_a_dict():
     f = umbra.simulate(REPO / "examples" / "off-halfway.toml")
     d = umbra.simulate(scene_dict("off-halfway.toml"))
@@ -412,7 +432,7 @@ def test_results_equal_the_cli_json(tmp_path):
     ) | {"recommended_mask": None}
     sim = umbra.simulate(REPO / "examples" / "flat-halfway.toml")
     cli = cli_json("simulate", "examples/flat-halfway.toml", "--json")
-    assert sim["report"] == cli["report"] and sim["effects"] == cli["effects"] and sim["rules"] == cli["rules"]
+    assert sim["report"] == cli["report"] and sim["plan"] == cli["plan"]
     (v,) = umbra.verify("pinhole-mi")
     cli = cli_json("verify", "--only", "pinhole-mi", "--json")
     assert strip_times(v) == strip_times(cli[0])
@@ -586,3 +606,24 @@ def test_a_scene_dict_with_a_bad_run_size_names_the_key():
         scene = {"occluder": {"kind": "pinhole"}, "noise": {"snr_db": 10}, "run": {"n": bad}}
         with pytest.raises(ValueError, match="run.n"):
             umbra.simulate(scene)
+
+
+def test_the_native_stubs_are_the_extension_s_own_signatures():
+    # python/stubgen.py writes _umbra.pyi from the Rust source; here the stub's parameter names
+    # and order are held to the built extension's signatures, and every exported function has
+    # a stub (CI also runs `stubgen.py --check` against the source).
+    import ast
+    import inspect
+
+    from umbra import _umbra
+
+    stub = Path(umbra.__file__).with_name("_umbra.pyi")
+    tree = ast.parse(stub.read_text())
+    stubs = {f.name: [a.arg for a in f.args.args] for f in tree.body if isinstance(f, ast.FunctionDef)}
+    native = {
+        name: list(inspect.signature(fn).parameters)
+        for name, fn in vars(_umbra).items()
+        if callable(fn) and not name.startswith("_")
+    }
+    assert stubs == native
+

@@ -48,10 +48,13 @@ impl Default for Conditions {
 
 fn word<'a>(key: &str, value: &str, accepted: &[&'a str]) -> Result<&'a str, ApiError> {
     accepted.iter().copied().find(|a| *a == value).ok_or_else(|| {
-        ApiError(format!(
-            "{key} = {value:?} is not accepted: one of {}",
-            accepted.iter().map(|a| format!("{a:?}")).collect::<Vec<_>>().join(", ")
-        ))
+        ApiError::value(
+            key,
+            format!(
+                "{key} = {value:?} is not accepted: one of {}",
+                accepted.iter().map(|a| format!("{a:?}")).collect::<Vec<_>>().join(", ")
+            ),
+        )
     })
 }
 
@@ -127,7 +130,9 @@ mod tests {
             normalisation: "per pixel".into(),
             ..Conditions::at(1.0)
         };
-        let e = bad.model().unwrap_err().0;
+        let e = bad.model().unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("normalisation"));
+        let e = e.to_string();
         assert!(e.contains("\"per-pixel\"") && e.contains("normalisation"), "{e}");
         assert!(Conditions::default().model().is_err(), "theta must be given");
     }

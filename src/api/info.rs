@@ -31,15 +31,16 @@ impl<'a> MaskRef<'a> {
 
     fn check(&self) -> Result<(), ApiError> {
         if self.rows.checked_mul(self.cols) != Some(self.cells.len()) {
-            return Err(ApiError(format!(
-                "{} cells do not fill {} x {}",
-                self.cells.len(),
-                self.rows,
-                self.cols
-            )));
+            return Err(ApiError::wrong_type(
+                "mask",
+                format!("{} cells do not fill {} x {}", self.cells.len(), self.rows, self.cols),
+            ));
         }
         if self.cells.len() > 1 << 26 {
-            return Err(ApiError(format!("{} cells: at most 2^26", self.cells.len())));
+            return Err(ApiError::value(
+                "mask",
+                format!("{} cells: at most 2^26", self.cells.len()),
+            ));
         }
         Ok(())
     }
@@ -86,10 +87,13 @@ pub struct MseReport {
 }
 
 fn not_finite(what: &str, v: f64, m: &Model) -> ApiError {
-    ApiError(format!(
-        "the {what} ({v}) is not finite at theta = {:e}, W = {:e}, J = {:e}: these leave double precision",
-        m.theta, m.noise.w, m.noise.j
-    ))
+    ApiError::value(
+        "theta",
+        format!(
+            "the {what} ({v}) is not finite at theta = {:e}, W = {:e}, J = {:e}: these leave double precision",
+            m.theta, m.noise.w, m.noise.j
+        ),
+    )
 }
 
 /// MI of `mask` under `cond` (exact, FFT; accuracy in `docs/accuracy.md`).
@@ -180,24 +184,27 @@ pub struct LimitReport {
 /// and on-off (default `p*` for on-off, 1/2 for flat), `n` for the pinhole.
 pub fn limit(aperture: &str, cond: &Conditions, p: Option<f64>, n: usize) -> Result<LimitReport, ApiError> {
     if !LIMIT_APERTURES.contains(&aperture) {
-        return Err(ApiError(format!(
-            "aperture {aperture:?}: one of {}",
-            LIMIT_APERTURES.join(", ")
-        )));
+        return Err(ApiError::value(
+            "aperture",
+            format!("aperture {aperture:?}: one of {}", LIMIT_APERTURES.join(", ")),
+        ));
     }
     let model = cond.model()?;
     let (w, j, theta) = (model.noise.w, model.noise.j, model.theta);
     let p_given = p.is_some();
     let p = match p {
         Some(p) if !(p > 0.0 && p < 1.0) => {
-            return Err(ApiError(format!("p = {p}: p must lie strictly between 0 and 1")))
+            return Err(ApiError::value(
+                "p",
+                format!("p = {p}: p must lie strictly between 0 and 1"),
+            ))
         }
         Some(p) => p,
         None if aperture == "onoff" => limits::pstar(w, j).unwrap_or(0.5),
         None => 0.5,
     };
     if aperture == "pinhole" && n == 0 {
-        return Err(ApiError("n = 0: the pinhole's MI needs n >= 1 pixels".into()));
+        return Err(ApiError::value("n", "n = 0: the pinhole's MI needs n >= 1 pixels"));
     }
     let gp = model.noise.gamma(theta, p);
     let c_onoff = limits::onoff_c(p, theta, &model.noise);
@@ -230,13 +237,16 @@ pub fn limit(aperture: &str, cond: &Conditions, p: Option<f64>, n: usize) -> Res
         ("pinhole", None, true) => (limits::pinhole_total(n, theta, w, j), "I = n log2(1 + theta/(n(nW + J))) (exact)", None),
         ("lens", None, true) => (limits::lens_total_per_pixel(theta, w, j), "I/n = log2(1 + theta/(W + J))", None),
         _ => {
-            return Err(ApiError(format!(
-                "no closed form for {aperture} with this prior and normalisation (pinhole and lens: normalisation total, IID; correlated forms: per-pixel)"
-            )))
+            return Err(ApiError::value(
+                "aperture",
+                format!(
+                    "no closed form for {aperture} with this prior and normalisation (pinhole and lens: normalisation total, IID; correlated forms: per-pixel)"
+                ),
+            ))
         }
     };
     if !value.is_finite() {
-        return Err(ApiError(format!(
+        return Err(ApiError::new(format!(
             "the {aperture} limit is not a finite number at theta = {}, W = {}, J = {}, p = {p}: theta/(W + pJ) = {} leaves double precision",
             crate::display::num(theta),
             crate::display::num(w),
@@ -342,7 +352,7 @@ mod tests {
         // computed exactly by ln1p_ratio's exponent split.
         assert!(mi(MaskRef::seq(&[1.0, 1.0, 0.0, 1.0]), &cond).unwrap().mi_bits > 4000.0);
         for cells in [vec![1.0, 0.0, 0.0], vec![1.0, 0.0, 0.0, 0.0, 0.0]] {
-            let e = mi(MaskRef::seq(&cells), &cond).unwrap_err().0;
+            let e = mi(MaskRef::seq(&cells), &cond).unwrap_err().to_string();
             assert!(e.contains("W + pJ"), "{e}");
             assert!(mse(MaskRef::seq(&cells), &cond, 1.0).is_err());
         }
@@ -355,7 +365,7 @@ mod tests {
             &cond,
         )
         .unwrap_err()
-        .0;
+        .to_string();
         assert!(e.contains("W + pJ"), "{e}");
         // p* = 1/(1 + sqrt(1 + J/W)) at ratios where the old form overflowed.
         assert!((pstar(1e308, 1e-308).unwrap().p - 0.5).abs() < 1e-15);

@@ -39,13 +39,14 @@ pub fn construct(family: &str, arg: &str) -> Result<Construction, ApiError> {
         let n: u64 = arg
             .trim()
             .parse()
-            .map_err(|_| ApiError(format!("n = {arg:?}: {} takes a whole-number length", f.name())))?;
+            .map_err(|_| ApiError::value("n", format!("n = {arg:?}: {} takes a whole-number length", f.name())))?;
         if n > MAX_CONSTRUCT {
-            return Err(ApiError(format!(
-                "n = {n} is too large; at most {MAX_CONSTRUCT} cells are built"
-            )));
+            return Err(ApiError::value(
+                "n",
+                format!("n = {n} is too large; at most {MAX_CONSTRUCT} cells are built"),
+            ));
         }
-        let c = f.construct(n).map_err(|e| ApiError(e.to_string()))?;
+        let c = f.construct(n).map_err(|e| ApiError::from(e).at("n"))?;
         return Ok(Construction {
             family: f.name().to_string(),
             n: c.seq.len(),
@@ -104,17 +105,27 @@ pub fn check(
     let reading = interpret(mask.raw()?, ReadOptions { allow_nan: hexagonal })?;
     if hexagonal {
         if decoder.is_some() {
-            return Err(ApiError(
-                "a decoder is not available for a hexagonal mask (a hexagonal decoder is the label sequence's)".into(),
+            return Err(ApiError::value(
+                "decoder",
+                "a decoder is not available for a hexagonal mask (a hexagonal decoder is the label sequence's)",
             ));
         }
         return Ok(check_hexagonal(&reading));
     }
     let g = match decoder {
-        Some(d) => Some(Decoder::from_raw(&d.raw()?).map_err(|e| ApiError(format!("decoder: {e}")))?),
+        Some(d) => Some(Decoder::from_raw(&d.raw()?).map_err(|e| decoder_error(e.to_string(), e))?),
         None => None,
     };
-    check_reading(&reading, g.as_ref(), CheckOptions { full_det }).map_err(|e| ApiError(format!("decoder: {e}")))
+    check_reading(&reading, g.as_ref(), CheckOptions { full_det }).map_err(|e| decoder_error(e.to_string(), e))
+}
+
+/// An error about the decoder, its message prefixed with the key.
+fn decoder_error<E: std::error::Error + Send + Sync + 'static>(msg: String, e: E) -> ApiError {
+    ApiError {
+        message: format!("decoder: {msg}"),
+        key: Some("decoder".into()),
+        ..ApiError::from_source(super::ErrorKind::Value, e)
+    }
 }
 
 /// Determinant methods by name.
@@ -129,28 +140,31 @@ pub const MAX_DET_ROW: usize = 1 << 22;
 /// on the multimodular route.
 pub fn det(row: &[i64], method: &str, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<(BigInt, Method), ApiError> {
     if row.is_empty() {
-        return Err(ApiError("the row is empty: give at least one integer".into()));
+        return Err(ApiError::value("row", "the row is empty: give at least one integer"));
     }
     if row.len() > MAX_DET_ROW {
-        return Err(ApiError(format!(
-            "a row of {} entries: at most {MAX_DET_ROW}",
-            row.len()
-        )));
+        return Err(ApiError::value(
+            "row",
+            format!("a row of {} entries: at most {MAX_DET_ROW}", row.len()),
+        ));
     }
     if row.iter().any(|x| x.unsigned_abs() > 1 << 40) {
-        return Err(ApiError("row entries must have |a_j| <= 2^40".into()));
+        return Err(ApiError::value("row", "row entries must have |a_j| <= 2^40"));
     }
     if !DET_METHODS.contains(&method) {
-        return Err(ApiError(format!(
-            "method {method:?}: one of {}",
-            DET_METHODS.map(|m| format!("{m:?}")).join(", ")
-        )));
+        return Err(ApiError::value(
+            "method",
+            format!(
+                "method {method:?}: one of {}",
+                DET_METHODS.map(|m| format!("{m:?}")).join(", ")
+            ),
+        ));
     }
     if method == "bareiss" && row.len() > 2000 {
-        return Err(ApiError(format!(
-            "Bareiss at n = {} would take hours; use method multimodular",
-            row.len()
-        )));
+        return Err(ApiError::value(
+            "method",
+            format!("Bareiss at n = {} would take hours; use method multimodular", row.len()),
+        ));
     }
     let multimodular = || {
         Multimodular

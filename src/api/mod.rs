@@ -7,53 +7,125 @@
 //!   MI convention) and the [`crate::info::model::Model`] they describe.
 //! - [`info`]: `mi`, `limit`, `pstar` results (thesis 3.6-3.8, 3.13).
 //! - [`mask`]: masks from numeric arrays of any value convention, the exact report, `det`.
+//! - [`claims`]: the catalogue, selected and validated before anything runs.
+//! - [`design`]: ranked candidates for a resolution or the user's mask, 1D or 2D.
+//! - [`figures`]: Figs 3-6, 3-12, 3-13, 3-14 and 3-15 as files.
+//! - [`maxdet`]: the max-det table and its figures (thesis 3.3).
+//! - [`sim`]: a scene's plan without running it, and a whole run (thesis 1.3, 3.7.5).
 
+pub mod claims;
 pub mod conditions;
+pub mod design;
+pub mod figures;
 pub mod info;
 pub mod mask;
+pub mod maxdet;
+pub mod sim;
 
 pub use conditions::Conditions;
 
-/// An input the front ends refuse, with the reason in words.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{0}")]
-pub struct ApiError(pub String);
+/// What kind of failure an [`ApiError`] is: the front ends map it to their own (the CLI exits
+/// with status 2 for bad input; Python raises `ValueError`, `TypeError` or `OSError`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ErrorKind {
+    /// A value outside what is accepted.
+    Value,
+    /// An argument of the wrong type or shape.
+    Type,
+    /// A file that cannot be read or written.
+    Io,
+    /// A failure of umbra itself (a computation that cannot be completed), not of the input.
+    Internal,
+}
+
+/// A refusal or failure as the front ends see it: its kind, the key (argument, option or
+/// scene-file key) it is about when there is one, the message naming what is wrong and what
+/// would be accepted, and the library error it came from.
+#[derive(Debug, thiserror::Error)]
+#[error("{message}")]
+pub struct ApiError {
+    /// What kind of failure.
+    pub kind: ErrorKind,
+    /// The argument or key it is about.
+    pub key: Option<String>,
+    /// The message.
+    pub message: String,
+    /// The library error behind it.
+    #[source]
+    pub source: Option<Box<dyn std::error::Error + Send + Sync + 'static>>,
+}
 
 impl ApiError {
-    /// An error with this message.
+    /// A bad value, with no particular key.
     pub fn new(msg: impl Into<String>) -> ApiError {
-        ApiError(msg.into())
+        ApiError {
+            kind: ErrorKind::Value,
+            key: None,
+            message: msg.into(),
+            source: None,
+        }
+    }
+
+    /// A bad value of `key`.
+    pub fn value(key: &str, msg: impl Into<String>) -> ApiError {
+        ApiError {
+            key: Some(key.into()),
+            ..ApiError::new(msg)
+        }
+    }
+
+    /// An argument of the wrong type or shape.
+    pub fn wrong_type(key: &str, msg: impl Into<String>) -> ApiError {
+        ApiError {
+            kind: ErrorKind::Type,
+            ..ApiError::value(key, msg)
+        }
+    }
+
+    /// The same error about `key` (kept when it already names one).
+    pub fn at(mut self, key: &str) -> ApiError {
+        self.key.get_or_insert_with(|| key.into());
+        self
+    }
+
+    /// A library error with its message, kept as the source.
+    fn from_source<E: std::error::Error + Send + Sync + 'static>(kind: ErrorKind, e: E) -> ApiError {
+        ApiError {
+            kind,
+            key: None,
+            message: e.to_string(),
+            source: Some(Box::new(e)),
+        }
     }
 }
 
 macro_rules! from_error {
-    ($($t:ty),*) => {$(
+    ($($t:ty => $kind:expr),* $(,)?) => {$(
         impl From<$t> for ApiError {
             fn from(e: $t) -> ApiError {
-                ApiError(e.to_string())
+                ApiError::from_source($kind, e)
             }
         }
     )*};
 }
 from_error!(
-    crate::info::InfoError,
-    crate::mask::MaskError,
-    crate::sim::scene::SceneError,
-    crate::claims::ClaimError,
-    crate::exact::det::DetError,
-    crate::families::FamilyError,
-    crate::maxdet::SearchError,
-    crate::plot::PlotError,
-    serde_json::Error
+    crate::info::InfoError => ErrorKind::Value,
+    crate::mask::MaskError => ErrorKind::Value,
+    crate::sim::scene::SceneError => ErrorKind::Value,
+    crate::claims::ClaimError => ErrorKind::Value,
+    crate::exact::det::DetError => ErrorKind::Value,
+    crate::families::FamilyError => ErrorKind::Value,
+    crate::families::ConditionError => ErrorKind::Value,
+    crate::maxdet::SearchError => ErrorKind::Value,
+    crate::plot::PlotError => ErrorKind::Internal,
+    serde_json::Error => ErrorKind::Internal,
 );
-
-impl From<String> for ApiError {
-    fn from(e: String) -> ApiError {
-        ApiError(e)
-    }
-}
 
 /// The serde value of `v` (what `--json` prints).
 pub fn to_json<T: serde::Serialize>(v: &T) -> Result<serde_json::Value, ApiError> {
-    serde_json::to_value(v).map_err(|e| ApiError(format!("cannot serialise the result: {e}")))
+    serde_json::to_value(v).map_err(|e| ApiError {
+        message: format!("cannot serialise the result: {e}"),
+        ..ApiError::from_source(ErrorKind::Internal, e)
+    })
 }

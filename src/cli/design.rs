@@ -4,7 +4,7 @@ use super::info::Conditions;
 use super::outln;
 use super::{fail, print_json};
 use std::path::PathBuf;
-use umbra::design::rank::{rank, Options};
+use umbra::design::rank::Options;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -59,26 +59,33 @@ pub fn run(a: Args) -> i32 {
         Ok(m) => m,
         Err(e) => return fail(e),
     };
-    let mut opt = Options {
+    let opt = Options {
         t: a.t,
         p_requests: a.p.clone(),
         seed: a.seed,
         ..Options::default()
     };
-    let mut shape2d = None;
+    let mut user = None;
     if let Some(path) = &a.mask {
         let m = match super::mask::read_mask(None, Some(path.clone())) {
             Ok(m) => m,
             Err(e) => return fail(e),
         };
-        if !m.is_1d() {
-            shape2d = Some((m.rows, m.cols));
-        }
-        opt.user_mask = Some((path.display().to_string(), m.cells.iter().map(|&x| x as f64).collect()));
+        let (rows, cols) = if m.is_1d() {
+            (1, m.cells.len())
+        } else {
+            (m.rows, m.cols)
+        };
+        user = Some(umbra::api::design::UserMask {
+            name: path.display().to_string(),
+            rows,
+            cols,
+            cells: m.cells.iter().map(|&x| x as f64).collect(),
+        });
     }
-    let n = match (a.n, a.sensor_width, a.pixel_pitch, &opt.user_mask) {
-        (_, _, _, Some((_, cells))) => cells.len(),
-        (Some(n), _, _, _) => n,
+    let n = match (a.n, a.sensor_width, a.pixel_pitch, &user) {
+        (_, _, _, Some(_)) => None,
+        (Some(n), _, _, _) => Some(n),
         (None, Some(w), Some(pp), _) if w.is_finite() && pp.is_finite() && w > 0.0 && pp > 0.0 => {
             // The pixel count: a ratio within 1e-9 (relative) of an integer is that integer, so
             // 0.3 / 0.1 = 2.9999999999999996 is 3 pixels.
@@ -100,7 +107,7 @@ pub fn run(a: Args) -> i32 {
                 "n = floor({w} / {pp}) = {n} pixels; a halfway occluder has cells of width pitch/2 = {} (the same unit)",
                 pp / 2.0
             );
-            n as usize
+            Some(n as usize)
         }
         (None, w, pp, _) => {
             return fail(format!(
@@ -110,12 +117,8 @@ pub fn run(a: Args) -> i32 {
             ))
         }
     };
-    let ranked = match shape2d {
-        Some((rows, cols)) => umbra::design::rank2d::rank_2d(rows, cols, &model, &opt),
-        None => rank(n, &model, &opt),
-    };
-    let r = match ranked {
-        Ok(r) => r.in_convention(a.cond.convention()),
+    let r = match umbra::api::design::design(&model, a.cond.convention(), opt, n, user) {
+        Ok(r) => r,
         Err(e) => return fail(e),
     };
     let conditions = format!(

@@ -102,6 +102,19 @@ macro_rules! outln {
 }
 pub(crate) use outln;
 
+/// Write each (name, bytes) into `dir` atomically, saying so on standard error; 2 at the first
+/// file that cannot be written.
+pub fn write_files(dir: &std::path::Path, files: Vec<(String, Vec<u8>)>) -> i32 {
+    for (name, bytes) in files {
+        let path = dir.join(&name);
+        if let Err(e) = umbra::io::atomic_write(&path, &bytes) {
+            return fail(format!("cannot write {}: {e}", path.display()));
+        }
+        eprintln!("wrote {}", path.display());
+    }
+    0
+}
+
 /// Print a value as pretty JSON (through [`out`]).
 pub fn print_json<T: serde::Serialize>(v: &T) -> i32 {
     match serde_json::to_string_pretty(v) {

@@ -33,6 +33,31 @@ pub fn run(a: Args) -> i32 {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
+    if a.explain {
+        // The plan is printed without simulating: the outputs of a run have nothing to hold.
+        for (flag, given) in [
+            ("--png", a.png.is_some()),
+            ("--save-npy", a.save_npy.is_some()),
+            ("--checkpoint", a.checkpoint.is_some()),
+        ] {
+            if given {
+                return fail(format!(
+                    "--explain prints the plan without simulating, so {flag} has nothing to write; run once with --explain and once with {flag}"
+                ));
+            }
+        }
+        let e = match umbra::api::sim::explain(&s) {
+            Ok(e) => e,
+            Err(e) => return fail(e),
+        };
+        if a.json {
+            return print_json(&e);
+        }
+        for l in &e.text {
+            outln!("{l}");
+        }
+        return 0;
+    }
     for (flag, p) in [("--png", &a.png), ("--checkpoint", &a.checkpoint)] {
         if let Some(p) = p {
             if let Err(e) = umbra::io::check_writable(p) {
@@ -47,94 +72,27 @@ pub fn run(a: Args) -> i32 {
                 dir.display()
             ));
         }
-        for f in ["scene.npy", "observation.npy", "reconstruction.npy"] {
+        for (f, _) in umbra::api::sim::trace_files(&Default::default()) {
             if let Err(e) = umbra::io::check_writable(&dir.join(f)) {
                 return fail(format!("--save-npy: {} cannot be written: {e}", dir.join(f).display()));
             }
         }
     }
-    let cp = match &a.checkpoint {
-        Some(path) => {
-            // The fingerprint covers the contents of the scene file and of every file it names
-            // (in order, not by how their paths are spelled: `./s.toml` and `/abs/s.toml` are
-            // the same run), and umbra's version.
-            let mut text = format!("{}\n", env!("CARGO_PKG_VERSION"));
-            for (i, f) in std::iter::once(a.scene.clone()).chain(s.input_files()).enumerate() {
-                match umbra::io::read_limited(&f, 512 << 20) {
-                    Ok(b) => text.push_str(&format!("file {i}:{}\n", umbra::io::fingerprint_bytes(&b))),
-                    Err(e) => return fail(format!("cannot read {}: {e}", f.display())),
-                }
-            }
-            Some(umbra::sim::run::Checkpointing {
-                path,
-                fingerprint: umbra::io::fingerprint(&text),
-            })
-        }
-        None => None,
-    };
-    let out = match umbra::sim::run::run_checkpointed(&s, cp.as_ref()) {
+    let cp = a.checkpoint.as_deref().map(|p| (a.scene.as_path(), p));
+    let out = match umbra::api::sim::simulate(&s, cp) {
         Ok(o) => o,
         Err(e) => return fail(e),
     };
-    if a.explain && !a.json {
-        outln!("effects:");
-        for e in &out.plan.effects {
-            outln!("  [{}] {}: {}", if e.present { "x" } else { " " }, e.name, e.reason);
-        }
-        outln!("rules (the cheapest accepted fast representation is chosen; dense only when no fast one applies):");
-        for r in &out.plan.rules {
-            let cost = r.cost.map_or(String::new(), |c| {
-                format!(
-                    ", {:.2e} flops and {:.2e} bytes per product{}",
-                    c.flops,
-                    c.bytes,
-                    if r.dense { ", dense" } else { "" }
-                )
-            });
-            outln!(
-                "  {} {:<26} {}: {}{cost}",
-                if r.chosen {
-                    "=>"
-                } else if r.accepted {
-                    " +"
-                } else {
-                    " -"
-                },
-                r.rule,
-                r.handles,
-                r.reason
-            );
-        }
-        outln!("operator: {} ({})", out.plan.operator.kind(), out.plan.representation);
-        let sp = &out.report.solver;
-        outln!(
-            "reconstruction: {} ({}; setup {:.2e} flops, {:.2e} flops {})",
-            sp.route,
-            sp.reason,
-            sp.setup_flops,
-            sp.solve_flops,
-            sp.solve_unit
-        );
-    }
+    let two_d = s.geometry.dimension == 2;
     if let Some(p) = &a.png {
-        if let Err(e) = umbra::sim::picture::write(p, s.run.n, s.geometry.dimension == 2, &out.traces) {
+        if let Err(e) = umbra::sim::picture::write(p, s.run.n, two_d, &out.traces) {
             return fail(e);
         }
         eprintln!("wrote {}", p.display());
     }
     if let Some(dir) = &a.save_npy {
-        let two_d = s.geometry.dimension == 2;
-        let shape = |len: usize| umbra::sim::run::Traces::shape(len, two_d);
-        for (name, v) in [
-            ("scene.npy", &out.traces.scene),
-            ("observation.npy", &out.traces.observation),
-            ("reconstruction.npy", &out.traces.reconstruction),
-        ] {
-            let path = dir.join(name);
-            let bytes = umbra::mask::npy::f64_npy(&shape(v.len()), v);
-            if let Err(e) = umbra::io::atomic_write(&path, &bytes) {
-                return fail(format!("cannot write {}: {e}", path.display()));
-            }
+        if let Err(e) = umbra::api::sim::save_traces(dir, &out.traces, two_d) {
+            return fail(e);
         }
         eprintln!(
             "wrote scene.npy, observation.npy, reconstruction.npy in {}",
@@ -142,17 +100,7 @@ pub fn run(a: Args) -> i32 {
         );
     }
     if a.json {
-        #[derive(serde::Serialize)]
-        struct J<'a> {
-            effects: &'a [umbra::sim::plan::Effect],
-            rules: &'a [umbra::sim::plan::RuleReport],
-            report: &'a umbra::sim::run::RunReport,
-        }
-        return print_json(&J {
-            effects: &out.plan.effects,
-            rules: &out.plan.rules,
-            report: &out.report,
-        });
+        return print_json(&out);
     }
     let r = &out.report;
     outln!(

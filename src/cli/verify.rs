@@ -2,7 +2,7 @@
 
 use super::{fail, print_json};
 use std::path::{Path, PathBuf};
-use umbra::claims::{default_catalog_dir, load_catalog, report, runner, ClaimError};
+use umbra::claims::{default_catalog_dir, load_catalog, report, runner};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -42,11 +42,8 @@ pub fn run(a: Args) -> i32 {
         Ok(c) => c,
         Err(e) => return fail(e),
     };
-    if !a.only.is_empty() {
-        if let Some(bad) = a.only.iter().find(|id| !claims.iter().any(|c| &c.id == *id)) {
-            return fail(ClaimError::UnknownClaim(bad.clone()));
-        }
-        claims.retain(|c| a.only.contains(&c.id));
+    if let Err(e) = umbra::api::claims::select(&mut claims, &a.only) {
+        return fail(e);
     }
     // Bad claim files are bad input: refuse them before computing anything.
     if let Err(e) = runner::validate(&claims, &a.tier) {
@@ -65,7 +62,7 @@ pub fn run(a: Args) -> i32 {
     }
     let bar = super::progress::Progress::new(Some(0), "checker runs");
     let progress = |done: usize, total: usize, id: &str| bar.set(done as u64, Some(total as u64), id);
-    let results = match runner::run_claims(&claims, &a.tier, &progress) {
+    let results = match umbra::api::claims::verify(claims.clone(), &[], &a.tier, &progress) {
         Ok(r) => r,
         Err(e) => return fail(e),
     };

@@ -38,8 +38,12 @@ pub const MAX_SHARDS: usize = 1 << 20;
 pub fn read_json<T: serde::de::DeserializeOwned>(path: &Path, what: &str) -> Result<T, SearchError> {
     let bytes = crate::io::read_limited(path, MAX_FILE_BYTES)
         .map_err(|e| SearchError::Checkpoint(format!("cannot read {} {}: {e}", what, path.display())))?;
-    serde_json::from_slice(&bytes)
-        .map_err(|e| SearchError::Checkpoint(format!("{} is not an umbra maxdet {what}: {e}", path.display())))
+    serde_json::from_slice(&bytes).map_err(|e| {
+        SearchError::Checkpoint(format!(
+            "{} is not an umbra maxdet {what} ({e}); delete it, or write it again with umbra",
+            path.display()
+        ))
+    })
 }
 
 /// Load a checkpoint, if the file exists, and check that it belongs to this search.
@@ -103,10 +107,7 @@ pub fn validate_part(p: &SearchResult) -> Result<(), SearchError> {
     }
     let check = |b: &Option<Best>, pm: bool| -> Result<(), SearchError> {
         let Some(b) = b else { return Ok(()) };
-        let v: BigInt = b
-            .value
-            .parse()
-            .map_err(|_| bad(format!("value {:?} is not an exact integer", b.value)))?;
+        let v = &b.value;
         if b.row.len() != p.n || b.row.iter().any(|&x| x > 1) {
             return Err(bad(format!("the certifying row is not a 0/1 row of length {}", p.n)));
         }
@@ -135,7 +136,7 @@ pub fn validate_part(p: &SearchResult) -> Result<(), SearchError> {
             .collect();
         let d = Multimodular.det(&row).map_err(|e| bad(e.to_string()))?;
         let d = if d < BigInt::from(0) { -d } else { d };
-        if d != v {
+        if d != *v {
             return Err(bad(format!(
                 "value {v} does not match the exact determinant {d} of its certifying row"
             )));

@@ -146,7 +146,7 @@ impl Visitor for ChunkVisitor<'_> {
         let comp: Vec<u8> = a.iter().map(|&b| 1 - b).collect();
         let row01 = if 2 * k == n { a.to_vec() } else { comp };
         let b01 = Best {
-            value: v01.to_string(),
+            value: v01.clone(),
             row: row01,
             classes: 1,
             weights: [n - k].into(),
@@ -156,7 +156,7 @@ impl Visitor for ChunkVisitor<'_> {
             // The +-1 rows 1 - 2a and 2a - 1 are distinct classes; the second is the
             // complement, which is enumerated separately only when k = n/2 (then vpm = 0).
             let bpm = Best {
-                value: vpm.to_string(),
+                value: vpm.clone(),
                 row: a.to_vec(),
                 classes: 2,
                 weights: [k, n - k].into(),
@@ -292,10 +292,10 @@ pub fn search(opts: &SearchOptions, progress: &(dyn Fn(usize, usize) + Sync)) ->
         vpm: AtomicU64::new(to_f64_down(&lbpm).to_bits()),
     };
     if let Some(b) = &state.best01 {
-        Thresholds::raise(&th.v01, to_f64_down(&b.value_big()));
+        Thresholds::raise(&th.v01, to_f64_down(&b.value));
     }
     if let Some(b) = &state.best_pm {
-        Thresholds::raise(&th.vpm, to_f64_down(&b.value_big()));
+        Thresholds::raise(&th.vpm, to_f64_down(&b.value));
     }
     let prior_seconds = state.seconds;
     let shared = Mutex::new((state, done, Instant::now()));

@@ -19,7 +19,8 @@ pub struct GapRow {
     /// Exact optimum over all {0,1} circulants, as a ratio to the bound (None beyond the exhaustive range).
     pub optimum: Option<f64>,
     /// The exact optimum itself (decimal).
-    pub optimum_value: Option<String>,
+    #[serde(with = "crate::io::decimal::option")]
+    pub optimum_value: Option<BigInt>,
     /// Mean ratio of single greedy runs.
     pub greedy_mean: f64,
     /// Best ratio among the greedy runs.
@@ -44,24 +45,24 @@ pub fn gap_rows(
             let (optimum, optimum_value) = if n <= exhaustive_max {
                 let r = search(&SearchOptions::new(n), &|_, _| {})?;
                 match r.best01 {
-                    Some(b) => {
-                        let v: BigInt = b.value.parse().map_err(|_| {
-                            super::SearchError::Det(format!("n = {n}: value {:?} is not an integer", b.value))
-                        })?;
-                        (Some(ratio_to_hadamard_01(&v, n as u64)), Some(b.value))
-                    }
+                    Some(b) => (Some(ratio_to_hadamard_01(&b.value, n as u64)), Some(b.value)),
                     None => (None, None),
                 }
             } else {
                 (None, None)
             };
             let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (n as u64) << 20);
+            let det = |row: Vec<u8>| {
+                exact_abs_det(&row)
+                    .map(|d| ratio_to_hadamard_01(&d, n as u64))
+                    .map_err(|e| super::SearchError::Det(e.to_string()))
+            };
             let g: Vec<f64> = (0..restarts)
-                .map(|_| ratio_to_hadamard_01(&exact_abs_det(&greedy(n, &mut rng)), n as u64))
-                .collect();
+                .map(|_| det(greedy(n, &mut rng)))
+                .collect::<Result<_, _>>()?;
             let r: Vec<f64> = (0..random)
-                .map(|_| ratio_to_hadamard_01(&exact_abs_det(&random_row(n, &mut rng)), n as u64))
-                .collect();
+                .map(|_| det(random_row(n, &mut rng)))
+                .collect::<Result<_, _>>()?;
             Ok(GapRow {
                 n,
                 optimum,

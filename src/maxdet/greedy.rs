@@ -117,11 +117,10 @@ pub fn greedy(n: usize, rng: &mut ChaCha8Rng) -> Vec<u8> {
 
 /// Exact `|det circ(row)|` of a non-empty 0/1 row (multimodular; it fails only for an empty
 /// row or one beyond its size limit, and then this panics rather than return a wrong zero).
-pub fn exact_abs_det(row: &[u8]) -> BigInt {
+pub fn exact_abs_det(row: &[u8]) -> Result<BigInt, crate::exact::det::DetError> {
     Multimodular
         .det(&row.iter().map(|&b| b as i64).collect::<Vec<_>>())
         .map(|d| d.abs())
-        .unwrap_or_else(|e| panic!("exact determinant of a {}-cell row: {e}", row.len()))
 }
 
 /// Exact lower bounds for the {0,1} and {+-1} maxima from `2n` seeded greedy runs
@@ -151,11 +150,11 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         for n in [7usize, 12, 19] {
             let row = greedy(n, &mut rng);
-            let d = exact_abs_det(&row);
+            let d = exact_abs_det(&row).unwrap();
             for t in 0..n {
                 let mut r = row.clone();
                 r[t] ^= 1;
-                assert!(exact_abs_det(&r) <= d, "n={n}: flipping bit {t} improves");
+                assert!(exact_abs_det(&r).unwrap() <= d, "n={n}: flipping bit {t} improves");
             }
         }
     }

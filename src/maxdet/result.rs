@@ -15,8 +15,9 @@ pub const MAX_N: usize = 48;
 /// A maximum with its certificate.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Eq)]
 pub struct Best {
-    /// The maximal `|det|`, decimal.
-    pub value: String,
+    /// The maximal `|det|` (a decimal string in files).
+    #[serde(with = "crate::io::decimal")]
+    pub value: BigInt,
     /// The lexicographically least first row attaining it (in the problem's own alphabet: 0/1).
     pub row: Vec<u8>,
     /// Number of rotation classes attaining it.
@@ -26,27 +27,20 @@ pub struct Best {
 }
 
 impl Best {
-    pub(crate) fn value_big(&self) -> BigInt {
-        self.value.parse().unwrap_or_default()
-    }
-
     /// Combine two partial bests: the larger value wins; equal values add classes.
     pub fn combine(a: Option<Best>, b: Option<Best>) -> Option<Best> {
         match (a, b) {
             (None, x) | (x, None) => x,
-            (Some(a), Some(b)) => {
-                let (va, vb) = (a.value_big(), b.value_big());
-                Some(match va.cmp(&vb) {
-                    std::cmp::Ordering::Greater => a,
-                    std::cmp::Ordering::Less => b,
-                    std::cmp::Ordering::Equal => Best {
-                        value: a.value,
-                        row: a.row.min(b.row),
-                        classes: a.classes + b.classes,
-                        weights: a.weights.union(&b.weights).copied().collect(),
-                    },
-                })
-            }
+            (Some(a), Some(b)) => Some(match a.value.cmp(&b.value) {
+                std::cmp::Ordering::Greater => a,
+                std::cmp::Ordering::Less => b,
+                std::cmp::Ordering::Equal => Best {
+                    value: a.value,
+                    row: a.row.min(b.row),
+                    classes: a.classes + b.classes,
+                    weights: a.weights.union(&b.weights).copied().collect(),
+                },
+            }),
         }
     }
 }

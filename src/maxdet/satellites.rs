@@ -12,6 +12,7 @@
 //! estimated by sampling beyond (Wilson 95% interval on the fraction `L / 2^n`).
 
 use super::greedy::exact_abs_det;
+use crate::exact::det::DetError;
 use num_traits::ToPrimitive;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -20,21 +21,21 @@ use rustfft::{num_complex::Complex64, FftPlanner};
 use serde::Serialize;
 
 /// `|det circ(row)|` as an integer, by FFT with a rounding check (exact below 2^50).
-fn det_u64(row: &[u8], fft: &dyn rustfft::Fft<f64>, buf: &mut Vec<Complex64>) -> u64 {
+fn det_u64(row: &[u8], fft: &dyn rustfft::Fft<f64>, buf: &mut Vec<Complex64>) -> Result<u64, DetError> {
     buf.clear();
     buf.extend(row.iter().map(|&b| Complex64::new(b as f64, 0.0)));
     fft.process(buf);
     let p = buf.iter().fold(Complex64::new(1.0, 0.0), |acc, z| acc * z);
     let r = p.re.abs().round();
     if (p.re.abs() - r).abs() < 0.25 && p.im.abs() < 0.25 && r < 2f64.powi(50) {
-        r as u64
+        Ok(r as u64)
     } else {
-        exact_abs_det(row).to_u64().unwrap_or(u64::MAX)
+        Ok(exact_abs_det(row)?.to_u64().unwrap_or(u64::MAX))
     }
 }
 
 /// Exact number of local optima among all `2^n` rows (`n <= 26`).
-pub fn count_local_optima(n: usize) -> u64 {
+pub fn count_local_optima(n: usize) -> Result<u64, DetError> {
     assert!((2..=26).contains(&n));
     let total = 1usize << n;
     let fft = FftPlanner::new().plan_fft_forward(n);
@@ -49,30 +50,32 @@ pub fn count_local_optima(n: usize) -> u64 {
                 det_u64(row, fft.as_ref(), buf)
             },
         )
-        .collect();
-    (0..total)
+        .collect::<Result<_, _>>()?;
+    Ok((0..total)
         .into_par_iter()
         .filter(|&x| (0..n).all(|i| dets[x ^ (1 << i)] <= dets[x]))
-        .count() as u64
+        .count() as u64)
 }
 
 /// Estimate of `L(n) / 2^n` from `samples` uniform rows: (hits, samples).
-pub fn sample_local_optima(n: usize, samples: u64, seed: u64) -> (u64, u64) {
+pub fn sample_local_optima(n: usize, samples: u64, seed: u64) -> Result<(u64, u64), DetError> {
     let hits: u64 = (0..samples)
         .into_par_iter()
         .map(|s| {
             let mut rng = ChaCha8Rng::seed_from_u64(seed ^ s.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ n as u64);
             let row: Vec<u8> = (0..n).map(|_| rng.random_range(0..2u8)).collect();
-            let d = exact_abs_det(&row);
-            let local = (0..n).all(|i| {
+            let d = exact_abs_det(&row)?;
+            for i in 0..n {
                 let mut r = row.clone();
                 r[i] ^= 1;
-                exact_abs_det(&r) <= d
-            });
-            u64::from(local)
+                if exact_abs_det(&r)? > d {
+                    return Ok(0);
+                }
+            }
+            Ok(1)
         })
-        .sum();
-    (hits, samples)
+        .sum::<Result<u64, DetError>>()?;
+    Ok((hits, samples))
 }
 
 /// Wilson 95% interval for a binomial fraction.
@@ -116,16 +119,19 @@ pub fn restarts_to_optimum(
     trials: u64,
     seed: u64,
     cap: u64,
-) -> Vec<Option<u64>> {
+) -> Result<Vec<Option<u64>>, DetError> {
     (0..trials)
         .into_par_iter()
         .map(|t| {
             let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (n as u64) << 32);
             rng.set_stream(t + 1);
-            (1..=cap).find(|_| {
+            for k in 1..=cap {
                 let row = super::greedy::greedy(n, &mut rng);
-                exact_abs_det(&row) == *optimum
-            })
+                if exact_abs_det(&row)? == *optimum {
+                    return Ok(Some(k));
+                }
+            }
+            Ok(None)
         })
         .collect()
 }

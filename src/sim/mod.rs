@@ -4,7 +4,9 @@
 //!
 //! - [`scene`]: the TOML scene format and its validation;
 //! - [`geometry`]: flatland positions, ray crossings, near-field falloff;
-//! - [`plan`]: which effects are present and which operator represents them;
+//! - [`plan`]: which effects are present, which operator represents them and which solver
+//!   reconstructs, as a value ([`plan::Plan`]) before anything is built;
+//! - [`discretisation`]: the prior scale and noise variance on the planned grids;
 //! - [`operator`]: the representations (circulant, Toeplitz, dense, depth stack, separable,
 //!   2D circulant) with fast products and their dense matrices;
 //! - [`prior`]: stationary Gaussian scenes and noise from seeded streams;
@@ -14,6 +16,7 @@
 pub mod averaged;
 pub mod builders;
 pub mod compare;
+pub mod discretisation;
 pub mod equivalent;
 pub mod geometry;
 pub mod glass;

@@ -44,6 +44,105 @@ pub struct SolverPlan {
     pub solve_unit: &'static str,
 }
 
+/// The reconstruction routes (thesis 3.8, 3.10, 3.18), cheapest first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Route {
+    /// One Wiener gain per frequency of a 1D circulant.
+    Wiener,
+    /// One Wiener gain per frequency of a square 2D circulant.
+    Wiener2D,
+    /// Eigendecompositions of the two factors of a separable operator.
+    Kronecker,
+    /// Dense Cholesky of `A Q A^T + sigma^2 I`.
+    Cholesky,
+    /// Matrix-free conjugate gradients.
+    ConjugateGradients,
+}
+
+/// What the route decision reads of an operator (or of a recipe, before it is built).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Form {
+    /// A 1D circulant.
+    Circulant,
+    /// A square 2D circulant.
+    SquareCirculant2D,
+    /// A separable operator whose two factors have the same shape.
+    EqualSeparable,
+    /// Anything else.
+    Other,
+}
+
+impl Route {
+    /// The cheapest exact route for an operator of this form and shape (`two_d`: the scene is
+    /// an image, as the Kronecker route needs): transforms where the operator is diagonalised,
+    /// then Cholesky up to [`MAX_DIRECT`] observations, then conjugate gradients.
+    pub fn choose(form: Form, rows: usize, cols: usize, two_d: bool) -> Route {
+        match form {
+            Form::Circulant => Route::Wiener,
+            Form::SquareCirculant2D => Route::Wiener2D,
+            Form::EqualSeparable if two_d => Route::Kronecker,
+            _ if rows <= MAX_DIRECT && cols <= 4 * MAX_DIRECT => Route::Cholesky,
+            _ => Route::ConjugateGradients,
+        }
+    }
+
+    /// The route's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Route::Wiener => "per-frequency Wiener gains (FFT)",
+            Route::Wiener2D => "per-frequency Wiener gains (2D FFT)",
+            Route::Kronecker => "separable: Kronecker eigen-solve of two n x n factors",
+            Route::Cholesky => "dense Cholesky",
+            Route::ConjugateGradients => "conjugate gradients",
+        }
+    }
+}
+
+impl SolverPlan {
+    /// The plan of `route` for a `rows x cols` operator whose product costs `product`
+    /// (`factor_side`: the side of each Kronecker factor).
+    pub fn new(route: Route, rows: usize, cols: usize, product: Cost, factor_side: usize) -> SolverPlan {
+        let (m, c) = (rows as f64, cols as f64);
+        let (reason, setup, solve, unit) = match route {
+            Route::Wiener | Route::Wiener2D => (
+                "the operator is diagonalised by the FFT: one gain per frequency",
+                Cost::fft(cols, 1).flops,
+                Cost::fft(cols, 2).flops,
+                "per solve",
+            ),
+            Route::Kronecker => {
+                let k = factor_side as f64;
+                (
+                    "a separable operator with an equal-sized pair of factors: two k x k eigendecompositions",
+                    2.0 * 9.0 * k * k * k,
+                    4.0 * 2.0 * k * k * k,
+                    "per solve",
+                )
+            }
+            Route::Cholesky => (
+                "at most 3000 observations: A Q A^T + sigma^2 I factorised once",
+                2.0 * m * c * c + 2.0 * m * m * c + m * m * m / 3.0,
+                2.0 * m * m + 2.0 * m * c,
+                "per solve",
+            ),
+            Route::ConjugateGradients => (
+                "too large to factorise and not diagonalised by a transform: matrix-free iterations",
+                0.0,
+                2.0 * product.flops + 2.0 * Cost::fft(cols, 2).flops,
+                "per iteration",
+            ),
+        };
+        SolverPlan {
+            route: route.name(),
+            reason,
+            setup_flops: setup,
+            solve_flops: solve,
+            solve_unit: unit,
+        }
+    }
+}
+
 /// How a conjugate-gradient solve ended: iterations, the true relative residual
 /// `||b - S x|| / ||b||` (recomputed at the end, not the recursively updated one), the
 /// tolerance asked for, and whether the residual met it.
@@ -178,8 +277,14 @@ impl<'a> Reconstructor<'a> {
     /// Prepare the cheapest exact route for `op` (2D when `side` is given).
     pub fn new(op: &'a Operator, prior: &ScenePrior, sigma2: f64, side: Option<usize>) -> Result<Self, SceneError> {
         let ln2 = std::f64::consts::LN_2;
-        match op {
-            Operator::Circulant { row } => {
+        let form = match op {
+            Operator::Circulant { .. } => Form::Circulant,
+            Operator::Circulant2D { rows, cols, .. } if rows == cols => Form::SquareCirculant2D,
+            Operator::Separable { u, v } if u.cols() == v.cols() && u.rows() == v.rows() => Form::EqualSeparable,
+            _ => Form::Other,
+        };
+        match (Route::choose(form, op.rows(), op.cols(), side.is_some()), op) {
+            (Route::Wiener, Operator::Circulant { row }) => {
                 let n = row.len();
                 let d = prior.spectrum(n);
                 let mut fa = fft::complex(row);
@@ -195,14 +300,14 @@ impl<'a> Reconstructor<'a> {
                 }
                 Ok(Self::wiener(op, &fa, &d, n as f64, sigma2, None))
             }
-            Operator::Circulant2D { rows, cols, mask } if rows == cols => {
+            (Route::Wiener2D, Operator::Circulant2D { rows, mask, .. }) => {
                 let n = *rows;
                 let d = prior.spectrum_2d(n);
                 let mut fa = fft::complex(mask);
                 fft::forward_2d(&mut fa, n, n);
                 Ok(Self::wiener(op, &fa, &d, (n * n) as f64, sigma2, Some(n)))
             }
-            Operator::Separable { u, v } if u.cols() == v.cols() && u.rows() == v.rows() && side.is_some() => {
+            (Route::Kronecker, Operator::Separable { u, v }) => {
                 let (ud, vd) = (u.to_dense()?, v.to_dense()?);
                 let q1 = q_dense(
                     &ScenePrior {
@@ -243,7 +348,7 @@ impl<'a> Reconstructor<'a> {
                     },
                 })
             }
-            _ if op.rows() <= MAX_DIRECT && op.cols() <= 4 * MAX_DIRECT => {
+            (Route::Cholesky, _) => {
                 let a = op.to_dense()?;
                 let sizes = plane_sizes(op);
                 let mut q = DMatrix::zeros(op.cols(), op.cols());
@@ -270,13 +375,18 @@ impl<'a> Reconstructor<'a> {
                     },
                 })
             }
-            _ => Ok(Self::Cg {
+            (Route::ConjugateGradients, _) => Ok(Self::Cg {
                 op,
                 prior: prior.clone(),
                 sigma2,
                 tol: CG_TOL,
                 side,
             }),
+            (route, _) => Err(SceneError(format!(
+                "internal: the {} route was chosen for a {} operator",
+                route.name(),
+                op.kind()
+            ))),
         }
     }
 
@@ -315,60 +425,35 @@ impl<'a> Reconstructor<'a> {
         }
     }
 
-    /// Which route.
     /// The solver's place in the plan: its route, why, and its cost (setup once, then per
     /// solve; for conjugate gradients per iteration, as the count depends on the conditioning).
     pub fn solver_plan(&self) -> SolverPlan {
         let op = self.op();
-        let (m, c) = (op.rows() as f64, op.cols() as f64);
-        let product = op.cost().flops;
-        let (reason, setup, solve, unit) = match self {
-            Self::Wiener { .. } => (
-                "the operator is diagonalised by the FFT: one gain per frequency",
-                Cost::fft(op.cols(), 1).flops,
-                Cost::fft(op.cols(), 2).flops,
-                "per solve",
-            ),
-            Self::Kron { e1, .. } => {
-                let k = e1.nrows() as f64;
-                (
-                    "a separable operator with an equal-sized pair of factors: two k x k eigendecompositions",
-                    2.0 * 9.0 * k * k * k,
-                    4.0 * 2.0 * k * k * k,
-                    "per solve",
-                )
-            }
-            Self::Direct { .. } => (
-                "at most 3000 observations: A Q A^T + sigma^2 I factorised once",
-                2.0 * m * c * c + 2.0 * m * m * c + m * m * m / 3.0,
-                2.0 * m * m + 2.0 * m * c,
-                "per solve",
-            ),
-            Self::Cg { .. } => (
-                "too large to factorise and not diagonalised by a transform: matrix-free iterations",
-                0.0,
-                2.0 * product + 2.0 * Cost::fft(op.cols(), 2).flops,
-                "per iteration",
-            ),
-        };
-        SolverPlan {
-            route: self.route(),
-            reason,
-            setup_flops: setup,
-            solve_flops: solve,
-            solve_unit: unit,
+        SolverPlan::new(self.kind(), op.rows(), op.cols(), op.cost(), self.factor_side())
+    }
+
+    /// The route.
+    pub fn kind(&self) -> Route {
+        match self {
+            Self::Wiener { side: None, .. } => Route::Wiener,
+            Self::Wiener { .. } => Route::Wiener2D,
+            Self::Kron { .. } => Route::Kronecker,
+            Self::Direct { .. } => Route::Cholesky,
+            Self::Cg { .. } => Route::ConjugateGradients,
+        }
+    }
+
+    /// The side of each factor of the Kronecker route (0 on the others).
+    fn factor_side(&self) -> usize {
+        match self {
+            Self::Kron { e1, .. } => e1.nrows(),
+            _ => 0,
         }
     }
 
     /// The route's name.
     pub fn route(&self) -> &'static str {
-        match self {
-            Self::Wiener { side: None, .. } => "per-frequency Wiener gains (FFT)",
-            Self::Wiener { .. } => "per-frequency Wiener gains (2D FFT)",
-            Self::Kron { .. } => "separable: Kronecker eigen-solve of two n x n factors",
-            Self::Direct { .. } => "dense Cholesky",
-            Self::Cg { .. } => "conjugate gradients",
-        }
+        self.kind().name()
     }
 
     /// MI and expected error.

@@ -41,7 +41,7 @@ pub struct RunReport {
 }
 
 /// The first sample's vectors, for pictures.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct Traces {
     /// Scene.
     pub scene: Vec<f64>,
@@ -68,8 +68,10 @@ impl Traces {
 
 /// Everything a run produces.
 pub struct Outcome {
-    /// The plan (effects, operator).
+    /// The plan (effects, rules, recipe, solver, discretisation).
     pub plan: Plan,
+    /// The operator built from it.
+    pub operator: super::operator::Operator,
     /// Numbers.
     pub report: RunReport,
     /// First sample.
@@ -239,10 +241,11 @@ pub fn run(s: &SceneFile) -> Result<Outcome, SceneError> {
 /// pictures) and must reproduce its saved error bit for bit.
 pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Outcome, SceneError> {
     let pl = plan(s)?;
+    let op = pl.build()?;
     // The mask may let light through and the geometry still carry none of it to the sensor
     // (a pinhole whose rays all leave the field at an extreme depth): the product with a
     // uniform scene is then exactly zero, and the observation pure noise.
-    let lit = pl.operator.apply(&vec![1.0; pl.operator.cols()]);
+    let lit = op.apply(&vec![1.0; op.cols()]);
     if lit.iter().all(|&v| v == 0.0) {
         return Err(SceneError(format!(
             "no light reaches the observation: at geometry.depth = {} and geometry.distance = {} the open cells of this occluder are seen by no sensor pixel; choose a depth nearer 0.5, a larger n or more open cells",
@@ -250,32 +253,27 @@ pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Out
             crate::display::num(s.geometry.distance)
         )));
     }
-    let n = s.run.n;
     let two_d = s.geometry.dimension == 2;
-    let theta = s.theta();
-    // A stretched scene pixel covers (n_s / n)^dim nominal pixels (thesis 3.11): its variance
-    // scales with its area (docs/conventions.md).
-    let stretch = pl.n_scene as f64 / n as f64;
-    let prior = ScenePrior::new(
-        s.scene.prior,
-        s.scene.beta,
-        theta * if two_d { stretch * stretch } else { stretch },
-        s.scene.mean,
-    )?;
-    // Noise `(W + pJ) N_o / N^2` for `N_o` observation pixels at nominal `N` (both squared in 2D).
-    let (n_obs, n_nom) = if two_d {
-        (pl.n_obs * pl.n_obs, n * n)
-    } else {
-        (pl.n_obs, n)
-    };
-    let sigma2 = (s.noise.w + pl.p * s.noise.j) * n_obs as f64 / (n_nom * n_nom) as f64;
-    let rec = Reconstructor::new(&pl.operator, &prior, sigma2, two_d.then_some(pl.n_scene))?;
+    let disc = &pl.discretisation;
+    let (n_scene, planes) = (disc.grids.n_scene, pl.planes);
+    let prior = disc.scene_prior()?;
+    let sigma2 = disc.sigma2;
+    let rec = Reconstructor::new(&op, &prior, sigma2, disc.side())?;
+    // The plan named its solver before the operator existed; the reconstructor decides again
+    // from the built operator, and the two must agree (the plan printed is the plan run).
+    if rec.route() != pl.solver.route {
+        return Err(SceneError(format!(
+            "internal: the plan chose {} but the built operator takes {}",
+            pl.solver.route,
+            rec.route()
+        )));
+    }
     let done = match cp {
         Some(c) => load_checkpoint(c)?,
         None => vec![],
     };
     let image = match &s.scene.image {
-        Some(p) => Some(image_scene(p, pl.n_scene, two_d, &prior)?),
+        Some(p) => Some(image_scene(p, n_scene, two_d, &prior)?),
         None => None,
     };
     if done.len() > s.run.samples {
@@ -298,9 +296,9 @@ pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Out
         // An image is one fixed scene: every sample observes it with its own noise draw.
         let x = match (&s.scene.image, &image) {
             (Some(_), Some(img)) => img.clone(),
-            _ => prior.sample(pl.n_scene, pl.planes, two_d, s.run.seed, 2 * k as u64 + 1),
+            _ => prior.sample(n_scene, planes, two_d, s.run.seed, 2 * k as u64 + 1),
         };
-        let ax = pl.operator.apply(&x);
+        let ax = op.apply(&x);
         let z = noise(ax.len(), sigma2, s.run.seed, 2 * k as u64 + 2);
         let y: Vec<f64> = ax.iter().zip(&z).map(|(a, b)| a + b).collect();
         let solved = rec.solve(&y, prior.mean);
@@ -343,7 +341,7 @@ pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Out
                 scene: x,
                 observation: y,
                 reconstruction: xh,
-                planes: pl.planes,
+                planes,
             });
         }
     }
@@ -368,17 +366,17 @@ pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Out
         / traces.scene.len() as f64;
     let figs = rec.figures();
     let report = RunReport {
-        operator: pl.operator.kind().into(),
-        representation: pl.representation.clone(),
+        operator: op.kind().into(),
+        representation: pl.operator.representation.clone(),
         route: rec.route().into(),
-        pixels: (pl.n_scene, pl.n_obs),
+        pixels: (n_scene, disc.grids.n_obs),
         samples: errs.len(),
         mse_per_pixel: (m, hw),
-        expected_mse_per_pixel: figs.expected_sse.map(|e| e / pl.operator.cols() as f64),
+        expected_mse_per_pixel: figs.expected_sse.map(|e| e / op.cols() as f64),
         prior_variance_per_pixel: if two_d {
-            prior.spectrum_2d(pl.n_scene).iter().sum::<f64>() / (pl.n_scene * pl.n_scene) as f64
+            prior.spectrum_2d(n_scene).iter().sum::<f64>() / (n_scene * n_scene) as f64
         } else {
-            prior.spectrum(pl.n_scene).iter().sum::<f64>() / pl.n_scene as f64
+            prior.spectrum(n_scene).iter().sum::<f64>() / n_scene as f64
         },
         psnr_db: (range > 0.0 && mse0 > 0.0).then(|| 10.0 * (range * range / mse0).log10()),
         mi_bits: figs.mi_bits,
@@ -386,8 +384,10 @@ pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Out
         cg,
         solver: rec.solver_plan(),
     };
+    drop(rec);
     Ok(Outcome {
         plan: pl,
+        operator: op,
         report,
         traces,
     })

@@ -410,18 +410,22 @@ def simulate(scene: Union[str, "os.PathLike[str]", Dict[str, Any]]) -> Dict[str,
     effects the scene calls for, sample scenes and noise, and reconstruct.
 
     ``scene``: a scene file's path, or a dict with its tables and keys (``docs/scenes.md``;
-    relative file paths in a dict are taken from the current directory). Returns ``effects``
-    (each with ``present`` and ``reason``), ``report`` (operator, route, MSE per pixel with its
-    standard error, expected MSE, PSNR, MI; the keys of ``umbra simulate --json``), and the first
-    sample's ``scene``, ``observation`` and ``reconstruction`` as float64 arrays (2D runs as
-    square arrays)."""
+    relative file paths in a dict are taken from the current directory). Returns ``plan`` (the
+    value ``explain`` returns: the plan that was run), ``report`` (operator, route, MSE per pixel
+    with its standard error, expected MSE, PSNR, MI; the keys of ``umbra simulate --json``), and
+    the first sample's ``scene``, ``observation`` and ``reconstruction`` as float64 arrays (2D
+    runs as square arrays)."""
     return _umbra.simulate(_scene(scene))
 
 
 def explain(scene: Union[str, "os.PathLike[str]", Dict[str, Any]]) -> Dict[str, Any]:
-    """The plan of a scene without running it: every effect considered with the reason it is
-    present or not, every planner rule (accepted or refused, its reason, the cost of one
-    product, whether chosen), the operator chosen and why that representation."""
+    """The plan of a scene without running anything (what ``umbra simulate --explain --json``
+    prints): ``effects`` (each present or not, with its reason), ``rules`` (every planner rule,
+    accepted or refused, its reason, the cost of one product, whether chosen), ``operator`` (the
+    chosen ``recipe`` as data, the operator's ``kind``, why that representation, its shape and
+    product cost), ``solver`` (the reconstruction route with its cost), ``discretisation`` (scene
+    and observation pixels, the scene pixel variance, the noise variance and the shot-noise term
+    ``p J``), ``planes`` and ``text`` (the lines ``--explain`` prints)."""
     return _umbra.explain(_scene(scene))
 
 

@@ -1,22 +1,42 @@
-# Type stubs of the native module (python/src/lib.rs). Use the wrappers in umbra/__init__.py,
-# which document every function and convert arrays to native byte order.
-from typing import Any, Dict, List, Optional, Tuple
-
-import numpy as np
+# Type stubs of the native module, written by python/stubgen.py from python/src/lib.rs: do not
+# edit by hand (CI fails when they drift). Use the wrappers in umbra/__init__.py, which document
+# every function and convert arrays to native byte order.
+from typing import Any, List, Optional, Tuple
 
 __version__: str
 
-def mi(mask: np.ndarray, cond: Dict[str, Any]) -> Dict[str, Any]: ...
-def mse(mask: np.ndarray, cond: Dict[str, Any], t: float) -> Dict[str, Any]: ...
-def limit(aperture: str, cond: Dict[str, Any], p: Optional[float], n: int) -> Dict[str, Any]: ...
-def pstar(w: float, j: float) -> Dict[str, Any]: ...
-def check_mask(mask: np.ndarray, decoder: Optional[np.ndarray], hexagonal: bool) -> Dict[str, Any]: ...
-def det(row: np.ndarray, method: str) -> Tuple[int, str]: ...
-def construct(family: str, arg: str) -> Dict[str, Any]: ...
-def design(
-    n: Optional[int], mask: Optional[np.ndarray], cond: Dict[str, Any], t: float, p: List[float], seed: int
-) -> Tuple[Dict[str, Any], List[float]]: ...
-def explain(scene: Any) -> Dict[str, Any]: ...
-def simulate(scene: Any) -> Dict[str, Any]: ...
-def verify(only: List[str], tier: str, catalog: Optional[str]) -> List[Dict[str, Any]]: ...
-def claim_ids() -> List[str]: ...
+def mi(mask: Any, cond: Any) -> Any:
+    """MI of a periodic mask: see `umbra.mi`."""
+
+def mse(mask: Any, cond: Any, t: float) -> Any:
+    """LMMSE error of a periodic mask: see `umbra.mse`."""
+
+def limit(aperture: str, cond: Any, p: Optional[float], n: int) -> Any:
+    """Closed-form limit: see `umbra.limit`."""
+
+def pstar(w: float, j: float) -> Any:
+    """Optimal transmissivity: see `umbra.pstar`."""
+
+def check_mask(mask: Any, decoder: Optional[Any], hexagonal: bool) -> Any:
+    """Exact mask report: see `umbra.check_mask`."""
+
+def det(row: Any, method: str) -> Tuple[Any, str]:
+    """Exact circulant determinant: see `umbra.det`."""
+
+def construct(family: str, arg: str) -> Any:
+    """A family's mask with its provenance: see `umbra.construct`."""
+
+def design(n: Optional[int], mask: Optional[Any], cond: Any, t: float, p: List[float], seed: int) -> Tuple[Any, List[float]]:
+    """Ranked candidates: see `umbra.design`."""
+
+def explain(scene: Any) -> Any:
+    """The plan of a scene, nothing run: see `umbra.explain`."""
+
+def simulate(scene: Any) -> Any:
+    """Run a scene: see `umbra.simulate`."""
+
+def verify(only: List[str], tier: str, catalog: Optional[str]) -> List[Any]:
+    """Run the claims catalogue: see `umbra.verify`."""
+
+def claim_ids() -> List[str]:
+    """The ids of the compiled-in catalogue, sorted."""

@@ -5,11 +5,11 @@
 use crate::claims::params::{out_of_range, Check};
 use crate::claims::{ClaimError, Outcome, Verdict};
 use crate::design::menu::singer_menu_to;
+use crate::info::model::Noise;
 use crate::sim::averaged::{averaged_square, averaged_square_scene, continuum_operator};
-use crate::sim::glass::glass_operator;
+use crate::sim::discretisation::{Discretisation, Grids, PriorSetting};
 use crate::sim::operator::Operator;
-use crate::sim::plan::{point_sampled, Occluder};
-use crate::sim::prior::ScenePrior;
+use crate::sim::plan::{Occluder, Recipe};
 use crate::sim::reconstruct::Reconstructor;
 use crate::sim::scene::PriorKind;
 use rand::{RngExt, SeedableRng};
@@ -21,54 +21,80 @@ fn ce(e: impl std::fmt::Display) -> ClaimError {
     ClaimError::Check(e.to_string())
 }
 
-/// The simulator's prior for a plane of `op.cols()` pixels at nominal resolution `n`: pixel
-/// variance `theta n_s / n`, the exponent referred to the nominal grid (one continuous scene at
-/// every resolution), and the observation noise `W n_o / n^2`.
-fn scene(op: &Operator, n: usize, theta: f64, beta: Option<f64>) -> Result<(ScenePrior, f64), ClaimError> {
-    let (ns, no) = (op.cols(), op.rows());
-    let prior = ScenePrior::new(
-        if beta.is_some() {
-            PriorKind::ExpDecay
-        } else {
-            PriorKind::Iid
-        },
-        beta,
-        theta * ns as f64 / n as f64,
-        0.0,
-    )
-    .map_err(ce)?
-    .with_reference(n);
-    Ok((prior, no as f64 / (n * n) as f64))
+/// The scene and noise an operator is evaluated under, through the simulator's discretisation
+/// ([`Discretisation`]): nominal resolution `n`, scene variance `theta`, an IID prior or an
+/// exponential decay referred to the nominal grid (one continuous scene at every resolution),
+/// and the noise `W`, `J`.
+#[derive(Debug, Clone, Copy)]
+struct Setting {
+    n: usize,
+    theta: f64,
+    beta: Option<f64>,
+    noise: Noise,
 }
 
-/// Thesis-convention MI (bits) of an operator observing a scene at nominal resolution `n`, by
-/// the dense route.
-fn mi(op: &Operator, n: usize, theta: f64, beta: Option<f64>) -> Result<f64, ClaimError> {
-    let (prior, sigma2) = scene(op, n, theta, beta)?;
-    let dense = Operator::Dense(op.to_dense().map_err(ce)?);
-    Reconstructor::new(&dense, &prior, sigma2, None)
-        .map_err(ce)?
-        .figures()
-        .mi_bits
-        .ok_or_else(|| ce("no MI on this route"))
-}
+/// The noise of the thesis' simulation figures of 3.11, 3.12 and 3.21: `W = 1`, `J = 0`.
+const AMBIENT: Noise = Noise { w: 1.0, j: 0.0 };
 
-/// Modes of an operator resolved above the noise (eigenvalues of `A Q A^T / sigma^2 >= 1`).
-fn modes(op: &Operator, n: usize, theta: f64, beta: f64) -> Result<usize, ClaimError> {
-    let (prior, sigma2) = scene(op, n, theta, Some(beta))?;
-    let a = op.to_dense().map_err(ce)?;
-    let q = crate::info::dense::circulant_from_spectrum(&prior.spectrum(op.cols()));
-    Ok(crate::info::dense::resolved_modes_dense(&a, &q, sigma2, 1.0))
-}
-
-/// The stretched operator at depth `k / (2n)`: `2n - k` observation by `k` scene pixels.
-fn stretched(cells: &[f64], n: usize, k: usize) -> Operator {
-    Operator::Toeplitz {
-        rows: 2 * n - k,
-        cols: k,
-        c: cells.to_vec(),
-        scale: 1.0 / k as f64,
+impl Setting {
+    /// The discretisation of `op` (one plane of `op.cols()` scene and `op.rows()` observation
+    /// pixels) for an occluder of mean transmissivity `p`.
+    fn discretisation(&self, op: &Operator, p: f64) -> Discretisation {
+        Discretisation::new(
+            Grids {
+                dimension: 1,
+                n: self.n,
+                n_scene: op.cols(),
+                n_obs: op.rows(),
+            },
+            self.theta,
+            self.noise,
+            p,
+            PriorSetting {
+                kind: if self.beta.is_some() {
+                    PriorKind::ExpDecay
+                } else {
+                    PriorKind::Iid
+                },
+                beta: self.beta,
+                mean: 0.0,
+            },
+        )
     }
+
+    /// Thesis-convention MI (bits) of `op` by the dense route.
+    fn mi(&self, op: &Operator, p: f64) -> Result<f64, ClaimError> {
+        let d = self.discretisation(op, p);
+        let dense = Operator::Dense(op.to_dense().map_err(ce)?);
+        Reconstructor::new(&dense, &d.scene_prior().map_err(ce)?, d.sigma2, None)
+            .map_err(ce)?
+            .figures()
+            .mi_bits
+            .ok_or_else(|| ce("no MI on this route"))
+    }
+
+    /// Modes of `op` resolved above the noise (eigenvalues of `A Q A^T / sigma^2 >= 1`).
+    fn modes(&self, op: &Operator, p: f64) -> Result<usize, ClaimError> {
+        let d = self.discretisation(op, p);
+        let a = op.to_dense().map_err(ce)?;
+        let prior = d.scene_prior().map_err(ce)?;
+        let q = crate::info::dense::circulant_from_spectrum(&prior.spectrum(op.cols()));
+        Ok(crate::info::dense::resolved_modes_dense(&a, &q, d.sigma2, 1.0))
+    }
+}
+
+/// Mean transmissivity of cells.
+fn mean(cells: &[f64]) -> f64 {
+    cells.iter().sum::<f64>() / cells.len() as f64
+}
+
+/// The simulator's stretched operator at depth `k / (2n)` for `2n - 1` cells: `2n - k`
+/// observation by `k` scene pixels (its recipe, built as a scene at that depth would build it).
+fn stretched(cells: &[f64], n: usize, k: usize) -> Result<Operator, ClaimError> {
+    let occ = Occluder::line(cells.to_vec(), n, false).map_err(ce)?;
+    Recipe::StretchedToeplitz { ns: k, no: 2 * n - k }
+        .build(&occ)
+        .map_err(ce)
 }
 
 fn random_cells(len: usize, seed: u64, stream: u64) -> Vec<f64> {
@@ -133,37 +159,24 @@ impl Check for StretchedVsAveraged {
                 .par_iter()
                 .map(|&k| {
                     let f = k as f64 / (2 * n) as f64;
-                    let s = mi(&stretched(&cells, n, k), n, self.theta, None)?;
-                    let obs = mi(
-                        &Operator::Dense(averaged_square(&cells, n, false, f)),
+                    let at = Setting {
                         n,
-                        self.theta,
-                        None,
-                    )?;
-                    let scn = mi(
-                        &Operator::Dense(averaged_square_scene(&cells, n, false, f)),
-                        n,
-                        self.theta,
-                        None,
-                    )?;
+                        theta: self.theta,
+                        beta: None,
+                        noise: AMBIENT,
+                    };
+                    let p = mean(&cells);
+                    let s = at.mi(&stretched(&cells, n, k)?, p)?;
+                    let obs = at.mi(&Operator::Dense(averaged_square(&cells, n, false, f)), p)?;
+                    let scn = at.mi(&Operator::Dense(averaged_square_scene(&cells, n, false, f)), p)?;
                     let a = match self.averaging {
                         Averaging::ObservationPixel => obs,
                         Averaging::ScenePixel => scn,
                     };
-                    let cont = mi(
-                        &Operator::Dense(continuum_operator(&cells, n, false, f, r)),
-                        n,
-                        self.theta,
-                        None,
-                    )?;
+                    let cont = at.mi(&Operator::Dense(continuum_operator(&cells, n, false, f, r)), p)?;
                     // The continuum's own convergence, on the first mask: r against 2r.
                     let change = if m == 0 {
-                        let c2 = mi(
-                            &Operator::Dense(continuum_operator(&cells, n, false, f, 2 * r)),
-                            n,
-                            self.theta,
-                            None,
-                        )?;
+                        let c2 = at.mi(&Operator::Dense(continuum_operator(&cells, n, false, f, 2 * r)), p)?;
                         (c2 - cont).abs() / c2
                     } else {
                         0.0
@@ -396,12 +409,8 @@ impl DepthScan {
 
 impl Check for DepthRobust {
     fn run(&self) -> Result<Outcome, ClaimError> {
-        if self.w != 1.0 || self.j != 0.0 {
-            return Err(out_of_range(
-                "w, j",
-                "the stretched-operator MI here is evaluated with W = 1, J = 0 (set w = 1, j = 0)",
-            ));
-        }
+        // Any W and J: the discretisation carries the shot noise p J with the mask's own p.
+        let noise = Noise::new(self.w, self.j).map_err(|e| out_of_range("w, j", e.to_string()))?;
         let n = self.n as usize;
         let step = self.depth_step as usize;
         let menu = menu_cells(n)?;
@@ -426,19 +435,28 @@ impl Check for DepthRobust {
         let mut scans = vec![];
         let mut saturated = vec![];
         for &theta in &self.thetas {
+            let at = Setting {
+                n,
+                theta,
+                beta: Some(self.beta),
+                noise,
+            };
             let rows: Result<Vec<(usize, usize, usize)>, ClaimError> = ks
                 .par_iter()
                 .map(|&k| {
                     let mut best = (0usize, f64::NEG_INFINITY);
                     for (i, (_, cells)) in menu.iter().enumerate() {
-                        let v = mi(&stretched(cells, n, k), n, theta, Some(self.beta))?;
+                        let v = at.mi(&stretched(cells, n, k)?, mean(cells))?;
                         if v > best.1 {
                             best = (i, v);
                         }
                     }
                     let count = match self.count {
                         DepthCount::MenuScale => menu[best.0].0,
-                        DepthCount::ResolvedModes => modes(&stretched(&menu[best.0].1, n, k), n, theta, self.beta)?,
+                        DepthCount::ResolvedModes => {
+                            let cells = &menu[best.0].1;
+                            at.modes(&stretched(cells, n, k)?, mean(cells))?
+                        }
                     };
                     Ok((k, count, menu[best.0].0))
                 })
@@ -610,10 +628,22 @@ impl Check for NearFieldSwitch {
                 .par_iter()
                 .map(|&d| {
                     let mut best = (0usize, f64::NEG_INFINITY);
+                    let at = Setting {
+                        n,
+                        theta,
+                        beta: Some(self.beta),
+                        noise: AMBIENT,
+                    };
                     for (i, (_, cells)) in cands.iter().enumerate() {
-                        let a = point_sampled(&Occluder::line(cells.clone(), n, true).map_err(ce)?, 0.5, Some(d))
-                            .map_err(ce)?;
-                        let v = mi(&Operator::Dense(a), n, theta, Some(self.beta))?;
+                        let occ = Occluder::line(cells.clone(), n, true).map_err(ce)?;
+                        let a = Recipe::PointSampled {
+                            n,
+                            depth: 0.5,
+                            falloff_distance: Some(d),
+                        }
+                        .build(&occ)
+                        .map_err(ce)?;
+                        let v = at.mi(&a, mean(cells))?;
                         if v > best.1 {
                             best = (i, v);
                         }
@@ -859,17 +889,37 @@ impl FlatGlass {
     fn best_glass(&self, t: f64, ng: f64) -> Result<(u32, f64), ClaimError> {
         let n = self.n as usize;
         let m = 2 * n - 1;
+        let at = self.setting();
+        // The glass operator depends on lengths in units of the observation width only.
+        let recipe = Recipe::Glass {
+            n,
+            distance: self.distance / self.width,
+            thickness: t / self.width,
+            index: ng,
+        };
         let res: Result<Vec<(u32, f64)>, ClaimError> = (0u32..1 << m)
             .into_par_iter()
             .map(|b| {
-                let g: Vec<bool> = (0..m).map(|c| (b >> c) & 1 == 1).collect();
-                let a = glass_operator(&g, n, self.width, self.distance, t, ng);
-                Ok((b, mi(&Operator::Dense(a), n, self.theta, Some(self.beta))?))
+                let cells: Vec<f64> = (0..m).map(|c| ((b >> c) & 1) as f64).collect();
+                let a = recipe
+                    .build(&Occluder::line(cells, n, false).map_err(ce)?)
+                    .map_err(ce)?;
+                // Glass blocks nothing: p = 1.
+                Ok((b, at.mi(&a, 1.0)?))
             })
             .collect();
         Ok(res?
             .into_iter()
             .fold((0, f64::NEG_INFINITY), |a, x| if x.1 > a.1 { x } else { a }))
+    }
+
+    fn setting(&self) -> Setting {
+        Setting {
+            n: self.n as usize,
+            theta: self.theta,
+            beta: Some(self.beta),
+            noise: AMBIENT,
+        }
     }
 }
 
@@ -879,17 +929,21 @@ impl Check for FlatGlass {
         let m = 2 * n - 1;
         // The best occluder under the same geometry: 0/1 cells halfway, point-sampled with the
         // same near-field falloff (the elementwise product of 3.12), exhaustive.
+        let at = self.setting();
+        let recipe = Recipe::PointSampled {
+            n,
+            depth: 0.5,
+            falloff_distance: Some(self.distance / self.width),
+        };
         let occl: Result<Vec<(u32, f64)>, ClaimError> = (1u32..1 << m)
             .into_par_iter()
             .map(|b| {
                 let cells: Vec<f64> = (0..m).map(|c| ((b >> c) & 1) as f64).collect();
-                let a = point_sampled(
-                    &Occluder::line(cells, n, false).map_err(ce)?,
-                    0.5,
-                    Some(self.distance / self.width),
-                )
-                .map_err(ce)?;
-                Ok((b, mi(&Operator::Dense(a), n, self.theta, Some(self.beta))?))
+                let p = mean(&cells);
+                let a = recipe
+                    .build(&Occluder::line(cells, n, false).map_err(ce)?)
+                    .map_err(ce)?;
+                Ok((b, at.mi(&a, p)?))
             })
             .collect();
         let best_occ = occl?

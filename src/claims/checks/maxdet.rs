@@ -21,11 +21,8 @@ fn certified_max(n: usize) -> Result<(BigInt, crate::maxdet::Best, Option<crate:
     let b = r
         .best01
         .ok_or_else(|| ClaimError::Check(format!("no nonsingular circulant at n = {n}")))?;
-    let v: BigInt = b
-        .value
-        .parse()
-        .map_err(|_| ClaimError::Check(format!("n = {n}: the maximum {:?} is not an integer", b.value)))?;
-    if exact_abs_det(&b.row) != v {
+    let v: BigInt = b.value.clone();
+    if exact_abs_det(&b.row).map_err(|e| ClaimError::Check(e.to_string()))? != v {
         return Err(ClaimError::Check(format!(
             "n = {n}: the certifying row does not reproduce the maximum {v}"
         )));
@@ -75,7 +72,7 @@ impl Check for MaxdetTable {
                 ratio_to_hadamard_01(&v, n as u64),
                 b.classes,
                 b.weights,
-                pm.map_or("0".into(), |x| x.value),
+                pm.map_or(BigInt::from(0), |x| x.value),
                 b.row.iter().map(|x| x.to_string()).collect::<String>()
             ));
         }
@@ -237,7 +234,7 @@ impl Check for Satellites {
     fn run(&self) -> Result<Outcome, ClaimError> {
         let mut rows = Vec::new();
         for n in self.exact_min_n as usize..=self.exact_max_n as usize {
-            let l = count_local_optima(n);
+            let l = count_local_optima(n).map_err(|e| ClaimError::Check(e.to_string()))?;
             let f = (1u64 << n) as f64 / l as f64;
             rows.push(SatelliteRow {
                 n,
@@ -247,7 +244,8 @@ impl Check for Satellites {
             });
         }
         for &n in &self.sampled_n {
-            let (h, m) = sample_local_optima(n as usize, self.samples, self.seed);
+            let (h, m) = sample_local_optima(n as usize, self.samples, self.seed)
+                .map_err(|e| ClaimError::Check(e.to_string()))?;
             if h == 0 {
                 return Err(ClaimError::Check(format!(
                     "n = {n}: no local optimum among {m} samples; raise samples"
@@ -285,7 +283,8 @@ impl Check for Satellites {
         let mut cost = Vec::new();
         for &n in &self.cost_n {
             let (opt, _, _) = certified_max(n as usize)?;
-            let runs = restarts_to_optimum(n as usize, &opt, self.cost_trials, self.seed, self.cost_cap);
+            let runs = restarts_to_optimum(n as usize, &opt, self.cost_trials, self.seed, self.cost_cap)
+                .map_err(|e| ClaimError::Check(e.to_string()))?;
             let hit: Vec<f64> = runs.iter().flatten().map(|&r| r as f64).collect();
             if hit.len() < runs.len() {
                 return Err(ClaimError::Check(format!(

@@ -91,20 +91,7 @@ impl Conv2D {
                 "scale = {scale}: a finite number is needed"
             )));
         }
-        // The smallest period with no wrap-around into the observed window (forward), into the
-        // scene (adjoint) or into the occluder (occluder adjoint): with the window [w0, w1] of
-        // the full output of length F, P >= max(F - w0, w1 + 1) (and it must hold the scene and
-        // the occluder). Full output: P >= F; a window like the stretched operator's: P >= 2n - 1.
-        let (r0, c0, rr, cc) = match output {
-            ConvOutput::Full => (0, 0, sr + mr - 1, sc + mc - 1),
-            ConvOutput::Valid => (mr - 1, mc - 1, sr - mr + 1, sc - mc + 1),
-            ConvOutput::Window { row, col, rows, cols } => (row, col, rows, cols),
-        };
-        let period = |s: usize, m: usize, w0: usize, len: usize| (s + m - 1 - w0).max(w0 + len).max(s).max(m);
-        let pad = (
-            fft::good_size(period(sr, mr, r0, rr)),
-            fft::good_size(period(sc, mc, c0, cc)),
-        );
+        let pad = padding(scene, occluder, output);
         let spectrum = std::sync::Arc::new(padded_spectrum(&mask, occluder, pad));
         Ok(Conv2D {
             scene,
@@ -195,6 +182,25 @@ impl Conv2D {
     pub fn cost(&self) -> super::Cost {
         super::Cost::fft(self.pad.0 * self.pad.1, 2)
     }
+}
+
+/// The padded FFT size of a convolution: the smallest period with no wrap-around into the
+/// observed window (forward), into the scene (adjoint) or into the occluder (occluder adjoint).
+/// With the window `[w0, w1]` of the full output of length `F`, `P >= max(F - w0, w1 + 1)`, and
+/// it must hold the scene and the occluder. Full output: `P >= F`; a window like the stretched
+/// operator's: `P >= 2n - 1`.
+pub(super) fn padding(scene: (usize, usize), occluder: (usize, usize), output: ConvOutput) -> (usize, usize) {
+    let ((sr, sc), (mr, mc)) = (scene, occluder);
+    let (r0, c0, rr, cc) = match output {
+        ConvOutput::Full => (0, 0, sr + mr - 1, sc + mc - 1),
+        ConvOutput::Valid => (mr - 1, mc - 1, sr - mr + 1, sc - mc + 1),
+        ConvOutput::Window { row, col, rows, cols } => (row, col, rows, cols),
+    };
+    let period = |s: usize, m: usize, w0: usize, len: usize| (s + m - 1 - w0).max(w0 + len).max(s).max(m);
+    (
+        fft::good_size(period(sr, mr, r0, rr)),
+        fft::good_size(period(sc, mc, c0, cc)),
+    )
 }
 
 fn padded_spectrum(mask: &[f64], shape: (usize, usize), pad: (usize, usize)) -> Vec<Complex64> {

@@ -13,8 +13,8 @@ pub(super) fn apply(m: &DMatrix<f64>, x: &[f64], transpose: bool) -> Vec<f64> {
 }
 
 /// Cost of one product: `2 r c` flops over the `8 r c` bytes of the matrix.
-pub(super) fn cost(m: &DMatrix<f64>) -> super::Cost {
-    let e = (m.nrows() * m.ncols()) as f64;
+pub(super) fn cost(rows: usize, cols: usize) -> super::Cost {
+    let e = rows as f64 * cols as f64;
     super::Cost {
         flops: 2.0 * e,
         bytes: 8.0 * e,

@@ -52,6 +52,71 @@ impl Cost {
     }
 }
 
+/// The short names of the representations ([`Operator::kind`]; a planner recipe names the
+/// operator it will build by the same words).
+pub mod kind {
+    /// [`super::Operator::Circulant`].
+    pub const CIRCULANT: &str = "circulant (FFT)";
+    /// [`super::Operator::Toeplitz`].
+    pub const TOEPLITZ: &str = "Toeplitz (FFT embedding)";
+    /// [`super::Operator::Dense`].
+    pub const DENSE: &str = "dense matrix";
+    /// [`super::Operator::Stack`].
+    pub const STACK: &str = "sum over depth planes";
+    /// [`super::Operator::Separable`].
+    pub const SEPARABLE: &str = "separable U X V^T";
+    /// [`super::Operator::Circulant2D`].
+    pub const CIRCULANT_2D: &str = "2D circulant (2D FFT)";
+    /// [`super::Operator::Conv2D`], full output.
+    pub const CONV_2D_FULL: &str = "2D linear convolution, full (padded 2D FFT)";
+    /// [`super::Operator::Conv2D`], valid output.
+    pub const CONV_2D_VALID: &str = "2D linear convolution, valid (padded 2D FFT)";
+    /// [`super::Operator::Conv2D`], a window of the full output.
+    pub const CONV_2D_WINDOW: &str = "2D linear convolution, windowed (padded 2D FFT)";
+}
+
+/// The cost of one product of each representation from its shape alone, so that the planner
+/// can price a recipe before building it ([`Operator::cost`] calls the same functions).
+pub mod costs {
+    use super::Cost;
+
+    /// A circulant of `n`: 3 FFTs of `n`.
+    pub fn circulant(n: usize) -> Cost {
+        super::circulant::cost(n)
+    }
+
+    /// A `rows x cols` Toeplitz matrix: 3 FFTs of the padded linear-correlation length.
+    pub fn toeplitz(rows: usize, cols: usize) -> Cost {
+        super::toeplitz::cost(rows, cols)
+    }
+
+    /// A dense `rows x cols` matrix: `2 r c` flops, `8 r c` bytes.
+    pub fn dense(rows: usize, cols: usize) -> Cost {
+        super::dense::cost(rows, cols)
+    }
+
+    /// A sum over depth planes: the planes' flops summed, the largest plane's bytes.
+    pub fn stack(parts: impl Iterator<Item = Cost>) -> Cost {
+        super::stack::cost(parts)
+    }
+
+    /// `U X V^T` for an `xr x yc` image: `xr` products by `V`, `yc` by `U`.
+    pub fn separable(u: Cost, v: Cost, xr: usize, yc: usize) -> Cost {
+        super::separable::cost(u, v, xr, yc)
+    }
+
+    /// A `rows x cols` 2D circulant: 3 2D FFTs.
+    pub fn circulant_2d(rows: usize, cols: usize) -> Cost {
+        super::circulant2d::cost(rows, cols)
+    }
+
+    /// A 2D convolution of a `scene` with an `occluder` read through `output`: 2 padded 2D FFTs.
+    pub fn conv_2d(scene: (usize, usize), occluder: (usize, usize), output: super::ConvOutput) -> Cost {
+        let pad = super::conv2d::padding(scene, occluder, output);
+        Cost::fft(pad.0 * pad.1, 2)
+    }
+}
+
 /// Largest number of entries of a dense operator the simulator builds (2^27 = 1 GiB).
 pub const MAX_DENSE_ENTRIES: usize = 1 << 27;
 
@@ -131,16 +196,16 @@ impl Operator {
     /// A short name of the representation.
     pub fn kind(&self) -> &'static str {
         match self {
-            Self::Circulant { .. } => "circulant (FFT)",
-            Self::Toeplitz { .. } => "Toeplitz (FFT embedding)",
-            Self::Dense(_) => "dense matrix",
-            Self::Stack(_) => "sum over depth planes",
-            Self::Separable { .. } => "separable U X V^T",
-            Self::Circulant2D { .. } => "2D circulant (2D FFT)",
+            Self::Circulant { .. } => kind::CIRCULANT,
+            Self::Toeplitz { .. } => kind::TOEPLITZ,
+            Self::Dense(_) => kind::DENSE,
+            Self::Stack(_) => kind::STACK,
+            Self::Separable { .. } => kind::SEPARABLE,
+            Self::Circulant2D { .. } => kind::CIRCULANT_2D,
             Self::Conv2D(c) => match c.output {
-                ConvOutput::Full => "2D linear convolution, full (padded 2D FFT)",
-                ConvOutput::Valid => "2D linear convolution, valid (padded 2D FFT)",
-                ConvOutput::Window { .. } => "2D linear convolution, windowed (padded 2D FFT)",
+                ConvOutput::Full => kind::CONV_2D_FULL,
+                ConvOutput::Valid => kind::CONV_2D_VALID,
+                ConvOutput::Window { .. } => kind::CONV_2D_WINDOW,
             },
         }
     }
@@ -150,9 +215,9 @@ impl Operator {
         match self {
             Self::Circulant { row } => circulant::cost(row.len()),
             Self::Toeplitz { rows, cols, .. } => toeplitz::cost(*rows, *cols),
-            Self::Dense(m) => dense::cost(m),
-            Self::Stack(parts) => stack::cost(parts),
-            Self::Separable { u, v } => separable::cost(u, v, u.cols(), v.rows()),
+            Self::Dense(m) => dense::cost(m.nrows(), m.ncols()),
+            Self::Stack(parts) => stack::cost(parts.iter().map(|p| p.cost())),
+            Self::Separable { u, v } => separable::cost(u.cost(), v.cost(), u.cols(), v.rows()),
             Self::Circulant2D { rows, cols, .. } => circulant2d::cost(*rows, *cols),
             Self::Conv2D(c) => c.cost(),
         }

@@ -37,8 +37,7 @@ pub(super) fn apply(u: &Operator, v: &Operator, x: &[f64], transpose: bool) -> V
 }
 
 /// Cost of one product: every row through `V`, every column through `U`.
-pub(super) fn cost(u: &Operator, v: &Operator, xr: usize, yc: usize) -> super::Cost {
-    let (cu, cv) = (u.cost(), v.cost());
+pub(super) fn cost(cu: super::Cost, cv: super::Cost, xr: usize, yc: usize) -> super::Cost {
     super::Cost {
         flops: xr as f64 * cv.flops + yc as f64 * cu.flops,
         bytes: cu.bytes.max(cv.bytes) + 8.0 * (xr * yc) as f64,

@@ -20,12 +20,9 @@ pub(super) fn apply_t(parts: &[Operator], y: &[f64]) -> Vec<f64> {
 }
 
 /// Cost of one product: the planes' costs summed.
-pub(super) fn cost(parts: &[Operator]) -> super::Cost {
-    parts
-        .iter()
-        .map(|p| p.cost())
-        .fold(super::Cost { flops: 0.0, bytes: 0.0 }, |a, b| super::Cost {
-            flops: a.flops + b.flops,
-            bytes: a.bytes.max(b.bytes),
-        })
+pub(super) fn cost(parts: impl Iterator<Item = super::Cost>) -> super::Cost {
+    parts.fold(super::Cost { flops: 0.0, bytes: 0.0 }, |a, b| super::Cost {
+        flops: a.flops + b.flops,
+        bytes: a.bytes.max(b.bytes),
+    })
 }
