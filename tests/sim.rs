@@ -753,7 +753,7 @@ fn conjugate_gradients_report_residual_and_convergence() {
     let s = &a * a.transpose() + nalgebra::DMatrix::identity(n, n) * 1e-3;
     let b: Vec<f64> = (0..n).map(|i| (i as f64).sin()).collect();
     let apply = |v: &[f64]| (&s * nalgebra::DVector::from_column_slice(v)).as_slice().to_vec();
-    let (x, st) = conjugate_gradient(apply, &b, 1e-10, 1000);
+    let (x, st) = conjugate_gradient(apply, &b, 1e-10, 1000, &|_, _| {});
     let res = nalgebra::DVector::from_column_slice(&b) - &s * nalgebra::DVector::from_column_slice(&x);
     let rel = res.norm() / nalgebra::DVector::from_column_slice(&b).norm();
     assert!(
@@ -765,7 +765,7 @@ fn conjugate_gradients_report_residual_and_convergence() {
         "{st:?}"
     );
     // Two iterations cannot reach 1e-14 on this ill-conditioned system: reported, not hidden.
-    let (_, st) = conjugate_gradient(apply, &b, 1e-14, 2);
+    let (_, st) = conjugate_gradient(apply, &b, 1e-14, 2, &|_, _| {});
     assert!(
         !st.converged && st.iterations == 2 && st.relative_residual > 1e-13,
         "{st:?}"
@@ -1252,4 +1252,35 @@ fn the_architecture_table_lists_every_rule_and_its_recipe() {
             .unwrap_or_else(|| panic!("rule {} never accepted", row[0]));
         assert_eq!(got.iter().collect::<Vec<_>>(), vec![&row[2]], "rule {}", row[0]);
     }
+}
+
+/// A long run says where it is: every sample in order and, on the conjugate-gradient route,
+/// every iteration of each solve, numbered from 1, the last of each solve at the stopping
+/// tolerance, and the most iterations reported equal to the run's worst solve.
+#[test]
+fn a_run_reports_each_sample_and_each_cg_iteration() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/nonrepeating-2d.toml");
+    let s = SceneFile::load(&path).unwrap();
+    let seen = std::sync::Mutex::new(vec![]);
+    let out = umbra::sim::run::run_observed(&s, None, &|p| seen.lock().unwrap().push(p)).unwrap();
+    let seen = seen.into_inner().unwrap();
+    let cg = out.report.cg.expect("this example is solved by conjugate gradients");
+    let mut worst = 0;
+    for k in 0..s.run.samples {
+        let mine: Vec<_> = seen.iter().filter(|p| p.sample == k).collect();
+        assert!(
+            mine[0].iteration.is_none() && mine.iter().all(|p| p.samples == s.run.samples),
+            "sample {k}"
+        );
+        let its: Vec<(usize, f64)> = mine[1..].iter().map(|p| p.iteration.unwrap()).collect();
+        assert_eq!(
+            its.iter().map(|i| i.0).collect::<Vec<_>>(),
+            (1..=its.len()).collect::<Vec<_>>()
+        );
+        assert!(its.last().unwrap().1 <= cg.tolerance, "sample {k}: {:?}", its.last());
+        worst = worst.max(its.len());
+    }
+    // Samples are reported in order.
+    assert!(seen.windows(2).all(|w| w[0].sample <= w[1].sample));
+    assert_eq!(worst, cg.iterations);
 }

@@ -57,6 +57,15 @@ pub fn run_fingerprint(scene_path: &Path, s: &SceneFile) -> Result<String, Scene
 /// Run a scene, checkpointing to `checkpoint` (the scene's file `scene_path` is part of the
 /// checkpoint's fingerprint).
 pub fn simulate(s: &SceneFile, checkpoint: Option<(&Path, &Path)>) -> Result<Simulation, SceneError> {
+    simulate_observed(s, checkpoint, &|_| {})
+}
+
+/// [`simulate`], reporting each sample and conjugate-gradient iteration to `progress`.
+pub fn simulate_observed(
+    s: &SceneFile,
+    checkpoint: Option<(&Path, &Path)>,
+    progress: &dyn Fn(crate::sim::run::RunProgress),
+) -> Result<Simulation, SceneError> {
     let cp = match checkpoint {
         Some((scene_path, path)) => Some(Checkpointing {
             path,
@@ -64,7 +73,7 @@ pub fn simulate(s: &SceneFile, checkpoint: Option<(&Path, &Path)>) -> Result<Sim
         }),
         None => None,
     };
-    let out = crate::sim::run::run_checkpointed(s, cp.as_ref())?;
+    let out = crate::sim::run::run_observed(s, cp.as_ref(), progress)?;
     let text = out.plan.lines();
     Ok(Simulation {
         plan: Explanation { plan: out.plan, text },

@@ -79,10 +79,21 @@ pub fn run(a: Args) -> i32 {
         }
     }
     let cp = a.checkpoint.as_deref().map(|p| (a.scene.as_path(), p));
-    let out = match umbra::api::sim::simulate(&s, cp) {
+    // Samples, and on the conjugate-gradient route each iteration of the solve (a run at the
+    // stated limits takes minutes).
+    let bar = super::progress::Progress::new(Some(s.run.samples as u64), "samples");
+    let shown = |p: umbra::sim::run::RunProgress| {
+        let what = match p.iteration {
+            Some((i, r)) => format!("sample {}: CG iteration {i}, residual {r:.1e}", p.sample + 1),
+            None => format!("sample {}", p.sample + 1),
+        };
+        bar.set(p.sample as u64, Some(p.samples as u64), &what);
+    };
+    let out = match umbra::api::sim::simulate_observed(&s, cp, &shown) {
         Ok(o) => o,
         Err(e) => return fail(e),
     };
+    bar.finish();
     let two_d = s.geometry.dimension == 2;
     if let Some(p) = &a.png {
         if let Err(e) = umbra::sim::picture::write(p, s.run.n, two_d, &out.traces) {

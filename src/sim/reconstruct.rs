@@ -469,6 +469,12 @@ impl<'a> Reconstructor<'a> {
 
     /// The LMMSE estimate from observation `y` with scene mean `mu`.
     pub fn solve(&self, y: &[f64], mu: f64) -> Solved {
+        self.solve_observed(y, mu, &|_, _| {})
+    }
+
+    /// The same, calling `on_iteration(k, residual)` after each conjugate-gradient iteration
+    /// with the recursively updated relative residual (the direct routes call it never).
+    pub fn solve_observed(&self, y: &[f64], mu: f64, on_iteration: &dyn Fn(usize, f64)) -> Solved {
         let op = self.op();
         let mean = vec![mu; op.cols()];
         let am = op.apply(&mean);
@@ -522,7 +528,7 @@ impl<'a> Reconstructor<'a> {
                     let t = q_apply(prior, op, &op.apply_t(v), *side);
                     op.apply(&t).iter().zip(v).map(|(a, b)| a + sigma2 * b).collect()
                 };
-                let (w, status) = conjugate_gradient(s, &r, *tol, 10 * op.rows().max(100));
+                let (w, status) = conjugate_gradient(s, &r, *tol, 10 * op.rows().max(100), on_iteration);
                 cg = Some(status);
                 q_apply(prior, op, &op.apply_t(&w), *side)
             }
@@ -548,6 +554,7 @@ pub fn conjugate_gradient(
     b: &[f64],
     tol: f64,
     max_iter: usize,
+    on_iteration: &dyn Fn(usize, f64),
 ) -> (Vec<f64>, CgStatus) {
     let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
     let mut x = vec![0.0; b.len()];
@@ -570,6 +577,8 @@ pub fn conjugate_gradient(
         let rr2 = dot(&r, &r);
         let beta = rr2 / rr;
         rr = rr2;
+        // The recursively updated residual, relative: what the stopping rule reads.
+        on_iteration(iterations, (rr / stop.max(f64::MIN_POSITIVE)).sqrt() * tol);
         for i in 0..p.len() {
             p[i] = r[i] + beta * p[i];
         }

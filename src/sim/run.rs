@@ -240,6 +240,28 @@ pub fn run(s: &SceneFile) -> Result<Outcome, SceneError> {
 /// run gives the same numbers as an uninterrupted one; sample 0 is always recomputed (for the
 /// pictures) and must reproduce its saved error bit for bit.
 pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Outcome, SceneError> {
+    run_observed(s, cp, &|_| {})
+}
+
+/// Where a run is: the sample being computed (of `samples`) and, on the conjugate-gradient
+/// route, the iteration of its solve and the relative residual the stopping rule reads.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunProgress {
+    /// The sample being computed (0-based).
+    pub sample: usize,
+    /// Samples in the run.
+    pub samples: usize,
+    /// The conjugate-gradient iteration and residual, when on that route.
+    pub iteration: Option<(usize, f64)>,
+}
+
+/// [`run_checkpointed`], reporting where it is to `progress` (at each sample, and at each
+/// conjugate-gradient iteration).
+pub fn run_observed(
+    s: &SceneFile,
+    cp: Option<&Checkpointing>,
+    progress: &dyn Fn(RunProgress),
+) -> Result<Outcome, SceneError> {
     let pl = plan(s)?;
     let op = pl.build()?;
     // The mask may let light through and the geometry still carry none of it to the sensor
@@ -301,7 +323,15 @@ pub fn run_checkpointed(s: &SceneFile, cp: Option<&Checkpointing>) -> Result<Out
         let ax = op.apply(&x);
         let z = noise(ax.len(), sigma2, s.run.seed, 2 * k as u64 + 2);
         let y: Vec<f64> = ax.iter().zip(&z).map(|(a, b)| a + b).collect();
-        let solved = rec.solve(&y, prior.mean);
+        let at = |iteration| {
+            progress(RunProgress {
+                sample: k,
+                samples: s.run.samples,
+                iteration,
+            })
+        };
+        at(None);
+        let solved = rec.solve_observed(&y, prior.mean, &|i, r| at(Some((i, r))));
         if let Some(st) = solved.cg {
             cg = Some(match cg {
                 None => st,
