@@ -94,11 +94,11 @@ pub fn save_traces(dir: &Path, traces: &Traces, two_d: bool) -> Result<(), Scene
     Ok(())
 }
 
-/// The names of the trace files and their values.
+/// The files [`save_traces`] writes.
+pub const TRACE_FILES: [&str; 3] = ["scene.npy", "observation.npy", "reconstruction.npy"];
+
+/// The names of the trace files ([`TRACE_FILES`]) and their values.
 pub fn trace_files(t: &Traces) -> [(&'static str, &Vec<f64>); 3] {
-    [
-        ("scene.npy", &t.scene),
-        ("observation.npy", &t.observation),
-        ("reconstruction.npy", &t.reconstruction),
-    ]
+    let [s, o, r] = TRACE_FILES;
+    [(s, &t.scene), (o, &t.observation), (r, &t.reconstruction)]
 }

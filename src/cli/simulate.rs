@@ -72,7 +72,7 @@ pub fn run(a: Args) -> i32 {
                 dir.display()
             ));
         }
-        for (f, _) in umbra::api::sim::trace_files(&Default::default()) {
+        for f in umbra::api::sim::TRACE_FILES {
             if let Err(e) = umbra::io::check_writable(&dir.join(f)) {
                 return fail(format!("--save-npy: {} cannot be written: {e}", dir.join(f).display()));
             }

@@ -41,7 +41,7 @@ pub struct RunReport {
 }
 
 /// The first sample's vectors, for pictures.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct Traces {
     /// Scene.
     pub scene: Vec<f64>,

@@ -5,7 +5,7 @@
 
 use super::recipe::{LayerCells, Recipe, StackPlane};
 use super::situation::Situation;
-use crate::sim::operator::{check_dense, Cost};
+use crate::sim::operator::{check_dense, costs, Cost};
 use crate::sim::scene::OffHalfway;
 
 /// An accepting rule's proposal: the recipe, the planner's estimate of one product's cost, and
@@ -137,12 +137,15 @@ fn accept_dense(recipe: Recipe, reason: String, r: usize, c: usize) -> Answer {
     }
 }
 
+/// Accept a fast recipe whose cost the planner prices exactly: one product of the operator
+/// it builds.
+fn accept_exact(recipe: Recipe, reason: String) -> Answer {
+    let cost = recipe.product_cost();
+    accept(recipe, reason, cost, false)
+}
+
 fn dense_cost(r: usize, c: usize) -> Cost {
-    let e = r as f64 * c as f64;
-    Cost {
-        flops: 2.0 * e,
-        bytes: 8.0 * e,
-    }
+    costs::dense(r, c)
 }
 
 /// Scene pixels of the stretched operator at the situation's depth: `2n depth` rounded into
@@ -333,11 +336,9 @@ fn stretched_toeplitz(t: &Situation) -> Answer {
         return refuse("geometry.off_halfway = \"point-sampled\"");
     }
     let (ns, no) = stretched_pixels(t);
-    accept(
+    accept_exact(
         Recipe::StretchedToeplitz { ns, no },
         format!("depth {}: {no} observation x {ns} scene pixels", t.depth),
-        Cost::fft((no + 2 * ns - 2).next_power_of_two(), 3),
-        false,
     )
 }
 
@@ -383,11 +384,9 @@ fn circulant(t: &Situation) -> Answer {
     if !t.occluder.repeat() {
         return refuse("the mask does not repeat");
     }
-    accept(
+    accept_exact(
         Recipe::Circulant { n: t.n },
         "one period repeats, halfway, paraxial".into(),
-        Cost::fft(t.n, 3),
-        false,
     )
 }
 
@@ -398,11 +397,9 @@ fn halfway_toeplitz(t: &Situation) -> Answer {
     if t.occluder.repeat() {
         return refuse("the mask repeats: the circulant rule");
     }
-    accept(
+    accept_exact(
         Recipe::HalfwayToeplitz { n: t.n },
         "2n - 1 finite cells, halfway, paraxial".into(),
-        Cost::fft((3 * t.n - 2).next_power_of_two(), 3),
-        false,
     )
 }
 
@@ -456,21 +453,12 @@ fn separable(t: &Situation) -> Answer {
     if !t.rank_one {
         return refuse("the mask matrix has rank > 1");
     }
-    let n = t.n;
-    let repeat = t.occluder.repeat();
-    let one = if repeat {
-        Cost::fft(n, 3)
-    } else {
-        Cost::fft((3 * n - 2).next_power_of_two(), 3)
-    };
-    accept(
-        Recipe::Separable { n, repeat },
-        "the 0/1 mask matrix has rank 1".into(),
-        Cost {
-            flops: 2.0 * n as f64 * one.flops,
-            bytes: one.bytes + 8.0 * (n * n) as f64,
+    accept_exact(
+        Recipe::Separable {
+            n: t.n,
+            repeat: t.occluder.repeat(),
         },
-        false,
+        "the 0/1 mask matrix has rank 1".into(),
     )
 }
 
@@ -484,11 +472,9 @@ fn circulant_2d(t: &Situation) -> Answer {
     if !t.occluder.repeat() {
         return refuse("the mask does not repeat");
     }
-    accept(
+    accept_exact(
         Recipe::Circulant2D { n: t.n },
         "one period repeats, halfway, paraxial".into(),
-        Cost::fft(t.n * t.n, 3),
-        false,
     )
 }
 
@@ -516,16 +502,13 @@ fn dense_tensor_2d(t: &Situation) -> Answer {
         return refuse("off halfway");
     }
     let n = t.n;
-    if let Err(e) = check_dense(n * n, n * n) {
-        return refuse(e.to_string());
-    }
-    accept(
+    accept_dense(
         Recipe::DenseTensor2D {
             n,
             repeat: t.occluder.repeat(),
         },
         format!("{} x {} entries fit", n * n, n * n),
-        dense_cost(n * n, n * n),
-        true,
+        n * n,
+        n * n,
     )
 }
