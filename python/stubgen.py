@@ -22,7 +22,7 @@ HEADER = """\
 # Type stubs of the native module, written by python/stubgen.py from python/src/lib.rs: do not
 # edit by hand (CI fails when they drift). Use the wrappers in umbra/__init__.py, which document
 # every function and convert arrays to native byte order.
-from typing import Any, List, Optional, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 __version__: str
 """
@@ -63,6 +63,8 @@ def py_type(rust):
         return "Any"
     if t == "Bound<PyList>":
         return "List[Any]"
+    if t == "Bound<PyDict>":
+        return "Dict[str, Any]"
     simple = {
         "str": "str",
         "String": "str",

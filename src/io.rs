@@ -270,13 +270,22 @@ pub mod decimal {
         parse(&text).map_err(D::Error::custom)
     }
 
+    /// Text that is not a decimal integer.
+    #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+    #[error("{text:?} is not a decimal integer")]
+    pub struct NotDecimal {
+        /// The text given.
+        pub text: String,
+    }
+
     /// A decimal integer (optional sign, digits only).
-    pub fn parse(text: &str) -> Result<BigInt, String> {
+    pub fn parse(text: &str) -> Result<BigInt, NotDecimal> {
+        let bad = || NotDecimal { text: text.to_string() };
         let digits = text.strip_prefix('-').unwrap_or(text);
         if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
-            return Err(format!("{text:?} is not a decimal integer"));
+            return Err(bad());
         }
-        text.parse().map_err(|_| format!("{text:?} is not a decimal integer"))
+        text.parse().map_err(|_| bad())
     }
 
     /// The same for an optional integer (`null` when absent).

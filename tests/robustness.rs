@@ -118,7 +118,7 @@ fn output_paths_are_checked_before_long_work() {
     for flag in ["--out", "--checkpoint"] {
         let (code, _, err) = run_in(&d, &["maxdet", "search", "--n", "30", flag, "file/sub.json"]);
         assert_eq!(code, 2, "{flag}: {err}");
-        assert!(err.contains("cannot be written"), "{flag}: {err}");
+        assert!(err.contains(&format!("{flag}: cannot write")), "{flag}: {err}");
     }
     let (code, _, err) = run_in(&d, &["accuracy", "--dir", "file"]);
     assert_eq!(code, 2, "{err}");

@@ -8,7 +8,7 @@ use std::path::Path;
 use std::process::Command;
 use umbra::info::mi::mi_circulant;
 use umbra::info::model::{Model, Noise, Normalisation};
-use umbra::sim::operator::{Conv2D, ConvOutput, Operator};
+use umbra::sim::operator::{Circulant, Circulant2D, Conv2D, ConvOutput, Operator, Separable, Toeplitz};
 use umbra::sim::plan::{halfway_1d, plan, point_sampled, Occluder};
 use umbra::sim::prior::ScenePrior;
 use umbra::sim::reconstruct::Reconstructor;
@@ -38,26 +38,26 @@ fn operators(n: usize, bits: &[bool]) -> Vec<Operator> {
     vec![
         halfway_1d(&Occluder::line(c1.to_vec(), n, true).unwrap()),
         halfway_1d(&Occluder::line(c2.to_vec(), n, false).unwrap()),
-        Operator::Toeplitz {
+        Operator::Toeplitz(Toeplitz {
             rows: 2 * n - k,
             cols: k,
             c: c2.clone(),
             scale: 1.0 / k as f64,
-        },
+        }),
         Operator::Dense(point_sampled(&Occluder::line(c2.to_vec(), n, false).unwrap(), 0.37, Some(0.8)).unwrap()),
         Operator::Stack(vec![
             halfway_1d(&Occluder::line(c1.to_vec(), n, true).unwrap()),
             Operator::Dense(point_sampled(&Occluder::line(c2.to_vec(), n, false).unwrap(), 0.3, None).unwrap()),
         ]),
-        Operator::Separable {
+        Operator::Separable(Separable {
             u: Box::new(halfway_1d(&Occluder::line(c1.to_vec(), n, true).unwrap())),
             v: Box::new(halfway_1d(&Occluder::line(c2.to_vec(), n, false).unwrap())),
-        },
-        Operator::Circulant2D {
+        }),
+        Operator::Circulant2D(Circulant2D {
             rows: n,
             cols: n,
             mask: (0..n * n).map(|q| bits[q % bits.len()] as u8 as f64).collect(),
-        },
+        }),
         Operator::Conv2D(
             Conv2D::new(
                 (n, n + 1),
@@ -202,7 +202,7 @@ proptest! {
         let one = Operator::Stack(vec![halfway_1d(&Occluder::line(c1.to_vec(), n, true).unwrap())]);
         prop_assert!((one.to_dense().unwrap() - halfway_1d(&Occluder::line(c1.to_vec(), n, true).unwrap()).to_dense().unwrap()).abs().max() < 1e-14);
         // The stretched operator at depth 1/2 (k = n) is the square halfway Toeplitz operator.
-        let st = Operator::Toeplitz { rows: n, cols: n, c: c2.clone(), scale: 1.0 / n as f64 };
+        let st = Operator::Toeplitz(Toeplitz { rows: n, cols: n, c: c2.clone(), scale: 1.0 / n as f64 });
         prop_assert_eq!(st.to_dense().unwrap(), halfway_1d(&Occluder::line(c2.to_vec(), n, false).unwrap()).to_dense().unwrap());
     }
 
@@ -219,7 +219,7 @@ proptest! {
         let sigma2 = 1.0 / n as f64;
         let rec = Reconstructor::new(&op, &prior, sigma2, None).unwrap();
         let model = Model::new(theta, Noise::new(1.0, 0.0).unwrap(), prior.prior, Normalisation::PerPixel).unwrap();
-        let Operator::Circulant { row } = &op else { unreachable!() };
+        let Operator::Circulant(Circulant { row }) = &op else { unreachable!() };
         let engine = mi_circulant(row, &model).unwrap().mi_bits;
         let sim = rec.figures().mi_bits.unwrap();
         prop_assert!((engine - sim).abs() <= 1e-9 * engine.max(1.0), "{engine} vs {sim}");
@@ -279,9 +279,9 @@ fn a_dense_operator_is_built_only_when_an_effect_requires_it() {
     .unwrap()
     .build()
     .unwrap();
-    assert!(matches!(nr, Operator::Toeplitz { .. }));
+    assert!(matches!(nr, Operator::Toeplitz(Toeplitz { .. })));
     let sep = plan(&scene("[geometry]\ndimension = 2\n[occluder]\nkind = \"doorway\"\nrepeat = false\n[noise]\ntheta = 1.0\n[run]\nn = 8\n")).unwrap().build().unwrap();
-    assert!(matches!(sep, Operator::Separable { .. }));
+    assert!(matches!(sep, Operator::Separable(Separable { .. })));
 }
 
 #[test]
@@ -432,23 +432,23 @@ fn every_reconstruction_route_agrees_with_the_dense_solve() {
         (0..len).map(|_| (rng.random::<f64>() < 0.5) as u8 as f64).collect()
     };
     let c = random_cells(2 * 3100 - 1, 9);
-    let op = Operator::Toeplitz {
+    let op = Operator::Toeplitz(Toeplitz {
         rows: 3100,
         cols: 3100,
         c,
         scale: 1.0 / 3100.0,
-    };
+    });
     let cg = Reconstructor::new(&op, &prior, 1.0 / 3100.0, None).unwrap();
     assert_eq!(cg.route(), "conjugate gradients");
     let x = prior.sample(3100, 1, false, 5, 1);
     let y = op.apply(&x);
     let small_ok = {
-        let sub = Operator::Toeplitz {
+        let sub = Operator::Toeplitz(Toeplitz {
             rows: 300,
             cols: 300,
             c: random_cells(599, 10),
             scale: 1.0 / 300.0,
-        };
+        });
         let xs = prior.sample(300, 1, false, 5, 1);
         let ys = sub.apply(&xs);
         let d = Reconstructor::new(&sub, &prior, 1.0 / 300.0, None).unwrap();
@@ -804,11 +804,11 @@ fn convolution_windows_match_the_tensor_and_stretched_operators() {
                 let m2: Vec<f64> = (0..n * n)
                     .map(|q| cells[((q / n + n - 1) % n) * n + (q % n + n - 1) % n])
                     .collect();
-                Operator::Circulant2D {
+                Operator::Circulant2D(Circulant2D {
                     rows: n,
                     cols: n,
                     mask: m2,
-                }
+                })
                 .to_dense()
                 .unwrap()
             } else {
@@ -830,12 +830,12 @@ fn convolution_windows_match_the_tensor_and_stretched_operators() {
                 .to_dense()
                 .unwrap();
             let t = |c: &[f64]| {
-                Operator::Toeplitz {
+                Operator::Toeplitz(Toeplitz {
                     rows: no,
                     cols: ns,
                     c: c.to_vec(),
                     scale: 1.0 / ns as f64,
-                }
+                })
                 .to_dense()
                 .unwrap()
             };
@@ -876,8 +876,11 @@ proptest! {
         let p = match plan(&s) {
             Ok(p) => p,
             // A tiny random mask may come out all closed: a scene the simulator refuses.
-            Err(e) if e.0.contains("blocks every cell") => return Ok(()),
-            Err(e) => return Err(TestCaseError::fail(e.0)),
+            Err(e) if e.to_string().contains("blocks every cell") => {
+                prop_assert_eq!(e.key_name(), Some("occluder"));
+                return Ok(());
+            }
+            Err(e) => return Err(TestCaseError::fail(e.to_string())),
         };
         let chosen: Vec<_> = p.rules.iter().filter(|r| r.chosen).collect();
         prop_assert_eq!(chosen.len(), 1);

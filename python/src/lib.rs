@@ -140,9 +140,9 @@ fn to_py<'py, T: serde::Serialize>(py: Python<'py>, v: &T) -> PyResult<Bound<'py
 /// Conditions from the wrapper's dict, read directly (not through JSON, where NaN would become
 /// null and a NaN `beta` would silently mean "no beta"); `model()` then checks every value.
 fn conditions(cond: &Bound<'_, PyAny>) -> PyResult<Conditions> {
-    let c: Conditions = pythonize::depythonize(cond).map_err(|e| value_error(format!("conditions: {e}")))?;
-    c.model().map_err(api_error)?;
-    Ok(c)
+    let words: umbra::api::ConditionWords =
+        pythonize::depythonize(cond).map_err(|e| value_error(format!("conditions: {e}")))?;
+    words.parse().map_err(api_error)
 }
 
 /// An exact integer as a Python int, through its bytes (Python's 4300-digit limit applies only
@@ -346,7 +346,7 @@ fn design<'py>(
         None => None,
     };
     let r = interruptible(py, move || {
-        api::design::design(&cond.model()?, cond.convention(), opt, n, user)
+        api::design::design(&cond.model()?, cond.convention, opt, n, user)
     })?;
     let best = r.candidates[r.recommended].mask.clone().unwrap_or_default();
     Ok((to_py(py, &r)?, best))
@@ -354,13 +354,13 @@ fn design<'py>(
 
 fn scene_of(scene: &Bound<'_, PyAny>) -> PyResult<umbra::sim::scene::SceneFile> {
     if let Ok(path) = scene.extract::<std::path::PathBuf>() {
-        return umbra::sim::scene::SceneFile::load(&path).map_err(value_error);
+        return umbra::sim::scene::SceneFile::load(&path).map_err(|e| api_error(e.into()));
     }
     if scene.cast::<PyDict>().is_ok() {
         // Read directly (a NaN stays a NaN for validation to refuse, rather than a null).
         let s: umbra::sim::scene::SceneFile =
             pythonize::depythonize(scene).map_err(|e| value_error(format!("scene: {e}")))?;
-        return s.validated(std::path::Path::new(".")).map_err(value_error);
+        return s.validated(std::path::Path::new(".")).map_err(|e| api_error(e.into()));
     }
     Err(PyTypeError::new_err(
         "scene must be a path to a scene file or a dict with the scene file's tables",
@@ -371,7 +371,7 @@ fn scene_of(scene: &Bound<'_, PyAny>) -> PyResult<umbra::sim::scene::SceneFile> 
 #[pyfunction]
 fn explain<'py>(py: Python<'py>, scene: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     let s = scene_of(scene)?;
-    let e = umbra::api::sim::explain(&s).map_err(value_error)?;
+    let e = umbra::api::sim::explain(&s).map_err(|e| api_error(e.into()))?;
     to_py(py, &e)
 }
 
@@ -420,6 +420,20 @@ fn claim_ids() -> PyResult<Vec<String>> {
     Ok(claims.into_iter().map(|c| c.id).collect())
 }
 
+/// Every modelling word the conditions take: ``{key: {"default": word, "accepted": [words]}}``,
+/// from the library's enums (what the package's defaults are tested against).
+#[pyfunction]
+fn condition_words(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let out = PyDict::new(py);
+    for (key, default, accepted) in umbra::api::condition_words() {
+        let d = PyDict::new(py);
+        d.set_item("default", default)?;
+        d.set_item("accepted", accepted)?;
+        out.set_item(key, d)?;
+    }
+    Ok(out)
+}
+
 #[pymodule]
 fn _umbra(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(mi, m)?)?;
@@ -434,6 +448,7 @@ fn _umbra(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(verify, m)?)?;
     m.add_function(wrap_pyfunction!(claim_ids, m)?)?;
+    m.add_function(wrap_pyfunction!(condition_words, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -375,7 +375,8 @@ def test_simulate_a_file_and_the_same_scene_as_a_dict():
         umbra.simulate({"occluder": {"kind": "random"}, "nonsense": 1})
     with pytest.raises(TypeError):
         umbra.simulate(42)
-    with pytest.raises(ValueError, match="cannot read"):
+    # A scene file that cannot be read is an OSError (the structured error's kind is io).
+    with pytest.raises(OSError, match="cannot read"):
         umbra.simulate("/no/such/scene.toml")
 
 
@@ -627,3 +628,29 @@ def test_the_native_stubs_are_the_extension_s_own_signatures():
     }
     assert stubs == native
 
+
+
+def test_the_condition_defaults_and_words_are_the_library_s():
+    # The modelling words (normalisation, exponent, z, convention) are parsed by the library's
+    # enums; the defaults in each wrapper's signature must be the enum's default word, and every
+    # accepted spelling must be taken while a near miss is refused naming the key.
+    import inspect
+
+    words = umbra._umbra.condition_words()
+    assert set(words) == {"normalisation", "exponent", "z", "convention"}
+    seen = 0
+    for fn in (umbra.mi, umbra.mse, umbra.limit, umbra.design):
+        for key, p in inspect.signature(fn).parameters.items():
+            if key in words:
+                assert p.default == words[key]["default"], (fn.__name__, key, p.default)
+                seen += 1
+    assert seen >= 8
+    mask = np.array([1, 1, 1, 0, 1, 0, 0], dtype=float)
+    base = umbra.mi(mask, theta=10.0, beta=0.5)["mi_bits"]
+    for word in words["exponent"]["accepted"]:
+        r = umbra.mi(mask, theta=10.0, beta=0.5, exponent=word)
+        assert r["model"]["prior"]["exponent"] in words["exponent"]["accepted"]
+        if word in ("2k/n", "two-k-over-n"):
+            assert r["mi_bits"] == base
+    with pytest.raises(ValueError, match="normalisation"):
+        umbra.mi(mask, theta=10.0, normalisation="per pixel")

@@ -337,7 +337,7 @@ fn szego_parter() -> Result<Table, InfoError> {
 fn conjugate_gradients() -> Result<Table, InfoError> {
     // Conjugate gradients (the simulator's route beyond 3000 observations) against the dense
     // Cholesky solve, on a non-repeating Toeplitz operator with a correlated prior.
-    use crate::sim::operator::Operator;
+    use crate::sim::operator::{Operator, Toeplitz};
     use crate::sim::prior::ScenePrior;
     use crate::sim::reconstruct::Reconstructor;
     let n = 1500;
@@ -351,12 +351,12 @@ fn conjugate_gradients() -> Result<Table, InfoError> {
     let c: Vec<f64> = (0..2 * n - 1)
         .map(|_| (rand::RngExt::random::<f64>(&mut rng) < 0.5) as u8 as f64)
         .collect();
-    let op = Operator::Toeplitz {
+    let op = Operator::Toeplitz(Toeplitz {
         rows: n,
         cols: n,
         c,
         scale: 1.0 / n as f64,
-    };
+    });
     let sigma2 = 1.0 / n as f64;
     let y = op.apply(&prior.sample(n, 1, false, 3, 1));
     let ((solved, _), td) = timed(|| {

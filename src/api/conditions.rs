@@ -1,15 +1,17 @@
-//! Conditions in words, as the command line and the Python package take them (thesis 3.1, 3.6;
+//! Conditions as the command line and the Python package take them (thesis 3.1, 3.6;
 //! `docs/conventions.md` names every reading).
 
-use crate::info::model::{Convention, DecayExponent, DecayNormaliser, Model, Noise, Normalisation, Prior};
+use crate::info::model::{Convention, DecayExponent, DecayNormaliser, Model, Noise, Normalisation, Prior, Word};
 use serde::{Deserialize, Serialize};
 
 use super::ApiError;
 
-/// Scene variance, noise, prior and normalisation in words, and the MI convention to report in.
+/// Scene variance, noise, prior and normalisation, and the MI convention to report in.
 ///
 /// Defaults are the command line's: `W = 1`, `J = 0`, per-pixel normalisation (`d_i = theta`),
-/// IID prior unless `beta` is given (then `beta^(2k/n)` with `Z = 1`), log-det MI convention.
+/// IID prior unless `beta` is given (then `beta^(2k/n)` with `Z = 1`), log-det MI convention. The
+/// choices are the `info::model` enums; their words (and defaults) are [`Word::ALL`], which the
+/// command line's value lists and Python's accepted words also come from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Conditions {
@@ -20,15 +22,15 @@ pub struct Conditions {
     /// Scene intensity `J >= 0` driving shot noise.
     pub j: f64,
     /// `total` (`d_i = theta / n`) or `per-pixel` (`d_i = theta`).
-    pub normalisation: String,
+    pub normalisation: Normalisation,
     /// Exponential-decay prior parameter in `(0, 1)`; IID when absent.
     pub beta: Option<f64>,
-    /// Exponent convention of the decay prior: `2k/n` or `zero-to-one`.
-    pub exponent: String,
+    /// Exponent convention of the decay prior: `two-k-over-n` (`2k/n`) or `zero-to-one`.
+    pub exponent: DecayExponent,
     /// Normaliser `Z` of the decay prior: `one` or `unit-mean`.
-    pub z: String,
+    pub z: DecayNormaliser,
     /// `log-det` (the thesis', `log2 det(I + A Q A^T / sigma^2)`) or `shannon` (half of it).
-    pub convention: String,
+    pub convention: Convention,
 }
 
 impl Default for Conditions {
@@ -37,25 +39,76 @@ impl Default for Conditions {
             theta: f64::NAN,
             w: 1.0,
             j: 0.0,
-            normalisation: "per-pixel".into(),
+            normalisation: Normalisation::default_value(),
             beta: None,
-            exponent: "2k/n".into(),
-            z: "one".into(),
-            convention: "log-det".into(),
+            exponent: DecayExponent::default_value(),
+            z: DecayNormaliser::default_value(),
+            convention: Convention::default_value(),
         }
     }
 }
 
-fn word<'a>(key: &str, value: &str, accepted: &[&'a str]) -> Result<&'a str, ApiError> {
-    accepted.iter().copied().find(|a| *a == value).ok_or_else(|| {
-        ApiError::value(
-            key,
-            format!(
-                "{key} = {value:?} is not accepted: one of {}",
-                accepted.iter().map(|a| format!("{a:?}")).collect::<Vec<_>>().join(", ")
-            ),
-        )
-    })
+/// The four modelling choices of [`Conditions`] in words, as Python passes them: each is read by
+/// its enum's [`Word::parse`], so a bad word is refused naming its key and every accepted word.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConditionWords {
+    /// Scene variance.
+    pub theta: Option<f64>,
+    /// Ambient noise power (default 1).
+    pub w: Option<f64>,
+    /// Scene intensity (default 0).
+    pub j: Option<f64>,
+    /// Decay prior parameter.
+    pub beta: Option<f64>,
+    /// A [`Normalisation`] word.
+    pub normalisation: Option<String>,
+    /// A [`DecayExponent`] word.
+    pub exponent: Option<String>,
+    /// A [`DecayNormaliser`] word.
+    pub z: Option<String>,
+    /// A [`Convention`] word.
+    pub convention: Option<String>,
+}
+
+fn word<T: Word>(given: &Option<String>) -> Result<T, ApiError> {
+    match given {
+        None => Ok(T::default_value()),
+        Some(w) => T::parse(w).map_err(|e| ApiError::value(T::KEY, e.to_string())),
+    }
+}
+
+impl ConditionWords {
+    /// The typed conditions these words name (every word and number checked by [`Conditions::model`]).
+    pub fn parse(&self) -> Result<Conditions, ApiError> {
+        let d = Conditions::default();
+        let c = Conditions {
+            theta: self.theta.unwrap_or(d.theta),
+            w: self.w.unwrap_or(d.w),
+            j: self.j.unwrap_or(d.j),
+            beta: self.beta,
+            normalisation: word(&self.normalisation)?,
+            exponent: word(&self.exponent)?,
+            z: word(&self.z)?,
+            convention: word(&self.convention)?,
+        };
+        c.model()?;
+        Ok(c)
+    }
+}
+
+/// Every modelling word with its default and accepted spellings, keyed by option: what the
+/// Python package's defaults are tested against.
+pub fn condition_words() -> Vec<(&'static str, &'static str, Vec<&'static str>)> {
+    fn one<T: Word>() -> (&'static str, &'static str, Vec<&'static str>) {
+        (T::KEY, T::default_value().word(), T::accepted())
+    }
+    vec![
+        one::<Normalisation>(),
+        one::<DecayExponent>(),
+        one::<DecayNormaliser>(),
+        one::<Convention>(),
+    ]
 }
 
 impl Conditions {
@@ -67,18 +120,9 @@ impl Conditions {
         }
     }
 
-    /// The MI convention asked for (an unknown word is refused by [`Conditions::model`]).
-    pub fn convention(&self) -> Convention {
-        if self.convention == "shannon" {
-            Convention::Shannon
-        } else {
-            Convention::LogDet
-        }
-    }
-
     /// The factor from the log-det convention to the one asked for (1 or 1/2).
     pub fn mi_factor(&self) -> f64 {
-        match self.convention() {
+        match self.convention {
             Convention::LogDet => 1.0,
             Convention::Shannon => 0.5,
         }
@@ -86,32 +130,24 @@ impl Conditions {
 
     /// The convention in words, for every output that reports MI.
     pub fn convention_words(&self) -> &'static str {
-        match self.convention() {
+        match self.convention {
             Convention::LogDet => "log-det convention (the thesis'; default)",
             Convention::Shannon => "Shannon convention (half the thesis' log-det)",
         }
     }
 
-    /// The model these conditions describe; every word and number is checked.
+    /// The model these conditions describe; every number is checked.
     pub fn model(&self) -> Result<Model, ApiError> {
-        word("convention", &self.convention, &["log-det", "shannon"])?;
-        let norm = match word("normalisation", &self.normalisation, &["total", "per-pixel"])? {
-            "total" => Normalisation::Total,
-            _ => Normalisation::PerPixel,
-        };
-        let exponent = match word("exponent", &self.exponent, &["2k/n", "zero-to-one"])? {
-            "2k/n" => DecayExponent::TwoKOverN,
-            _ => DecayExponent::ZeroToOne,
-        };
-        let z = match word("z", &self.z, &["one", "unit-mean"])? {
-            "one" => DecayNormaliser::One,
-            _ => DecayNormaliser::UnitMean,
-        };
         let prior = match self.beta {
             None => Prior::Iid,
-            Some(b) => Prior::exp_decay(b, exponent, z)?,
+            Some(b) => Prior::exp_decay(b, self.exponent, self.z)?,
         };
-        Ok(Model::new(self.theta, Noise::new(self.w, self.j)?, prior, norm)?)
+        Ok(Model::new(
+            self.theta,
+            Noise::new(self.w, self.j)?,
+            prior,
+            self.normalisation,
+        )?)
     }
 }
 
@@ -126,14 +162,22 @@ mod tests {
             (m.noise.w, m.noise.j, m.normalisation),
             (1.0, 0.0, Normalisation::PerPixel)
         );
-        let bad = Conditions {
-            normalisation: "per pixel".into(),
-            ..Conditions::at(1.0)
+        let bad = ConditionWords {
+            theta: Some(1.0),
+            normalisation: Some("per pixel".into()),
+            ..ConditionWords::default()
         };
-        let e = bad.model().unwrap_err();
+        let e = bad.parse().unwrap_err();
         assert_eq!(e.key.as_deref(), Some("normalisation"));
         let e = e.to_string();
         assert!(e.contains("\"per-pixel\"") && e.contains("normalisation"), "{e}");
         assert!(Conditions::default().model().is_err(), "theta must be given");
+        let old = ConditionWords {
+            theta: Some(1.0),
+            beta: Some(0.5),
+            exponent: Some("2k/n".into()),
+            ..ConditionWords::default()
+        };
+        assert_eq!(old.parse().unwrap().exponent, DecayExponent::TwoKOverN);
     }
 }

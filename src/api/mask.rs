@@ -72,6 +72,59 @@ pub fn construct(family: &str, arg: &str) -> Result<Construction, ApiError> {
     })
 }
 
+/// The 0/1 sequence of the sequence family `family` at length `n` (at most `max` cells): what
+/// `umbra det --family` and `umbra mi --family` evaluate. An unknown family is refused naming
+/// every family.
+pub fn family_row(family: &str, n: u64, max: u64) -> Result<Vec<u8>, ApiError> {
+    let f = Family::parse(family).ok_or_else(|| {
+        ApiError::value(
+            "family",
+            format!(
+                "family = {family:?} is not a sequence family: one of {} (see `umbra families`)",
+                crate::families::ALL_FAMILIES
+                    .iter()
+                    .map(|f| f.name())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        )
+    })?;
+    if n > max {
+        return Err(ApiError::value("n", format!("n = {n} is too large (at most {max})")));
+    }
+    Ok(f.construct(n).map_err(|e| ApiError::from(e).at("n"))?.seq)
+}
+
+/// The standard apertures of length `n` by name (thesis 3.7: pinhole, edge, open, and `box:M`
+/// with `M` open cells), at most `max` cells: what `umbra mi --aperture` evaluates.
+pub fn aperture_row(name: &str, n: usize, max: usize) -> Result<Vec<f64>, ApiError> {
+    use crate::info::apertures;
+    if n > max {
+        return Err(ApiError::value("n", format!("n = {n} is too large (at most {max})")));
+    }
+    let r = match name {
+        "pinhole" => apertures::pinhole(n),
+        "edge" => apertures::edge(n),
+        "open" => apertures::open(n),
+        s if s.starts_with("box:") => match s[4..].parse::<usize>() {
+            Ok(m) => apertures::box_aperture(n, m),
+            Err(_) => {
+                return Err(ApiError::value(
+                    "aperture",
+                    format!("aperture = {s:?}: expected box:M with M a whole number of open cells"),
+                ))
+            }
+        },
+        s => {
+            return Err(ApiError::value(
+                "aperture",
+                format!("aperture = {s:?} is not accepted: pinhole, edge, open or box:M"),
+            ))
+        }
+    };
+    Ok(r?)
+}
+
 /// A numeric array as the front ends receive it: shape, whether it was one-dimensional, and
 /// its values row-major (NaN allowed only for a hexagonal support).
 #[derive(Debug, Clone)]
@@ -117,6 +170,54 @@ pub fn check(
         None => None,
     };
     check_reading(&reading, g.as_ref(), CheckOptions { full_det }).map_err(|e| decoder_error(e.to_string(), e))
+}
+
+/// `umbra mask check`'s report of a mask already read (inline or from a file): hexagonal (NaN
+/// outside the hexagon, no decoder), or with the decoding array in the file `decoder` checked by
+/// exact periodic cross-correlation.
+pub fn check_reading_with(
+    reading: &crate::mask::Reading,
+    decoder: Option<&std::path::Path>,
+    hexagonal: bool,
+    full_det: bool,
+) -> Result<MaskReport, ApiError> {
+    if hexagonal {
+        if decoder.is_some() {
+            return Err(ApiError::value(
+                "decoder",
+                "a decoder is not available for a hexagonal mask (a hexagonal decoder is the label sequence's)",
+            ));
+        }
+        return Ok(check_hexagonal(reading));
+    }
+    let g = match decoder {
+        Some(path) => {
+            let raw =
+                crate::mask::read_raw_file(path).map_err(|e| decoder_error(format!("{}: {e}", path.display()), e))?;
+            Some(Decoder::from_raw(&raw).map_err(|e| decoder_error(format!("{}: {e}", path.display()), e))?)
+        }
+        None => None,
+    };
+    check_reading(reading, g.as_ref(), CheckOptions { full_det }).map_err(|e| decoder_error(e.to_string(), e))
+}
+
+/// The report of a hexagonal mask given by its label sequence (`0`/`1` per label `l = (i + r j)
+/// mod v`, thesis 3.2.2's hexagonal URAs): the sequence's exact report with the lattice check.
+pub fn check_hex_labels(labels: &str, r: u64) -> Result<MaskReport, ApiError> {
+    let seq = crate::mask::parse_seq(labels)
+        .map_err(|e| ApiError::from(e).at("hex_labels"))?
+        .cells;
+    let rep = crate::mask::hex::check_labels(&seq, r)?;
+    let reading = crate::mask::Reading {
+        mask: crate::mask::Mask::new(1, seq.len(), seq)?,
+        mapping: crate::mask::raw::ValueMapping::ZeroOne,
+        support: None,
+        notes: vec!["a hexagonal mask given by its label sequence".into()],
+    };
+    let mut report = check_hexagonal(&reading);
+    report.hexagonal = Some(rep);
+    report.hexagonal_note = None;
+    Ok(report)
 }
 
 /// An error about the decoder, its message prefixed with the key.

@@ -13,6 +13,7 @@
 //! - [`maxdet`]: the max-det table and its figures (thesis 3.3).
 //! - [`sim`]: a scene's plan without running it, and a whole run (thesis 1.3, 3.7.5).
 
+pub mod accuracy;
 pub mod claims;
 pub mod conditions;
 pub mod design;
@@ -22,7 +23,7 @@ pub mod mask;
 pub mod maxdet;
 pub mod sim;
 
-pub use conditions::Conditions;
+pub use conditions::{condition_words, ConditionWords, Conditions};
 
 /// What kind of failure an [`ApiError`] is: the front ends map it to their own (the CLI exits
 /// with status 2 for bad input; Python raises `ValueError`, `TypeError` or `OSError`).
@@ -112,15 +113,39 @@ macro_rules! from_error {
 from_error!(
     crate::info::InfoError => ErrorKind::Value,
     crate::mask::MaskError => ErrorKind::Value,
-    crate::sim::scene::SceneError => ErrorKind::Value,
     crate::claims::ClaimError => ErrorKind::Value,
     crate::exact::det::DetError => ErrorKind::Value,
     crate::families::FamilyError => ErrorKind::Value,
     crate::families::ConditionError => ErrorKind::Value,
-    crate::maxdet::SearchError => ErrorKind::Value,
     crate::plot::PlotError => ErrorKind::Internal,
     serde_json::Error => ErrorKind::Internal,
 );
+
+impl From<crate::sim::scene::SceneError> for ApiError {
+    fn from(e: crate::sim::scene::SceneError) -> ApiError {
+        use crate::sim::scene::SceneError as S;
+        let kind = match e {
+            S::Internal(_) | S::Serialise(_) => ErrorKind::Internal,
+            S::File { .. } => ErrorKind::Io,
+            _ => ErrorKind::Value,
+        };
+        let key = e.key_name().map(str::to_string);
+        ApiError {
+            key,
+            ..ApiError::from_source(kind, e)
+        }
+    }
+}
+
+impl From<crate::maxdet::SearchError> for ApiError {
+    fn from(e: crate::maxdet::SearchError) -> ApiError {
+        let key = e.key().map(str::to_string);
+        ApiError {
+            key,
+            ..ApiError::from_source(ErrorKind::Value, e)
+        }
+    }
+}
 
 /// The serde value of `v` (what `--json` prints).
 pub fn to_json<T: serde::Serialize>(v: &T) -> Result<serde_json::Value, ApiError> {

@@ -47,8 +47,7 @@ pub fn run_fingerprint(scene_path: &Path, s: &SceneFile) -> Result<String, Scene
         .chain(s.input_files())
         .enumerate()
     {
-        let b = crate::io::read_limited(&f, 512 << 20)
-            .map_err(|e| SceneError(format!("cannot read {}: {e}", f.display())))?;
+        let b = crate::io::read_limited(&f, 512 << 20).map_err(|e| SceneError::file("read", &f, e))?;
         text.push_str(&format!("file {i}:{}\n", crate::io::fingerprint_bytes(&b)));
     }
     Ok(crate::io::fingerprint(&text))
@@ -88,8 +87,7 @@ pub fn save_traces(dir: &Path, traces: &Traces, two_d: bool) -> Result<(), Scene
     for (name, v) in trace_files(traces) {
         let path = dir.join(name);
         let bytes = crate::mask::npy::f64_npy(&Traces::shape(v.len(), two_d), v);
-        crate::io::atomic_write(&path, &bytes)
-            .map_err(|e| SceneError(format!("cannot write {}: {e}", path.display())))?;
+        crate::io::atomic_write(&path, &bytes).map_err(|e| SceneError::file("write", &path, e))?;
     }
     Ok(())
 }

@@ -2,8 +2,9 @@
 
 use super::info::Conditions;
 use super::outln;
-use super::{fail, print_json};
+use super::{check_writable, print_json, CliError, Outcome};
 use std::path::PathBuf;
+use std::process::ExitCode;
 use umbra::design::rank::Options;
 
 #[derive(clap::Args)]
@@ -47,18 +48,13 @@ pub struct Args {
     json: bool,
 }
 
-pub fn run(a: Args) -> i32 {
+pub fn run(a: Args) -> Outcome {
     for (flag, p) in [("--out", &a.out), ("--svg", &a.svg)] {
         if let Some(p) = p {
-            if let Err(e) = umbra::io::check_writable(p) {
-                return fail(format!("{flag} {}: cannot be written: {e}", p.display()));
-            }
+            check_writable(flag, p)?;
         }
     }
-    let model = match a.cond.model() {
-        Ok(m) => m,
-        Err(e) => return fail(e),
-    };
+    let model = a.cond.model()?;
     let opt = Options {
         t: a.t,
         p_requests: a.p.clone(),
@@ -67,10 +63,7 @@ pub fn run(a: Args) -> i32 {
     };
     let mut user = None;
     if let Some(path) = &a.mask {
-        let m = match super::mask::read_mask(None, Some(path.clone())) {
-            Ok(m) => m,
-            Err(e) => return fail(e),
-        };
+        let m = super::mask::read_mask(None, Some(path.clone()))?;
         let (rows, cols) = if m.is_1d() {
             (1, m.cells.len())
         } else {
@@ -86,41 +79,22 @@ pub fn run(a: Args) -> i32 {
     let n = match (a.n, a.sensor_width, a.pixel_pitch, &user) {
         (_, _, _, Some(_)) => None,
         (Some(n), _, _, _) => Some(n),
-        (None, Some(w), Some(pp), _) if w.is_finite() && pp.is_finite() && w > 0.0 && pp > 0.0 => {
-            // The pixel count: a ratio within 1e-9 (relative) of an integer is that integer, so
-            // 0.3 / 0.1 = 2.9999999999999996 is 3 pixels.
-            let x = w / pp;
-            let n = if (x - x.round()).abs() <= 1e-9 * x.max(1.0) {
-                x.round()
-            } else {
-                x.floor()
-            };
-            if n > 65536.0 {
-                return fail(format!(
-                    "--sensor-width {} / --pixel-pitch {} = {} pixels: at most 65536",
-                    umbra::display::num(w),
-                    umbra::display::num(pp),
-                    umbra::display::num(n)
-                ));
-            }
+        (None, Some(w), Some(pp), _) => {
+            let n = umbra::api::design::pixels_of_sensor(w, pp)?;
             eprintln!(
                 "n = floor({w} / {pp}) = {n} pixels; a halfway occluder has cells of width pitch/2 = {} (the same unit)",
                 pp / 2.0
             );
-            Some(n as usize)
+            Some(n)
         }
-        (None, w, pp, _) => {
-            return fail(format!(
-                "--sensor-width {} and --pixel-pitch {}: both must be positive and finite",
-                w.map_or("(missing)".to_string(), |v| v.to_string()),
-                pp.map_or("(missing)".to_string(), |v| v.to_string())
+        (None, _, _, _) => {
+            return Err(CliError::arg(
+                "--n",
+                "missing: give --n, --sensor-width with --pixel-pitch, or --mask",
             ))
         }
     };
-    let r = match umbra::api::design::design(&model, a.cond.convention(), opt, n, user) {
-        Ok(r) => r,
-        Err(e) => return fail(e),
-    };
+    let r = umbra::api::design::design(&model, a.cond.convention, opt, n, user)?;
     let conditions = format!(
         "n = {}{}, theta = {}, W = {}, J = {}, {}, {} normalisation, t = {}",
         r.n,
@@ -154,48 +128,13 @@ pub fn run(a: Args) -> i32 {
         } else {
             (1, seq.len())
         };
-        let written = umbra::mask::Mask::new(rows, cols, seq)
-            .map_err(|e| e.to_string())
-            .and_then(|m| super::families::write_mask_any(path, &m));
-        if let Err(e) = written {
-            return fail(e);
-        }
+        super::families::write_mask_any(path, &umbra::mask::Mask::new(rows, cols, seq)?)?;
         eprintln!("wrote the recommended mask ({}) to {}", best.name, path.display());
     }
     if let Some(path) = &a.svg {
-        // The lens is a reference, not a candidate: it is stated in the title rather than drawn,
-        // so that its bar does not flatten the occluders' differences.
-        let lens = r.candidates.iter().find(|c| c.kind == umbra::design::rank::Kind::Lens);
-        let shown: Vec<(usize, &umbra::design::rank::Candidate)> = r
-            .candidates
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| c.kind != umbra::design::rank::Kind::Lens)
-            .collect();
-        let bars: Vec<(String, f64)> = shown
-            .iter()
-            .map(|(i, c)| {
-                let mark = if *i == r.recommended { "  (recommended)" } else { "" };
-                (format!("{}{mark}", c.name), c.mi_bits_per_pixel.max(0.0))
-            })
-            .collect();
-        let highlight = shown.iter().position(|(i, _)| *i == r.recommended);
-        let title = format!(
-            "MI per pixel; {conditions}{}",
-            lens.map_or(String::new(), |l| format!(
-                "; lens {:.3} bits/pixel",
-                l.mi_bits_per_pixel
-            ))
-        );
         let x_label = format!("bits per pixel ({})", a.cond.convention_words());
-        let svg = match umbra::plot::bar_chart(&title, &x_label, &bars, highlight) {
-            Ok(s) => s,
-            Err(e) => return fail(e),
-        };
-        if let Err(e) = umbra::io::atomic_write(path, svg.as_bytes()) {
-            return fail(format!("cannot write {}: {e}", path.display()));
-        }
-        eprintln!("wrote {}", path.display());
+        let svg = umbra::api::design::chart(&r, &conditions, &x_label)?;
+        super::write_file("--svg", path, svg.as_bytes())?;
     }
     for note in &r.notes {
         eprintln!("note: {note}");
@@ -231,5 +170,5 @@ pub fn run(a: Args) -> i32 {
         best.name,
         best.note
     );
-    0
+    Ok(ExitCode::SUCCESS)
 }

@@ -1,9 +1,9 @@
 //! `umbra det`: exact determinant of a circulant by a chosen or automatic method.
 
 use super::outln;
-use super::{fail, print_json};
+use super::{print_json, CliError, Outcome};
+use std::process::ExitCode;
 use std::time::Instant;
-use umbra::families::Family;
 use umbra::mask::report::summarise_det;
 
 #[derive(clap::Args)]
@@ -31,31 +31,31 @@ pub struct Args {
 /// Longest row accepted (memory for the NTT tables).
 const MAX_ROW: u64 = 1 << 22;
 
-pub fn run(a: Args) -> i32 {
+pub fn run(a: Args) -> Outcome {
     let row: Vec<i64> = match (&a.row, &a.family) {
         (Some(r), _) => {
             let parsed: Result<Vec<i64>, _> = r.split(',').map(|t| t.trim().parse::<i64>()).collect();
             match parsed {
                 Ok(v) if !v.is_empty() => v,
-                Ok(_) => return fail("--row is empty: give integers separated by commas"),
-                Err(e) => return fail(format!("--row {r:?}: every entry must be an integer ({e})")),
+                Ok(_) => return Err(CliError::arg("--row", "is empty: give integers separated by commas")),
+                Err(e) => {
+                    return Err(CliError::arg(
+                        "--row",
+                        format!("{r:?}: every entry must be an integer ({e})"),
+                    ))
+                }
             }
         }
         (None, Some(f)) => {
-            let fam = match Family::parse(f) {
-                Some(f) => f,
-                None => return fail(format!("unknown family {f:?} (see `umbra families`)")),
-            };
-            let n = a.n.unwrap_or(0);
-            if n > MAX_ROW {
-                return fail(format!("n = {n} is too large (at most {MAX_ROW})"));
-            }
-            match fam.construct(n) {
-                Ok(c) => c.seq.iter().map(|&x| x as i64).collect(),
-                Err(e) => return fail(e),
-            }
+            let seq = umbra::api::mask::family_row(f, a.n.unwrap_or(0), MAX_ROW)?;
+            seq.iter().map(|&x| x as i64).collect()
         }
-        (None, None) => return fail("give --row 1,1,0,1 or --family paley-zero --n 499"),
+        (None, None) => {
+            return Err(CliError::arg(
+                "--row",
+                "missing: give --row 1,1,0,1 or --family paley-zero --n 499",
+            ))
+        }
     };
     let t = Instant::now();
     // Progress shows only on the multimodular route, the one that can take long.
@@ -63,8 +63,9 @@ pub fn run(a: Args) -> i32 {
     let result = umbra::api::mask::det(&row, &a.method, &|k, t| bar.set(k as u64, Some(t as u64), ""));
     bar.finish();
     let secs = t.elapsed().as_secs_f64();
-    match result {
-        Ok((d, m)) => {
+    let (d, m) = result?;
+    {
+        {
             let s = summarise_det(&d, m, a.full);
             if a.json {
                 return print_json(&serde_json::json!({"n": row.len(), "seconds": secs, "det": s}));
@@ -78,8 +79,7 @@ pub fn run(a: Args) -> i32 {
                 )
             });
             outln!("det = {shown}\nmethod {}, n = {}, {secs:.3} s", m.name(), row.len());
-            0
+            Ok(ExitCode::SUCCESS)
         }
-        Err(e) => fail(e),
     }
 }

@@ -1,8 +1,9 @@
 //! `umbra families` and `umbra construct`.
 
 use super::outln;
-use super::{fail, print_json};
+use super::{check_writable, print_json, CliError, Outcome};
 use std::path::PathBuf;
+use std::process::ExitCode;
 use umbra::families::{Family, ALL_FAMILIES};
 
 /// Largest `--below` accepted by `families`.
@@ -21,27 +22,26 @@ pub struct Args {
     json: bool,
 }
 
-fn parse_family(s: &str) -> Result<Family, String> {
-    Family::parse(s).ok_or_else(|| {
-        format!(
-            "unknown family {s:?}; known: {}",
-            ALL_FAMILIES.iter().map(|f| f.name()).collect::<Vec<_>>().join(", ")
-        )
-    })
-}
-
-pub fn run(a: Args) -> i32 {
+pub fn run(a: Args) -> Outcome {
     if a.below > MAX_BELOW {
-        return fail(format!(
-            "--below {} is too large: at most {MAX_BELOW} (the prime sieve holds one byte per integer)",
-            a.below
+        return Err(CliError::arg(
+            "--below",
+            format!(
+                "{} is too large: at most {MAX_BELOW} (the prime sieve holds one byte per integer)",
+                a.below
+            ),
         ));
     }
     let fams: Vec<Family> = match &a.family {
-        Some(s) => match parse_family(s) {
-            Ok(f) => vec![f],
-            Err(e) => return fail(e),
-        },
+        Some(s) => vec![Family::parse(s).ok_or_else(|| {
+            CliError::arg(
+                "--family",
+                format!(
+                    "unknown family {s:?}; known: {}",
+                    ALL_FAMILIES.iter().map(|f| f.name()).collect::<Vec<_>>().join(", ")
+                ),
+            )
+        })?],
         None => ALL_FAMILIES.to_vec(),
     };
     let listing: Vec<(Family, Vec<u64>)> = fams.iter().map(|&f| (f, f.admissible_below(a.below))).collect();
@@ -60,7 +60,7 @@ pub fn run(a: Args) -> i32 {
         "arrays (umbra construct): {}",
         umbra::families::arrays::ARRAY_FAMILIES.join(", ")
     );
-    0
+    Ok(ExitCode::SUCCESS)
 }
 
 #[derive(clap::Args)]
@@ -81,39 +81,32 @@ pub struct ConstructArgs {
 
 /// Write a mask in the format its extension names; if the write fails the mask goes to
 /// standard output so the work is not lost.
-pub fn write_mask_any(path: &std::path::Path, mask: &umbra::mask::Mask) -> Result<(), String> {
+pub fn write_mask_any(path: &std::path::Path, mask: &umbra::mask::Mask) -> Result<(), CliError> {
     umbra::mask::write::write_mask(path, mask).map_err(|e| {
         let text = umbra::mask::write::encode(std::path::Path::new("mask.txt"), mask)
             .map(|b| String::from_utf8_lossy(&b).into_owned())
             .unwrap_or_default();
         super::out(&text);
-        format!("{e} (the mask is printed above)")
+        CliError::PrintedInstead {
+            what: "mask",
+            source: Box::new(umbra::api::ApiError::from(e)),
+        }
     })
 }
 
-pub fn construct(a: ConstructArgs) -> i32 {
+pub fn construct(a: ConstructArgs) -> Outcome {
     if let Some(p) = &a.out {
-        if let Err(e) = umbra::io::check_writable(p) {
-            return fail(format!("--out {}: cannot be written: {e}", p.display()));
-        }
+        check_writable("--out", p)?;
     }
-    let c = match umbra::api::mask::construct(&a.family, &a.n) {
-        Ok(c) => c,
-        Err(e) => return fail(e),
-    };
-    let mask = match umbra::mask::Mask::new(c.shape[0], c.shape[1], c.cells.clone()) {
-        Ok(m) => m,
-        Err(e) => return fail(e),
-    };
+    let c = umbra::api::mask::construct(&a.family, &a.n)?;
+    let mask = umbra::mask::Mask::new(c.shape[0], c.shape[1], c.cells.clone())?;
     let desc = if c.claimed.is_some() {
         c.claim.clone()
     } else {
         format!("claimed: {}", c.claim)
     };
     if let Some(path) = a.out {
-        if let Err(e) = write_mask_any(&path, &mask) {
-            return fail(e);
-        }
+        write_mask_any(&path, &mask)?;
         let ones = mask.cells.iter().filter(|&&x| x == 1).count();
         eprintln!(
             "wrote {} ({} x {} cells, {ones} open, {}; check it with `umbra mask check {}`)",
@@ -123,7 +116,7 @@ pub fn construct(a: ConstructArgs) -> i32 {
             desc,
             path.display()
         );
-        return 0;
+        return Ok(ExitCode::SUCCESS);
     }
     if a.json {
         return print_json(&c);
@@ -134,5 +127,5 @@ pub fn construct(a: ConstructArgs) -> i32 {
             row.iter().map(|&b| if b == 1 { '1' } else { '0' }).collect::<String>()
         );
     }
-    0
+    Ok(ExitCode::SUCCESS)
 }

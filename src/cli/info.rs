@@ -1,11 +1,13 @@
 //! `umbra mi`, `umbra limit`, `umbra pstar`.
 
 use super::outln;
-use super::{fail, print_json};
+use super::{check_dir, print_json, Outcome};
 use std::path::PathBuf;
-use umbra::info::model::{Convention, Model, Prior};
+use std::process::ExitCode;
+use umbra::info::model::{Convention, DecayExponent, DecayNormaliser, Model, Normalisation, Prior, Word};
 
-/// Scene and noise options shared by `mi` and `limit`.
+/// Scene and noise options shared by `mi`, `limit` and `design`: the library's
+/// [`umbra::api::Conditions`], its choices parsed by their own enums' words.
 #[derive(clap::Args, Clone)]
 pub struct Conditions {
     /// Scene variance theta (> 0).
@@ -18,20 +20,20 @@ pub struct Conditions {
     #[arg(long = "j", default_value_t = 0.0, allow_hyphen_values = true)]
     j: f64,
     /// Scene normalisation: total (d_i = theta/n) or per-pixel (d_i = theta).
-    #[arg(long, default_value = "per-pixel", value_parser = ["total", "per-pixel"])]
-    normalisation: String,
+    #[arg(long, default_value_t = Normalisation::default_value(), value_parser = super::words::<Normalisation>())]
+    normalisation: Normalisation,
     /// Exponential-decay prior with this beta in (0, 1); IID when absent.
     #[arg(long, allow_hyphen_values = true)]
     beta: Option<f64>,
-    /// Exponent convention of the decay prior: 2k/n or zero-to-one.
-    #[arg(long, default_value = "2k/n", value_parser = ["2k/n", "zero-to-one"])]
-    exponent: String,
+    /// Exponent convention of the decay prior: two-k-over-n (also written 2k/n) or zero-to-one.
+    #[arg(long, default_value_t = DecayExponent::default_value(), value_parser = super::words::<DecayExponent>())]
+    exponent: DecayExponent,
     /// Normaliser Z of the decay prior: one or unit-mean.
-    #[arg(long, default_value = "one", value_parser = ["one", "unit-mean"])]
-    z: String,
+    #[arg(long, default_value_t = DecayNormaliser::default_value(), value_parser = super::words::<DecayNormaliser>())]
+    z: DecayNormaliser,
     /// MI convention: log-det (the thesis', log2 det(I + A Q A^T / sigma^2)) or shannon (half of it).
-    #[arg(long, default_value = "log-det", value_parser = ["log-det", "shannon"])]
-    pub convention: String,
+    #[arg(long, default_value_t = Convention::default_value(), value_parser = super::words::<Convention>())]
+    pub convention: Convention,
 }
 
 impl Conditions {
@@ -41,17 +43,12 @@ impl Conditions {
             theta: self.theta,
             w: self.w,
             j: self.j,
-            normalisation: self.normalisation.clone(),
+            normalisation: self.normalisation,
             beta: self.beta,
-            exponent: self.exponent.clone(),
-            z: self.z.clone(),
-            convention: self.convention.clone(),
+            exponent: self.exponent,
+            z: self.z,
+            convention: self.convention,
         }
-    }
-
-    /// The MI convention asked for.
-    pub fn convention(&self) -> Convention {
-        self.to_api().convention()
     }
 
     /// The factor from the log-det convention to the one asked for (1 or 1/2).
@@ -99,55 +96,21 @@ pub struct MiArgs {
     json: bool,
 }
 
-pub fn mi(a: MiArgs) -> i32 {
+pub fn mi(a: MiArgs) -> Outcome {
+    const MAX: usize = 1 << 26;
     // (cells, rows, cols): rows = 1 for a sequence.
     let mut shape = None;
     let mask: Vec<f64> = if let Some(ap) = &a.aperture {
-        use umbra::info::apertures;
-        let n = a.n.unwrap_or(0) as usize;
-        if n > 1 << 26 {
-            return fail(format!("n = {n} is too large (at most 2^26)"));
-        }
-        let r = match ap.as_str() {
-            "pinhole" => apertures::pinhole(n),
-            "edge" => apertures::edge(n),
-            "open" => apertures::open(n),
-            s if s.starts_with("box:") => match s[4..].parse::<usize>() {
-                Ok(m) => apertures::box_aperture(n, m),
-                Err(_) => {
-                    return fail(format!(
-                        "--aperture {s}: expected box:M with M a whole number of open cells"
-                    ))
-                }
-            },
-            s => return fail(format!("--aperture {s}: expected pinhole, edge, open or box:M")),
-        };
-        match r {
-            Ok(m) => m,
-            Err(e) => return fail(e),
-        }
+        umbra::api::mask::aperture_row(ap, a.n.unwrap_or(0) as usize, MAX)?
     } else if let Some(f) = &a.family {
-        let Some(fam) = umbra::families::Family::parse(f) else {
-            return fail(format!("unknown family {f:?} (see `umbra families`)"));
-        };
-        let n = a.n.unwrap_or(0);
-        if n > 1 << 26 {
-            return fail(format!("n = {n} is too large (at most 2^26)"));
-        }
-        match fam.construct(n) {
-            Ok(c) => c.seq.iter().map(|&x| x as f64).collect(),
-            Err(e) => return fail(e),
-        }
+        let seq = umbra::api::mask::family_row(f, a.n.unwrap_or(0), MAX as u64)?;
+        seq.iter().map(|&x| x as f64).collect()
     } else {
-        match super::mask::read_mask(a.seq.clone(), a.file.clone()) {
-            Ok(m) => {
-                if !m.is_1d() {
-                    shape = Some((m.rows, m.cols));
-                }
-                m.cells.iter().map(|&x| x as f64).collect()
-            }
-            Err(e) => return fail(e),
+        let m = super::mask::read_mask(a.seq.clone(), a.file.clone())?;
+        if !m.is_1d() {
+            shape = Some((m.rows, m.cols));
         }
+        m.cells.iter().map(|&x| x as f64).collect()
     };
     let cond = a.cond.to_api();
     let (rows, cols) = shape.unwrap_or((1, mask.len()));
@@ -163,10 +126,7 @@ pub fn mi(a: MiArgs) -> i32 {
         mi_result = umbra::api::info::mi(m, &cond);
         mi_seconds = mi_seconds.min(t0.elapsed().as_secs_f64());
     }
-    let (v, e) = match (mi_result, umbra::api::info::mse(m, &cond, a.t)) {
-        (Ok(v), Ok(e)) => (v, e),
-        (Err(e), _) | (_, Err(e)) => return fail(e),
-    };
+    let (v, e) = (mi_result?, umbra::api::info::mse(m, &cond, a.t)?);
     let model = v.model;
     if a.json {
         return print_json(&serde_json::json!({
@@ -205,7 +165,7 @@ pub fn mi(a: MiArgs) -> i32 {
         umbra::display::ten(e.mse_per_pixel),
         umbra::display::num(a.t)
     );
-    0
+    Ok(ExitCode::SUCCESS)
 }
 
 #[derive(clap::Args)]
@@ -226,11 +186,8 @@ pub struct LimitArgs {
     json: bool,
 }
 
-pub fn limit(a: LimitArgs) -> i32 {
-    let r = match umbra::api::info::limit(&a.aperture, &a.cond.to_api(), a.p, a.n) {
-        Ok(r) => r,
-        Err(e) => return fail(e),
-    };
+pub fn limit(a: LimitArgs) -> Outcome {
+    let r = umbra::api::info::limit(&a.aperture, &a.cond.to_api(), a.p, a.n)?;
     if a.json {
         return print_json(&r);
     }
@@ -263,7 +220,7 @@ pub fn limit(a: LimitArgs) -> i32 {
     if let Some(n) = &r.note {
         outln!("  note: {n}");
     }
-    0
+    Ok(ExitCode::SUCCESS)
 }
 
 #[derive(clap::Args)]
@@ -279,11 +236,8 @@ pub struct PstarArgs {
     json: bool,
 }
 
-pub fn pstar(a: PstarArgs) -> i32 {
-    let r = match umbra::api::info::pstar(a.w, a.j) {
-        Ok(r) => r,
-        Err(e) => return fail(e),
-    };
+pub fn pstar(a: PstarArgs) -> Outcome {
+    let r = umbra::api::info::pstar(a.w, a.j)?;
     if a.json {
         return print_json(&r);
     }
@@ -299,91 +253,23 @@ pub fn pstar(a: PstarArgs) -> i32 {
         show(&r.approximations[0]),
         show(&r.approximations[1])
     );
-    0
+    Ok(ExitCode::SUCCESS)
 }
 
-/// Check, before any long work, that the files a command writes into `dir` can be written.
-fn check_dir(dir: &std::path::Path, files: &[&str]) -> Result<(), i32> {
-    for f in files {
-        let p = dir.join(f);
-        if let Err(e) = umbra::io::check_writable(&p) {
-            return Err(fail(format!(
-                "--dir {}: cannot write {}: {e}",
-                dir.display(),
-                p.display()
-            )));
-        }
-    }
-    Ok(())
-}
-
-pub fn accuracy(dir: &std::path::Path) -> i32 {
-    use umbra::plot::{log_line_chart, Series};
-    if let Err(c) = check_dir(dir, &["accuracy.md", "accuracy.svg"]) {
-        return c;
-    }
+pub fn accuracy(dir: &std::path::Path) -> Outcome {
+    check_dir(dir, &umbra::api::accuracy::ACCURACY_FILES)?;
     use umbra::accuracy::{functions::FUNCTION_TABLES, METHOD_TABLES};
     let total = (FUNCTION_TABLES + METHOD_TABLES) as u64;
     let bar = super::progress::Progress::new(Some(total), "accuracy tables");
-    let functions = umbra::accuracy::functions::tables_with(false, &mut |k, name| bar.set(k as u64, None, name));
-    let tables = umbra::accuracy::measure_with(&mut |k, _| {
-        bar.set((FUNCTION_TABLES + k) as u64, None, "cost of accuracy per method")
-    });
+    let files = umbra::api::accuracy::accuracy(&|k, what| bar.set(k as u64, None, what));
     bar.finish();
-    let tables = match tables {
-        Ok(t) => t,
-        Err(e) => return fail(e),
-    };
-    // Error against time; a zero error is drawn at 1e-17 (below double precision).
-    let series: Vec<Series> = tables
-        .iter()
-        .enumerate()
-        .map(|(i, t)| Series {
-            colour: Some(i),
-            dashed: i >= umbra::plot::PALETTE.len(),
-            error: None,
-            name: t.method.clone(),
-            points: t
-                .points
-                .iter()
-                .map(|p| (p.seconds.log10(), p.error.max(1e-17)))
-                .collect(),
-        })
-        .collect();
-    let svg = match log_line_chart(
-        "Achieved error against run time",
-        "log10 seconds",
-        "relative error",
-        &series,
-    ) {
-        Ok(s) => s,
-        Err(e) => return fail(e),
-    };
-    for (name, bytes) in [
-        (
-            "accuracy.md",
-            umbra::accuracy::markdown(&functions, &tables).into_bytes(),
-        ),
-        ("accuracy.svg", svg.into_bytes()),
-    ] {
-        let path = dir.join(name);
-        if let Err(e) = umbra::io::atomic_write(&path, &bytes) {
-            return fail(format!("cannot write {}: {e}", path.display()));
-        }
-        eprintln!("wrote {}", path.display());
-    }
-    0
+    super::write_files(dir, files?)
 }
 
-pub fn figures(dir: &std::path::Path) -> i32 {
-    if let Err(c) = check_dir(dir, &umbra::api::figures::FIGURE_FILES) {
-        return c;
-    }
+pub fn figures(dir: &std::path::Path) -> Outcome {
+    check_dir(dir, &umbra::api::figures::FIGURE_FILES)?;
     let bar = super::progress::Progress::new(Some(4), "figure groups");
-    let files = match umbra::api::figures::figures(&|k, total, what| bar.set(k, Some(total), what)) {
-        Ok(f) => f,
-        Err(e) => return fail(e),
-    };
+    let files = umbra::api::figures::figures(&|k, total, what| bar.set(k, Some(total), what));
     bar.finish();
-    super::write_files(dir, files)
+    super::write_files(dir, files?)
 }

@@ -1,10 +1,11 @@
 //! `umbra mask check`: exact report of a 0/1 mask, its structure, and a user's decoder.
 
 use super::outln;
-use super::{fail, print_json};
+use super::{print_json, Outcome};
 use std::path::PathBuf;
-use umbra::mask::decoder::{Decoder, DecoderCheck};
-use umbra::mask::report::{check_hexagonal, check_reading, CheckOptions, MaskReport};
+use std::process::ExitCode;
+use umbra::mask::decoder::DecoderCheck;
+use umbra::mask::report::MaskReport;
 use umbra::mask::{parse_seq, Mask, MaskError, ReadOptions, Reading};
 
 #[derive(clap::Subcommand)]
@@ -291,12 +292,7 @@ fn print_report(r: &MaskReport, pad: &str) {
     }
 }
 
-fn read_decoder(path: &std::path::Path) -> Result<Decoder, String> {
-    let raw = umbra::mask::read_raw_file(path).map_err(|e| format!("--decoder {}: {e}", path.display()))?;
-    Decoder::from_raw(&raw).map_err(|e| format!("--decoder {}: {e}", path.display()))
-}
-
-pub fn run(cmd: MaskCommand) -> i32 {
+pub fn run(cmd: MaskCommand) -> Outcome {
     let MaskCommand::Check {
         seq,
         file,
@@ -307,54 +303,16 @@ pub fn run(cmd: MaskCommand) -> i32 {
         json,
         full_det,
     } = cmd;
-    let report = if let Some(labels) = hex_labels {
-        let seq = match parse_seq(&labels) {
-            Ok(m) => m.cells,
-            Err(e) => return fail(format!("--hex-labels: {e}")),
-        };
-        let rep = match umbra::mask::hex::check_labels(&seq, hex_r.unwrap_or(0)) {
-            Ok(r) => r,
-            Err(e) => return fail(e),
-        };
-        let reading = Reading {
-            mask: match Mask::new(1, seq.len(), seq) {
-                Ok(m) => m,
-                Err(e) => return fail(e),
-            },
-            mapping: umbra::mask::raw::ValueMapping::ZeroOne,
-            support: None,
-            notes: vec!["a hexagonal mask given by its label sequence".into()],
-        };
-        let mut r = check_hexagonal(&reading);
-        r.hexagonal = Some(rep);
-        r.hexagonal_note = None;
-        r
-    } else {
-        let reading = match read_mask_with(seq, file, ReadOptions { allow_nan: hexagonal }) {
-            Ok(m) => m,
-            Err(e) => return fail(e),
-        };
-        if hexagonal {
-            if decoder.is_some() {
-                return fail(
-                    "--decoder is not available with --hexagonal (a hexagonal decoder is the label sequence's)",
-                );
-            }
-            check_hexagonal(&reading)
-        } else {
-            let g = match decoder.as_deref().map(read_decoder).transpose() {
-                Ok(g) => g,
-                Err(e) => return fail(e),
-            };
-            match check_reading(&reading, g.as_ref(), CheckOptions { full_det }) {
-                Ok(r) => r,
-                Err(e) => return fail(format!("--decoder: {e}")),
-            }
+    let report = match hex_labels {
+        Some(labels) => umbra::api::mask::check_hex_labels(&labels, hex_r.unwrap_or(0))?,
+        None => {
+            let reading = read_mask_with(seq, file, ReadOptions { allow_nan: hexagonal })?;
+            umbra::api::mask::check_reading_with(&reading, decoder.as_deref(), hexagonal, full_det)?
         }
     };
     if json {
         return print_json(&report);
     }
     print_report(&report, "");
-    0
+    Ok(ExitCode::SUCCESS)
 }

@@ -1,8 +1,9 @@
 //! `umbra maxdet`: exhaustive search (sharded, checkpointed), merging, and greedy runs.
 
 use super::outln;
-use super::{fail, print_json};
+use super::{check_dir, check_writable, print_json, CliError, Outcome};
 use std::path::PathBuf;
+use std::process::ExitCode;
 use umbra::maxdet::checkpoint::merge;
 use umbra::maxdet::{search, SearchOptions, SearchResult};
 
@@ -58,27 +59,6 @@ pub enum MaxdetCommand {
     },
 }
 
-fn parse_shard(s: &str) -> Result<(usize, usize), String> {
-    let (a, b) = s
-        .split_once('/')
-        .ok_or_else(|| format!("--shard {s:?}: expected K/N, e.g. 2/8"))?;
-    let (k, n): (usize, usize) = (
-        a.trim()
-            .parse()
-            .map_err(|_| format!("--shard {s:?}: K is not a number"))?,
-        b.trim()
-            .parse()
-            .map_err(|_| format!("--shard {s:?}: N is not a number"))?,
-    );
-    let most = umbra::maxdet::checkpoint::MAX_SHARDS;
-    if n == 0 || k == 0 || k > n || n > most {
-        return Err(format!(
-            "--shard {s:?}: need 1 <= K <= N <= {most} (merge accepts no more shards)"
-        ));
-    }
-    Ok((k, n))
-}
-
 fn show(r: &SearchResult) {
     outln!(
         "n = {}  shard {}/{}  chunks {}/{}  words {}  exact checks {}  {:.2} s  ({:.3e} words/s)",
@@ -109,7 +89,7 @@ fn show(r: &SearchResult) {
     }
 }
 
-pub fn run(cmd: MaxdetCommand) -> i32 {
+pub fn run(cmd: MaxdetCommand) -> Outcome {
     match cmd {
         MaxdetCommand::Search {
             n,
@@ -118,16 +98,11 @@ pub fn run(cmd: MaxdetCommand) -> i32 {
             out,
             json,
         } => {
-            let shard = match parse_shard(&shard) {
-                Ok(s) => s,
-                Err(e) => return fail(e),
-            };
+            let shard = umbra::maxdet::parse_shard(&shard)?;
             // Output paths are checked before the search, not found wanting after it.
             for (flag, p) in [("--out", &out), ("--checkpoint", &checkpoint)] {
                 if let Some(p) = p {
-                    if let Err(e) = umbra::io::check_writable(p) {
-                        return fail(format!("{flag} {}: cannot be written: {e}", p.display()));
-                    }
+                    check_writable(flag, p)?;
                 }
             }
             let opts = SearchOptions {
@@ -138,30 +113,25 @@ pub fn run(cmd: MaxdetCommand) -> i32 {
             };
             let bar = super::progress::Progress::new(Some(0), "chunks");
             let progress = |done: usize, total: usize| bar.set(done as u64, Some(total as u64), "");
-            let r = match search(&opts, &progress) {
-                Ok(r) => r,
-                Err(e) => return fail(e),
-            };
+            let r = search(&opts, &progress);
             bar.finish();
+            let r = r?;
             if let Some(path) = out {
-                let text = match serde_json::to_string_pretty(&r) {
-                    Ok(t) => t,
-                    Err(e) => return fail(format!("cannot serialise the result: {e}")),
-                };
+                let text = serde_json::to_string_pretty(&r)?;
                 if let Err(e) = umbra::io::atomic_write(&path, text.as_bytes()) {
                     // The search is not lost: the result goes to standard output.
                     super::out(&format!("{text}\n"));
-                    return fail(format!(
-                        "cannot write {} (the result is printed above): {e}",
-                        path.display()
-                    ));
+                    return Err(CliError::PrintedInstead {
+                        what: "result",
+                        source: Box::new(CliError::write("--out", &path, e)),
+                    });
                 }
             }
             if json {
                 return print_json(&r);
             }
             show(&r);
-            0
+            Ok(ExitCode::SUCCESS)
         }
         MaxdetCommand::Table {
             to,
@@ -183,37 +153,25 @@ pub fn run(cmd: MaxdetCommand) -> i32 {
         MaxdetCommand::Merge { files, json } => {
             let mut parts = Vec::new();
             for f in &files {
-                match umbra::maxdet::checkpoint::read_json::<SearchResult>(
+                parts.push(umbra::maxdet::checkpoint::read_json::<SearchResult>(
                     f,
                     "shard output (umbra maxdet search --out)",
-                ) {
-                    Ok(r) => parts.push(r),
-                    Err(e) => return fail(e),
-                }
+                )?);
             }
-            match merge(&parts) {
-                Ok(r) if json => print_json(&r),
-                Ok(r) => {
-                    show(&r);
-                    0
-                }
-                Err(e) => fail(e),
+            let r = merge(&parts)?;
+            if json {
+                return print_json(&r);
             }
+            show(&r);
+            Ok(ExitCode::SUCCESS)
         }
     }
 }
 
-fn table(o: umbra::api::maxdet::TableOptions, dir: &std::path::Path) -> i32 {
-    for f in umbra::api::maxdet::TABLE_FILES {
-        if let Err(e) = umbra::io::check_writable(&dir.join(f)) {
-            return fail(format!("--dir {}: cannot write {f}: {e}", dir.display()));
-        }
-    }
+fn table(o: umbra::api::maxdet::TableOptions, dir: &std::path::Path) -> Outcome {
+    check_dir(dir, &umbra::api::maxdet::TABLE_FILES)?;
     let bar = super::progress::Progress::new(None, "table steps");
-    let files = match umbra::api::maxdet::table(o, &|done, steps, what| bar.set(done, Some(steps), what)) {
-        Ok(f) => f,
-        Err(e) => return fail(e),
-    };
+    let files = umbra::api::maxdet::table(o, &|done, steps, what| bar.set(done, Some(steps), what));
     bar.finish();
-    super::write_files(dir, files)
+    super::write_files(dir, files?)
 }

@@ -1,5 +1,6 @@
-//! Command-line interface. Each subcommand lives in its own file; all of them
-//! return an exit code (0 success, 1 a failed check or regression, 2 bad input).
+//! Command-line interface. Each subcommand lives in its own file and returns an [`Outcome`]: an
+//! exit code (0 success, 1 a failed check or regression) or a [`CliError`] (exit code 2, bad
+//! input or a file that cannot be written), printed once by [`run`].
 
 mod design;
 mod det;
@@ -12,6 +13,7 @@ mod simulate;
 mod verify;
 
 use clap::{Parser, Subcommand};
+use std::process::ExitCode;
 
 /// umbra: checks, evaluates and simulates the theory of occluder-based imaging.
 #[derive(Parser)]
@@ -68,21 +70,125 @@ enum Command {
     },
 }
 
-/// Print an error for the user and return exit code 2.
-pub fn fail(msg: impl std::fmt::Display) -> i32 {
-    eprintln!("error: {msg}");
-    2
+/// The command-line value parser of a modelling choice: its words (and older spellings) are the
+/// enum's own [`umbra::info::model::Word`] list, so `--help` and the library accept the same.
+pub fn words<T>() -> impl clap::builder::TypedValueParser<Value = T>
+where
+    T: umbra::info::model::Word + Clone + Send + Sync,
+{
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    PossibleValuesParser::new(
+        T::ALL
+            .iter()
+            .map(|v| PossibleValue::new(v.word()).aliases(v.aliases().iter().copied())),
+    )
+    .try_map(|s: String| T::parse(&s))
+}
+
+/// What a command ends with: an exit code (0 success, 1 a failed check or regression) or an
+/// error (exit code 2, printed once by [`run`]).
+pub type Outcome = Result<ExitCode, CliError>;
+
+/// Why a command refused or stopped: always exit code 2, printed as `error: ...`.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// The library refused (bad input, with the key and the accepted values) or failed; its
+    /// source is kept.
+    #[error(transparent)]
+    Api(#[from] umbra::api::ApiError),
+    /// An argument the command line itself refuses: the flag, what is wrong and what is accepted.
+    #[error("{flag}: {message}")]
+    Arg {
+        /// The flag or argument (`--row`, `--aperture`, ...).
+        flag: &'static str,
+        /// What is wrong with it and what would be accepted.
+        message: String,
+    },
+    /// A result that could not be saved and was printed to standard output instead.
+    #[error("{source} (the {what} is printed above)")]
+    PrintedInstead {
+        /// What was printed (`mask`, `result`).
+        what: &'static str,
+        /// Why it could not be saved.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
+    /// A file that cannot be written (checked before long work, or at the end).
+    #[error("{flag}{}cannot write {}: {source}", if flag.is_empty() { "" } else { ": " }, path.display())]
+    Write {
+        /// The flag that named the file, or empty for a default location.
+        flag: &'static str,
+        /// The file.
+        path: std::path::PathBuf,
+        /// The operating system's reason.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+impl CliError {
+    /// A refused argument.
+    pub fn arg(flag: &'static str, message: impl Into<String>) -> CliError {
+        CliError::Arg {
+            flag,
+            message: message.into(),
+        }
+    }
+
+    /// A file named by `flag` (or by default, when `flag` is empty) that cannot be written.
+    pub fn write(flag: &'static str, path: &std::path::Path, source: std::io::Error) -> CliError {
+        CliError::Write {
+            flag,
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+}
+
+/// Library errors reach the command line through [`umbra::api::ApiError`], which keeps each as
+/// its source.
+macro_rules! through_api {
+    ($($t:ty),* $(,)?) => {$(
+        impl From<$t> for CliError {
+            fn from(e: $t) -> CliError {
+                CliError::Api(e.into())
+            }
+        }
+    )*};
+}
+through_api!(
+    umbra::info::InfoError,
+    umbra::mask::MaskError,
+    umbra::sim::scene::SceneError,
+    umbra::claims::ClaimError,
+    umbra::exact::det::DetError,
+    umbra::families::FamilyError,
+    umbra::maxdet::SearchError,
+    umbra::plot::PlotError,
+    serde_json::Error,
+);
+
+/// Check, before any long work, that a file `flag` names can be written.
+pub fn check_writable(flag: &'static str, path: &std::path::Path) -> Result<(), CliError> {
+    umbra::io::check_writable(path).map_err(|e| CliError::write(flag, path, e))
+}
+
+/// Write `bytes` to `path` atomically, saying so on standard error.
+pub fn write_file(flag: &'static str, path: &std::path::Path, bytes: &[u8]) -> Result<(), CliError> {
+    umbra::io::atomic_write(path, bytes).map_err(|e| CliError::write(flag, path, e))?;
+    eprintln!("wrote {}", path.display());
+    Ok(())
 }
 
 /// Write `text` to standard output. A closed pipe (`| head`) ends the process quietly with
 /// status 0; any other write error (a full device) ends it with a message and status 2. Output
 /// files are written atomically and checkpoints saved before any printing, so ending here loses
 /// nothing.
-pub fn out(text: &str) -> i32 {
+pub fn out(text: &str) {
     use std::io::Write;
     let mut o = std::io::stdout().lock();
     match o.write_all(text.as_bytes()).and_then(|_| o.flush()) {
-        Ok(()) => 0,
+        Ok(()) => (),
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
         Err(e) => {
             eprintln!("error: cannot write to standard output: {e}");
@@ -102,29 +208,29 @@ macro_rules! outln {
 }
 pub(crate) use outln;
 
-/// Write each (name, bytes) into `dir` atomically, saying so on standard error; 2 at the first
-/// file that cannot be written.
-pub fn write_files(dir: &std::path::Path, files: Vec<(String, Vec<u8>)>) -> i32 {
+/// Write each (name, bytes) into `dir` atomically, saying so on standard error; stops at the
+/// first file that cannot be written.
+pub fn write_files(dir: &std::path::Path, files: Vec<(String, Vec<u8>)>) -> Outcome {
     for (name, bytes) in files {
-        let path = dir.join(&name);
-        if let Err(e) = umbra::io::atomic_write(&path, &bytes) {
-            return fail(format!("cannot write {}: {e}", path.display()));
-        }
-        eprintln!("wrote {}", path.display());
+        write_file("--dir", &dir.join(&name), &bytes)?;
     }
-    0
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Check, before any long work, that the files a command writes into `dir` can be written.
+pub fn check_dir(dir: &std::path::Path, files: &[&str]) -> Result<(), CliError> {
+    files.iter().try_for_each(|f| check_writable("--dir", &dir.join(f)))
 }
 
 /// Print a value as pretty JSON (through [`out`]).
-pub fn print_json<T: serde::Serialize>(v: &T) -> i32 {
-    match serde_json::to_string_pretty(v) {
-        Ok(s) => out(&format!("{s}\n")),
-        Err(e) => fail(format!("cannot serialise the output: {e}")),
-    }
+pub fn print_json<T: serde::Serialize>(v: &T) -> Outcome {
+    let s = serde_json::to_string_pretty(v)?;
+    out(&format!("{s}\n"));
+    Ok(ExitCode::SUCCESS)
 }
 
-/// Parse the arguments and run the subcommand.
-pub fn run() -> i32 {
+/// Parse the arguments and run the subcommand; an error is printed here, once.
+pub fn run() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
@@ -132,23 +238,23 @@ pub fn run() -> i32 {
             // error, exit 2, like every other output of umbra.
             if e.use_stderr() {
                 let _ = e.print();
-                return 2;
+                return ExitCode::from(2);
             }
             use std::io::Write;
             let text = e.render().to_string();
             let mut out = std::io::stdout().lock();
             return match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
-                Ok(()) => 0,
-                Err(err) if err.kind() == std::io::ErrorKind::BrokenPipe => 0,
+                Ok(()) => ExitCode::SUCCESS,
+                Err(err) if err.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
                 Err(err) => {
                     eprintln!("error: cannot write the help text to standard output: {err}");
-                    2
+                    ExitCode::from(2)
                 }
             };
         }
     };
     progress::set_asked(cli.progress);
-    match cli.command {
+    let outcome = match cli.command {
         Command::Verify(a) => verify::run(a),
         Command::Mask { command } => mask::run(command),
         Command::Families(a) => families::run(a),
@@ -162,5 +268,9 @@ pub fn run() -> i32 {
         Command::Simulate(a) => simulate::run(a),
         Command::Accuracy { dir } => info::accuracy(&dir),
         Command::Figures { dir } => info::figures(&dir),
-    }
+    };
+    outcome.unwrap_or_else(|e| {
+        eprintln!("error: {e}");
+        ExitCode::from(2)
+    })
 }

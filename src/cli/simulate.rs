@@ -1,8 +1,9 @@
 //! `umbra simulate`: run a scene file end to end.
 
 use super::outln;
-use super::{fail, print_json};
+use super::{check_writable, print_json, CliError, Outcome};
 use std::path::PathBuf;
+use std::process::ExitCode;
 use umbra::sim::scene::SceneFile;
 
 #[derive(clap::Args)]
@@ -28,11 +29,8 @@ pub struct Args {
     json: bool,
 }
 
-pub fn run(a: Args) -> i32 {
-    let s = match SceneFile::load(&a.scene) {
-        Ok(s) => s,
-        Err(e) => return fail(e),
-    };
+pub fn run(a: Args) -> Outcome {
+    let s = SceneFile::load(&a.scene)?;
     if a.explain {
         // The plan is printed without simulating: the outputs of a run have nothing to hold.
         for (flag, given) in [
@@ -41,41 +39,38 @@ pub fn run(a: Args) -> i32 {
             ("--checkpoint", a.checkpoint.is_some()),
         ] {
             if given {
-                return fail(format!(
-                    "--explain prints the plan without simulating, so {flag} has nothing to write; run once with --explain and once with {flag}"
+                return Err(CliError::arg(
+                    flag,
+                    format!("--explain prints the plan without simulating, so {flag} has nothing to write; run once with --explain and once with {flag}"),
                 ));
             }
         }
-        let e = match umbra::api::sim::explain(&s) {
-            Ok(e) => e,
-            Err(e) => return fail(e),
-        };
+        let e = umbra::api::sim::explain(&s)?;
         if a.json {
             return print_json(&e);
         }
         for l in &e.text {
             outln!("{l}");
         }
-        return 0;
+        return Ok(ExitCode::SUCCESS);
     }
     for (flag, p) in [("--png", &a.png), ("--checkpoint", &a.checkpoint)] {
         if let Some(p) = p {
-            if let Err(e) = umbra::io::check_writable(p) {
-                return fail(format!("{flag} {}: cannot be written: {e}", p.display()));
-            }
+            check_writable(flag, p)?;
         }
     }
     if let Some(dir) = &a.save_npy {
         if !dir.is_dir() {
-            return fail(format!(
-                "--save-npy {}: not a directory; give an existing directory to write scene.npy, observation.npy and reconstruction.npy into",
-                dir.display()
+            return Err(CliError::arg(
+                "--save-npy",
+                format!(
+                    "{}: not a directory; give an existing directory to write scene.npy, observation.npy and reconstruction.npy into",
+                    dir.display()
+                ),
             ));
         }
         for f in umbra::api::sim::TRACE_FILES {
-            if let Err(e) = umbra::io::check_writable(&dir.join(f)) {
-                return fail(format!("--save-npy: {} cannot be written: {e}", dir.join(f).display()));
-            }
+            check_writable("--save-npy", &dir.join(f))?;
         }
     }
     let cp = a.checkpoint.as_deref().map(|p| (a.scene.as_path(), p));
@@ -89,22 +84,16 @@ pub fn run(a: Args) -> i32 {
         };
         bar.set(p.sample as u64, Some(p.samples as u64), &what);
     };
-    let out = match umbra::api::sim::simulate_observed(&s, cp, &shown) {
-        Ok(o) => o,
-        Err(e) => return fail(e),
-    };
+    let out = umbra::api::sim::simulate_observed(&s, cp, &shown);
     bar.finish();
+    let out = out?;
     let two_d = s.geometry.dimension == 2;
     if let Some(p) = &a.png {
-        if let Err(e) = umbra::sim::picture::write(p, s.run.n, two_d, &out.traces) {
-            return fail(e);
-        }
+        umbra::sim::picture::write(p, s.run.n, two_d, &out.traces)?;
         eprintln!("wrote {}", p.display());
     }
     if let Some(dir) = &a.save_npy {
-        if let Err(e) = umbra::api::sim::save_traces(dir, &out.traces, two_d) {
-            return fail(e);
-        }
+        umbra::api::sim::save_traces(dir, &out.traces, two_d)?;
         eprintln!(
             "wrote scene.npy, observation.npy, reconstruction.npy in {}",
             dir.display()
@@ -154,5 +143,5 @@ pub fn run(a: Args) -> i32 {
         Some(m) => outln!("MI              {m:.4} bits (thesis convention)"),
         None => outln!("MI              not computed on the conjugate-gradient route"),
     }
-    0
+    Ok(ExitCode::SUCCESS)
 }

@@ -1,7 +1,8 @@
 //! `umbra verify`: run the claims catalogue.
 
-use super::{fail, print_json};
+use super::{check_writable, print_json, Outcome};
 use std::path::{Path, PathBuf};
+use std::process::ExitCode;
 use umbra::claims::{default_catalog_dir, load_catalog, report, runner};
 
 #[derive(clap::Args)]
@@ -36,19 +37,12 @@ fn default_out(dir: &Path, tier: &str) -> PathBuf {
         })
 }
 
-pub fn run(a: Args) -> i32 {
+pub fn run(a: Args) -> Outcome {
     let dir = a.catalog.unwrap_or_else(default_catalog_dir);
-    let mut claims = match load_catalog(&dir) {
-        Ok(c) => c,
-        Err(e) => return fail(e),
-    };
-    if let Err(e) = umbra::api::claims::select(&mut claims, &a.only) {
-        return fail(e);
-    }
+    let mut claims = load_catalog(&dir)?;
+    umbra::api::claims::select(&mut claims, &a.only)?;
     // Bad claim files are bad input: refuse them before computing anything.
-    if let Err(e) = runner::validate(&claims, &a.tier) {
-        return fail(e);
-    }
+    runner::validate(&claims, &a.tier)?;
     let out = match a.out.as_deref() {
         Some("-") => None,
         Some(p) => Some(PathBuf::from(p)),
@@ -56,24 +50,17 @@ pub fn run(a: Args) -> i32 {
         None => None,
     };
     if let Some(p) = &out {
-        if let Err(e) = umbra::io::check_writable(p) {
-            return fail(format!("cannot write {}: {e}", p.display()));
-        }
+        check_writable("--out", p)?;
     }
     let bar = super::progress::Progress::new(Some(0), "checker runs");
     let progress = |done: usize, total: usize, id: &str| bar.set(done as u64, Some(total as u64), id);
-    let results = match umbra::api::claims::verify(claims.clone(), &[], &a.tier, &progress) {
-        Ok(r) => r,
-        Err(e) => return fail(e),
-    };
+    let results = umbra::api::claims::verify(claims.clone(), &[], &a.tier, &progress);
     bar.finish();
-    let code = if a.json {
-        print_json(&results)
+    let results = results?;
+    if a.json {
+        print_json(&results)?;
     } else {
-        super::out(&report::table(&results))
-    };
-    if code != 0 {
-        return code;
+        super::out(&report::table(&results));
     }
     eprintln!(
         "catalogue: {} ({} claims, {} tier)",
@@ -82,10 +69,7 @@ pub fn run(a: Args) -> i32 {
         a.tier
     );
     if let Some(p) = &out {
-        if let Err(e) = umbra::io::atomic_write(p, report::markdown(&results, &a.tier).as_bytes()) {
-            return fail(format!("cannot write {}: {e}", p.display()));
-        }
-        eprintln!("wrote {}", p.display());
+        super::write_file("--out", p, report::markdown(&results, &a.tier).as_bytes())?;
     }
     let regressions: Vec<&str> = results.iter().filter(|r| r.regression).map(|r| r.id.as_str()).collect();
     if !regressions.is_empty() {
@@ -93,7 +77,7 @@ pub fn run(a: Args) -> i32 {
             "error: computed verdicts differ from the expected ones for: {}",
             regressions.join(", ")
         );
-        return 1;
+        return Ok(ExitCode::from(1));
     }
-    0
+    Ok(ExitCode::SUCCESS)
 }

@@ -33,6 +33,16 @@ pub enum InfoError {
         /// What would be accepted.
         accepted: &'static str,
     },
+    /// A word that names no value of a modelling choice.
+    #[error("{key} = {value:?} is not accepted: one of {accepted}")]
+    Word {
+        /// The option.
+        key: &'static str,
+        /// The word given.
+        value: String,
+        /// Every accepted word, quoted.
+        accepted: String,
+    },
     /// A mask or prior of the wrong size.
     #[error("{0}")]
     Size(String),

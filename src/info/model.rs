@@ -37,6 +37,70 @@ impl Noise {
     }
 }
 
+/// A modelling choice named by a word: the word the claim files, the command line and the Python
+/// package all use (its serde name), with any older spellings still accepted. The command line's
+/// value lists, Python's accepted words and the library's parsing all come from [`Word::ALL`].
+pub trait Word: Sized + Copy + PartialEq + 'static {
+    /// The option's name where a user gives it (`normalisation`, `exponent`, ...).
+    const KEY: &'static str;
+    /// Every value, the default first.
+    const ALL: &'static [Self];
+    /// The value's word (its serde name).
+    fn word(self) -> &'static str;
+    /// Other spellings accepted on input (none by default).
+    fn aliases(self) -> &'static [&'static str] {
+        &[]
+    }
+    /// The default value (the first of [`Word::ALL`]).
+    fn default_value() -> Self {
+        Self::ALL[0]
+    }
+    /// Every accepted word of every value, in order.
+    fn accepted() -> Vec<&'static str> {
+        Self::ALL
+            .iter()
+            .flat_map(|v| std::iter::once(v.word()).chain(v.aliases().iter().copied()))
+            .collect()
+    }
+    /// The value a word names; an unknown word is refused naming the key and every accepted word.
+    fn parse(text: &str) -> Result<Self, InfoError> {
+        Self::ALL
+            .iter()
+            .copied()
+            .find(|v| v.word() == text || v.aliases().contains(&text))
+            .ok_or_else(|| InfoError::Word {
+                key: Self::KEY,
+                value: text.to_string(),
+                accepted: Self::accepted()
+                    .iter()
+                    .map(|a| format!("{a:?}"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            })
+    }
+}
+
+macro_rules! words {
+    ($t:ty, $key:literal, [$($v:ident => $w:literal $(| $alias:literal)*),+ $(,)?]) => {
+        impl Word for $t {
+            const KEY: &'static str = $key;
+            const ALL: &'static [Self] = &[$(<$t>::$v),+];
+            fn word(self) -> &'static str {
+                match self { $(<$t>::$v => $w),+ }
+            }
+            fn aliases(self) -> &'static [&'static str] {
+                match self { $(<$t>::$v => &[$($alias),*]),+ }
+            }
+        }
+        /// The value's [`Word::word`], the name used in claim files, scene files and JSON.
+        impl std::fmt::Display for $t {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(self.word())
+            }
+        }
+    };
+}
+
 /// Scene normalisation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -62,6 +126,7 @@ pub enum Convention {
 #[serde(rename_all = "kebab-case")]
 pub enum DecayExponent {
     /// `u_k = 2k / n`.
+    #[serde(alias = "2k/n")]
     TwoKOverN,
     /// `u_k = (k - 1) / ((n - 1)/2 - 1)`, running from 0 to 1 exactly.
     ZeroToOne,
@@ -76,6 +141,11 @@ pub enum DecayNormaliser {
     /// `Z = (1 - beta) / ln(1/beta)`: the spectrum has unit mean in the limit.
     UnitMean,
 }
+
+words!(Normalisation, "normalisation", [PerPixel => "per-pixel", Total => "total"]);
+words!(Convention, "convention", [LogDet => "log-det", Shannon => "shannon"]);
+words!(DecayExponent, "exponent", [TwoKOverN => "two-k-over-n" | "2k/n", ZeroToOne => "zero-to-one"]);
+words!(DecayNormaliser, "z", [One => "one", UnitMean => "unit-mean"]);
 
 /// Scene prior (the diagonal `D` of `Q = F* D F`), before scaling by `theta` or `theta / n`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -214,18 +284,33 @@ impl Model {
     }
 }
 
-/// `Display` by the name used in claim files, scene files and JSON (kebab-case).
-macro_rules! display_kebab {
-    ($t:ty) => {
-        impl std::fmt::Display for $t {
-            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                let v = serde_json::to_value(self).map_err(|_| std::fmt::Error)?;
-                f.write_str(v.as_str().unwrap_or("?"))
+#[cfg(test)]
+mod word_tests {
+    use super::*;
+
+    fn check<T: Word + Serialize + serde::de::DeserializeOwned + std::fmt::Debug>() {
+        for &v in T::ALL {
+            // The word is the serde name, and every accepted spelling reads back as the value.
+            assert_eq!(serde_json::to_value(v).unwrap(), serde_json::json!(v.word()));
+            for w in std::iter::once(v.word()).chain(v.aliases().iter().copied()) {
+                assert_eq!(T::parse(w).unwrap(), v);
+                assert_eq!(serde_json::from_value::<T>(serde_json::json!(w)).unwrap(), v);
             }
         }
-    };
+        let e = T::parse("no such word").unwrap_err().to_string();
+        assert!(e.contains(T::KEY), "{e}");
+        for a in T::accepted() {
+            assert!(e.contains(&format!("{a:?}")), "{e} should list {a}");
+        }
+    }
+
+    #[test]
+    fn every_word_is_the_serde_name_and_reads_back() {
+        check::<Normalisation>();
+        check::<Convention>();
+        check::<DecayExponent>();
+        check::<DecayNormaliser>();
+        assert_eq!(DecayExponent::parse("2k/n").unwrap(), DecayExponent::TwoKOverN);
+        assert_eq!(Normalisation::default_value(), Normalisation::PerPixel);
+    }
 }
-display_kebab!(Normalisation);
-display_kebab!(Convention);
-display_kebab!(DecayExponent);
-display_kebab!(DecayNormaliser);

@@ -36,13 +36,13 @@ pub const MAX_SHARDS: usize = 1 << 20;
 
 /// Read a checkpoint or shard file: a regular file of bounded size holding JSON.
 pub fn read_json<T: serde::de::DeserializeOwned>(path: &Path, what: &str) -> Result<T, SearchError> {
-    let bytes = crate::io::read_limited(path, MAX_FILE_BYTES)
-        .map_err(|e| SearchError::Checkpoint(format!("cannot read {} {}: {e}", what, path.display())))?;
-    serde_json::from_slice(&bytes).map_err(|e| {
-        SearchError::Checkpoint(format!(
-            "{} is not an umbra maxdet {what} ({e}); delete it, or write it again with umbra",
-            path.display()
-        ))
+    let bytes = crate::io::read_limited(path, MAX_FILE_BYTES).map_err(|e| SearchError::Checkpoint {
+        path: path.to_path_buf(),
+        reason: format!("cannot read this {what}: {e}"),
+    })?;
+    serde_json::from_slice(&bytes).map_err(|e| SearchError::Checkpoint {
+        path: path.to_path_buf(),
+        reason: format!("not an umbra maxdet {what} ({e}); delete it, or write it again with umbra"),
     })
 }
 
@@ -50,30 +50,39 @@ pub fn read_json<T: serde::de::DeserializeOwned>(path: &Path, what: &str) -> Res
 pub fn load(path: &Path, fp: &str, n: usize, shard: (usize, usize)) -> Result<Option<Checkpoint>, SearchError> {
     match std::fs::symlink_metadata(path) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-        Err(e) => return Err(SearchError::Checkpoint(format!("cannot read {}: {e}", path.display()))),
+        Err(e) => {
+            return Err(SearchError::Checkpoint {
+                path: path.to_path_buf(),
+                reason: format!("cannot read it: {e}"),
+            })
+        }
         Ok(_) => {}
     }
     let c: Checkpoint = read_json(path, "checkpoint")?;
     if c.format != FORMAT || c.fingerprint != fp || c.n != n || c.shard != shard {
-        return Err(SearchError::Checkpoint(format!(
-            "{} belongs to another search (n = {}, shard {}/{}, fingerprint {}); this one is n = {n}, shard {}/{}, fingerprint {fp}. Delete it or choose another --checkpoint path",
-            path.display(),
+        return Err(SearchError::Checkpoint {
+            path: path.to_path_buf(),
+            reason: format!(
+            "belongs to another search (n = {}, shard {}/{}, fingerprint {}); this one is n = {n}, shard {}/{}, fingerprint {fp}. Delete it or choose another --checkpoint path",
             c.n,
             c.shard.0,
             c.shard.1,
             c.fingerprint,
             shard.0,
             shard.1
-        )));
+        ),
+        });
     }
     Ok(Some(c))
 }
 
 /// Save atomically.
 pub fn save(path: &Path, c: &Checkpoint) -> Result<(), SearchError> {
-    let text = serde_json::to_string(c).map_err(|e| SearchError::Io(e.to_string()))?;
-    crate::io::atomic_write(path, text.as_bytes())
-        .map_err(|e| SearchError::Io(format!("cannot write {}: {e}", path.display())))
+    let text = serde_json::to_string(c)?;
+    crate::io::atomic_write(path, text.as_bytes()).map_err(|source| SearchError::Write {
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 /// Check one shard output before it is trusted: its shard numbers, its counts, and every value

@@ -98,7 +98,7 @@ struct ChunkOut {
     best_pm: Option<Best>,
     words: u64,
     exact: u64,
-    error: Option<String>,
+    error: Option<SearchError>,
 }
 
 struct ChunkVisitor<'a> {
@@ -131,7 +131,10 @@ impl Visitor for ChunkVisitor<'_> {
         let p = match exact_p(a) {
             Ok(p) => p,
             Err(e) => {
-                self.out.error.get_or_insert(format!("exact determinant of {a:?}: {e}"));
+                self.out.error.get_or_insert(SearchError::Det {
+                    row: a.to_vec(),
+                    source: e,
+                });
                 return;
             }
         };
@@ -208,23 +211,29 @@ pub fn estimate_seconds(n: usize) -> f64 {
 pub fn search(opts: &SearchOptions, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<SearchResult, SearchError> {
     let n = opts.n;
     if !(2..=MAX_N).contains(&n) {
-        return Err(SearchError::BadN(format!(
-            "n = {n} is outside 2..={MAX_N} for the exhaustive search{}",
-            if n > MAX_N && estimate_seconds(n).is_finite() {
-                format!(
-                    " (it would take about {:.1e} hours at {NOMINAL_RATE:.0e} words/s)",
-                    estimate_seconds(n) / 3600.0
-                )
-            } else if n > MAX_N {
-                " (it would take longer than any number of hours a float can hold)".to_string()
-            } else {
-                String::new()
-            }
-        )));
+        return Err(SearchError::BadN {
+            n,
+            reason: format!(
+                " is outside 2..={MAX_N} for the exhaustive search{}",
+                if n > MAX_N && estimate_seconds(n).is_finite() {
+                    format!(
+                        " (it would take about {:.1e} hours at {NOMINAL_RATE:.0e} words/s)",
+                        estimate_seconds(n) / 3600.0
+                    )
+                } else if n > MAX_N {
+                    " (it would take longer than any number of hours a float can hold)".to_string()
+                } else {
+                    String::new()
+                }
+            ),
+        });
     }
     let (sk, sn) = opts.shard;
     if sn == 0 || sk == 0 || sk > sn {
-        return Err(SearchError::BadShard(format!("shard {sk}/{sn}: need 1 <= K <= N")));
+        return Err(SearchError::BadShard {
+            shard: format!("{sk}/{sn}"),
+            reason: "need 1 <= K <= N".into(),
+        });
     }
     let start = Instant::now();
     // Exact lower bounds from seeded greedy runs (any attained value is a valid bound).
@@ -258,8 +267,10 @@ pub fn search(opts: &SearchOptions, progress: &(dyn Fn(usize, usize) + Sync)) ->
             // Nothing of a checkpoint is trusted that can be checked: its partial result is
             // validated like a shard output (every value against the exact determinant of
             // its row), and it must describe this search and the chunks it lists as done.
-            let bad =
-                |m: String| SearchError::Checkpoint(format!("{}: {m}; delete it to start afresh", path.display()));
+            let bad = |m: String| SearchError::Checkpoint {
+                path: path.clone(),
+                reason: format!("{m}; delete it to start afresh"),
+            };
             checkpoint::validate_part(&c.partial).map_err(|e| bad(e.to_string()))?;
             let p = &c.partial;
             if p.n != n
@@ -323,7 +334,7 @@ pub fn search(opts: &SearchOptions, progress: &(dyn Fn(usize, usize) + Sync)) ->
         };
         walk_chunk(n, c, &mut v);
         if let Some(e) = v.out.error.take() {
-            save_err.lock().expect("lock").get_or_insert(SearchError::Det(e));
+            save_err.lock().expect("lock").get_or_insert(e);
             return;
         }
         let mut g = shared.lock().expect("lock");

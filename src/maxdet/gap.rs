@@ -52,10 +52,9 @@ pub fn gap_rows(
                 (None, None)
             };
             let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (n as u64) << 20);
-            let det = |row: Vec<u8>| {
-                exact_abs_det(&row)
-                    .map(|d| ratio_to_hadamard_01(&d, n as u64))
-                    .map_err(|e| super::SearchError::Det(e.to_string()))
+            let det = |row: Vec<u8>| match exact_abs_det(&row) {
+                Ok(d) => Ok(ratio_to_hadamard_01(&d, n as u64)),
+                Err(source) => Err(super::SearchError::Det { row, source }),
             };
             let g: Vec<f64> = (0..restarts)
                 .map(|_| det(greedy(n, &mut rng)))

@@ -87,9 +87,10 @@ fn ascend(mut a: Vec<f64>) -> (Vec<f64>, f64) {
 /// binary row, with the binary maximum for comparison.
 pub fn grey_optimum(n: usize, restarts: usize, seed: u64) -> Result<GreyOptimum, SearchError> {
     if !(2..=20).contains(&n) {
-        return Err(SearchError::BadN(format!(
-            "n = {n}: the grey search runs for 2 <= n <= 20 (it scans all 2^n binary rows)"
-        )));
+        return Err(SearchError::BadN {
+            n,
+            reason: ": the grey search runs for 2 <= n <= 20 (it scans all 2^n binary rows)".into(),
+        });
     }
     let mut best_bin = (vec![0.0; n], f64::NEG_INFINITY);
     for m in 1u32..(1 << n) {

@@ -3,7 +3,7 @@
 
 use super::geometry::{cell, crossing, falloff, obs_pos, scene_pos};
 use super::occluder::Occluder;
-use super::operator::{check_dense, Operator};
+use super::operator::{check_dense, Circulant, Operator, Toeplitz};
 use super::scene::SceneError;
 use nalgebra::DMatrix;
 
@@ -67,16 +67,16 @@ pub fn halfway_1d(occ: &Occluder) -> Operator {
     let n = occ.n();
     if occ.repeat() {
         // c = j - i + n - 1 reads period cell (j - i - 1) mod n: first row r_j = s[(j - 1) mod n].
-        Operator::Circulant {
+        Operator::Circulant(Circulant {
             row: (0..n).map(|j| occ.cell(j + n - 1)).collect(),
-        }
+        })
     } else {
-        Operator::Toeplitz {
+        Operator::Toeplitz(Toeplitz {
             rows: n,
             cols: n,
             c: occ.cells().to_vec(),
             scale: 1.0 / n as f64,
-        }
+        })
     }
 }
 

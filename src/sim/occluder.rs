@@ -7,8 +7,9 @@ use crate::families::Family;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+/// A refusal of the occluder's keys (every message names the `occluder.*` key at fault).
 fn err(s: impl Into<String>) -> SceneError {
-    SceneError(s.into())
+    SceneError::key("occluder", s)
 }
 
 /// An occluder as the operators see it: its cells, the scene's resolution `n`, whether the

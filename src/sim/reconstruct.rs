@@ -9,7 +9,7 @@
 //! - larger: conjugate gradients on `A Q A^T + sigma^2 I` (relative residual [`CG_TOL`]; MI and
 //!   expected error not computed).
 
-use super::operator::{Cost, Operator};
+use super::operator::{Circulant, Circulant2D, Cost, Operator, Separable};
 use super::prior::ScenePrior;
 use super::scene::SceneError;
 use crate::fft;
@@ -278,13 +278,15 @@ impl<'a> Reconstructor<'a> {
     pub fn new(op: &'a Operator, prior: &ScenePrior, sigma2: f64, side: Option<usize>) -> Result<Self, SceneError> {
         let ln2 = std::f64::consts::LN_2;
         let form = match op {
-            Operator::Circulant { .. } => Form::Circulant,
-            Operator::Circulant2D { rows, cols, .. } if rows == cols => Form::SquareCirculant2D,
-            Operator::Separable { u, v } if u.cols() == v.cols() && u.rows() == v.rows() => Form::EqualSeparable,
+            Operator::Circulant(Circulant { .. }) => Form::Circulant,
+            Operator::Circulant2D(Circulant2D { rows, cols, .. }) if rows == cols => Form::SquareCirculant2D,
+            Operator::Separable(Separable { u, v }) if u.cols() == v.cols() && u.rows() == v.rows() => {
+                Form::EqualSeparable
+            }
             _ => Form::Other,
         };
         match (Route::choose(form, op.rows(), op.cols(), side.is_some()), op) {
-            (Route::Wiener, Operator::Circulant { row }) => {
+            (Route::Wiener, Operator::Circulant(Circulant { row })) => {
                 let n = row.len();
                 let d = prior.spectrum(n);
                 let mut fa = fft::complex(row);
@@ -300,14 +302,14 @@ impl<'a> Reconstructor<'a> {
                 }
                 Ok(Self::wiener(op, &fa, &d, n as f64, sigma2, None))
             }
-            (Route::Wiener2D, Operator::Circulant2D { rows, mask, .. }) => {
+            (Route::Wiener2D, Operator::Circulant2D(Circulant2D { rows, mask, .. })) => {
                 let n = *rows;
                 let d = prior.spectrum_2d(n);
                 let mut fa = fft::complex(mask);
                 fft::forward_2d(&mut fa, n, n);
                 Ok(Self::wiener(op, &fa, &d, (n * n) as f64, sigma2, Some(n)))
             }
-            (Route::Kronecker, Operator::Separable { u, v }) => {
+            (Route::Kronecker, Operator::Separable(Separable { u, v })) => {
                 let (ud, vd) = (u.to_dense()?, v.to_dense()?);
                 let q1 = q_dense(
                     &ScenePrior {
@@ -360,7 +362,7 @@ impl<'a> Reconstructor<'a> {
                 let qat = &q * a.transpose();
                 let s = &a * &qat + DMatrix::identity(op.rows(), op.rows()) * sigma2;
                 let chol = nalgebra::Cholesky::new(s).ok_or_else(|| {
-                    SceneError("A Q A^T + sigma^2 I is not positive definite to working precision: the noise is negligible against the signal (noise.theta or noise.snr_db too large for noise.w) or the geometry degenerate (geometry.distance too small); reduce the SNR or enlarge the distance".into())
+                    SceneError::Infeasible("A Q A^T + sigma^2 I is not positive definite to working precision: the noise is negligible against the signal (noise.theta or noise.snr_db too large for noise.w) or the geometry degenerate (geometry.distance too small); reduce the SNR or enlarge the distance".into())
                 })?;
                 let logdet = 2.0 * chol.l().diagonal().iter().map(|x| x.ln()).sum::<f64>();
                 let mi = (logdet - op.rows() as f64 * sigma2.ln()) / ln2;
@@ -382,8 +384,8 @@ impl<'a> Reconstructor<'a> {
                 tol: CG_TOL,
                 side,
             }),
-            (route, _) => Err(SceneError(format!(
-                "internal: the {} route was chosen for a {} operator",
+            (route, _) => Err(SceneError::Internal(format!(
+                "the {} route was chosen for a {} operator",
                 route.name(),
                 op.kind()
             ))),
@@ -504,7 +506,7 @@ impl<'a> Reconstructor<'a> {
                 ..
             } => {
                 let (ur, vr) = match op {
-                    Operator::Separable { u, v } => (u.rows(), v.rows()),
+                    Operator::Separable(Separable { u, v }) => (u.rows(), v.rows()),
                     _ => unreachable!("Kron is built for separable operators only"),
                 };
                 let rm = DMatrix::from_row_slice(ur, vr, &r);

@@ -91,26 +91,73 @@ pub const MAX_CHECKPOINT_BYTES: u64 = 64 << 20;
 /// image is decoded: a small compressed file can decode to gigabytes.
 pub const MAX_IMAGE_PIXELS: u64 = 1 << 26;
 
+/// Why an image scene cannot be used: each names the problem in words (not the decoder's
+/// internal error) and what would be accepted.
+#[derive(Debug, thiserror::Error)]
+pub enum ImageProblem {
+    /// The file cannot be read.
+    #[error("cannot read it: {0}")]
+    Unreadable(#[source] std::io::Error),
+    /// Neither an image format umbra decodes nor a NumPy array.
+    #[error("not an image umbra reads (PNG, JPEG, 8/16-bit TIFF, PGM or a .npy array)")]
+    UnknownFormat,
+    /// A NumPy array that cannot be parsed.
+    #[error("{0}")]
+    Npy(#[source] crate::mask::MaskError),
+    /// A NumPy array with a NaN or infinity.
+    #[error("has a non-finite value at (row {row}, column {col}); a scene needs finite intensities")]
+    NonFinite {
+        /// Row of the first such value.
+        row: usize,
+        /// Column of the first such value.
+        col: usize,
+    },
+    /// A header that does not decode.
+    #[error("its {0} header is corrupt or truncated")]
+    CorruptHeader(String),
+    /// More pixels than [`MAX_IMAGE_PIXELS`], from the header.
+    #[error("{width} x {height} pixels (from its header) is more than the {MAX_IMAGE_PIXELS} pixels an image scene may have; downscale it first")]
+    TooLarge {
+        /// Width in pixels.
+        width: u32,
+        /// Height in pixels.
+        height: u32,
+    },
+    /// A feature of the format the decoder does not read.
+    #[error("this {0} file uses a feature umbra's decoder does not read (a compression or colour type); convert it to 8- or 16-bit PNG")]
+    Unsupported(String),
+    /// Decoding would need more memory than allowed.
+    #[error("decoding this {0} file would need more memory than allowed")]
+    Memory(String),
+    /// Pixel data that does not decode.
+    #[error("this {0} file is corrupt or truncated")]
+    Corrupt(String),
+    /// No pixels.
+    #[error("is empty")]
+    Empty,
+    /// One value wherever it is sampled.
+    #[error("is constant where it is sampled: a constant scene carries nothing to reconstruct")]
+    Constant,
+}
+
 /// Decode an image file's bytes to grey levels, refusing from its header an image of more than
-/// [`MAX_IMAGE_PIXELS`] and naming the problem in words (not the decoder's internal error).
-fn decode_image(bytes: &[u8]) -> Result<image::ImageBuffer<image::Luma<f32>, Vec<f32>>, String> {
+/// [`MAX_IMAGE_PIXELS`].
+fn decode_image(bytes: &[u8]) -> Result<image::ImageBuffer<image::Luma<f32>, Vec<f32>>, ImageProblem> {
     let reader = || {
         image::io::Reader::new(std::io::Cursor::new(bytes))
             .with_guessed_format()
-            .map_err(|e| format!("cannot read it: {e}"))
+            .map_err(ImageProblem::Unreadable)
     };
-    let kinds = "PNG, JPEG, 8/16-bit TIFF, PGM or a .npy array";
     let r = reader()?;
     let Some(format) = r.format() else {
-        return Err(format!("not an image umbra reads ({kinds})"));
+        return Err(ImageProblem::UnknownFormat);
     };
-    let (w, h) = r
+    let name = format!("{format:?}");
+    let (width, height) = r
         .into_dimensions()
-        .map_err(|_| format!("its {format:?} header is corrupt or truncated"))?;
-    if u64::from(w) * u64::from(h) > MAX_IMAGE_PIXELS {
-        return Err(format!(
-            "{w} x {h} pixels (from its header) is more than the {MAX_IMAGE_PIXELS} pixels an image scene may have; downscale it first"
-        ));
+        .map_err(|_| ImageProblem::CorruptHeader(name.clone()))?;
+    if u64::from(width) * u64::from(height) > MAX_IMAGE_PIXELS {
+        return Err(ImageProblem::TooLarge { width, height });
     }
     let mut r = reader()?;
     let mut limits = image::io::Limits::default();
@@ -118,36 +165,33 @@ fn decode_image(bytes: &[u8]) -> Result<image::ImageBuffer<image::Luma<f32>, Vec
     r.limits(limits);
     match r.decode() {
         Ok(img) => Ok(img.to_luma32f()),
-        Err(image::ImageError::Unsupported(_)) => Err(format!(
-            "this {format:?} file uses a feature umbra's decoder does not read (a compression or colour type); convert it to 8- or 16-bit PNG"
-        )),
-        Err(image::ImageError::Limits(_)) => Err(format!("decoding this {format:?} file would need more memory than allowed")),
-        Err(_) => Err(format!("this {format:?} file is corrupt or truncated")),
+        Err(image::ImageError::Unsupported(_)) => Err(ImageProblem::Unsupported(name)),
+        Err(image::ImageError::Limits(_)) => Err(ImageProblem::Memory(name)),
+        Err(_) => Err(ImageProblem::Corrupt(name)),
     }
 }
 
 fn image_scene(path: &std::path::Path, n: usize, two_d: bool, prior: &ScenePrior) -> Result<Vec<f64>, SceneError> {
-    let bytes = crate::io::read_limited(path, MAX_IMAGE_FILE_BYTES)
-        .map_err(|e| SceneError(format!("scene.image: cannot read {}: {e}", path.display())))?;
+    let bad = |problem: ImageProblem| SceneError::Image {
+        path: path.to_path_buf(),
+        problem,
+    };
+    let bytes = crate::io::read_limited(path, MAX_IMAGE_FILE_BYTES).map_err(|e| bad(ImageProblem::Unreadable(e)))?;
     // A NumPy array (1D or 2D, any numeric dtype) by its magic bytes, otherwise an image.
     let (w, h, values): (usize, usize, Vec<f64>) = if bytes.starts_with(b"\x93NUMPY") {
-        let a = crate::mask::npy::parse_npy_raw(&bytes)
-            .map_err(|e| SceneError(format!("scene.image: {}: {e}", path.display())))?;
+        let a = crate::mask::npy::parse_npy_raw(&bytes).map_err(|e| bad(ImageProblem::Npy(e)))?;
         if let Some(i) = a.values.iter().position(|v| !v.is_finite()) {
-            let (r, c) = a.position(i);
-            return Err(SceneError(format!(
-                "scene.image: {} has a non-finite value at (row {r}, column {c}); a scene needs finite intensities",
-                path.display()
-            )));
+            let (row, col) = a.position(i);
+            return Err(bad(ImageProblem::NonFinite { row, col }));
         }
         (a.cols, a.rows, a.values)
     } else {
-        let img = decode_image(&bytes).map_err(|e| SceneError(format!("scene.image: {}: {e}", path.display())))?;
+        let img = decode_image(&bytes).map_err(bad)?;
         let (w, h) = (img.width() as usize, img.height() as usize);
         (w, h, img.pixels().map(|p| p.0[0] as f64).collect())
     };
     if w == 0 || h == 0 {
-        return Err(SceneError(format!("scene.image: {} is empty", path.display())));
+        return Err(bad(ImageProblem::Empty));
     }
     let at = |r: usize, c: usize| values[(r * h / n) * w + c * w / n];
     let raw: Vec<f64> = if two_d {
@@ -160,10 +204,7 @@ fn image_scene(path: &std::path::Path, n: usize, two_d: bool, prior: &ScenePrior
     let m = raw.iter().sum::<f64>() / raw.len() as f64;
     let sd = (raw.iter().map(|v| (v - m).powi(2)).sum::<f64>() / raw.len() as f64).sqrt();
     if sd == 0.0 {
-        return Err(SceneError(format!(
-            "scene.image: {} is constant where it is sampled: a constant scene carries nothing to reconstruct",
-            path.display()
-        )));
+        return Err(bad(ImageProblem::Constant));
     }
     Ok(raw
         .iter()
@@ -192,30 +233,27 @@ pub struct Checkpointing<'a> {
 fn load_checkpoint(c: &Checkpointing) -> Result<Vec<f64>, SceneError> {
     match std::fs::symlink_metadata(c.path) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(vec![]),
-        Err(e) => return Err(SceneError(format!("checkpoint {}: {e}", c.path.display()))),
+        Err(e) => return Err(SceneError::checkpoint(c.path, e.to_string())),
         Ok(_) => {}
     }
     // An existing file that is not a checkpoint (garbage, truncated, binary) is refused, never
     // silently overwritten.
-    let text = crate::io::read_text_limited(c.path, MAX_CHECKPOINT_BYTES).map_err(|e| {
-        SceneError(format!(
-            "checkpoint {}: {e}; delete it to start afresh",
-            c.path.display()
-        ))
-    })?;
+    let text = crate::io::read_text_limited(c.path, MAX_CHECKPOINT_BYTES)
+        .map_err(|e| SceneError::checkpoint(c.path, format!("{e}; delete it to start afresh")))?;
     let cp: Checkpoint = serde_json::from_str(&text).map_err(|e| {
-        SceneError(format!(
-            "checkpoint {}: not a simulate checkpoint ({e}); delete it to start afresh",
-            c.path.display()
-        ))
+        SceneError::checkpoint(
+            c.path,
+            format!("not a simulate checkpoint ({e}); delete it to start afresh"),
+        )
     })?;
     if cp.fingerprint != c.fingerprint {
-        return Err(SceneError(format!(
-            "checkpoint {} belongs to a different scene (the scene file or a file it names changed, or another umbra version wrote it; fingerprint {} against {}); delete it or use another path",
-            c.path.display(),
-            cp.fingerprint,
-            c.fingerprint
-        )));
+        return Err(SceneError::checkpoint(
+            c.path,
+            format!(
+                "belongs to a different scene (the scene file or a file it names changed, or another umbra version wrote it; fingerprint {} against {}); delete it or use another path",
+                cp.fingerprint, c.fingerprint
+            ),
+        ));
     }
     Ok(cp.errors)
 }
@@ -225,9 +263,8 @@ fn save_checkpoint(c: &Checkpointing, errors: &[f64]) -> Result<(), SceneError> 
         fingerprint: c.fingerprint.clone(),
         errors: errors.to_vec(),
     };
-    let text = serde_json::to_string(&cp).map_err(|e| SceneError(format!("checkpoint: {e}")))?;
-    crate::io::atomic_write(c.path, text.as_bytes())
-        .map_err(|e| SceneError(format!("cannot write checkpoint {}: {e}", c.path.display())))
+    let text = serde_json::to_string(&cp)?;
+    crate::io::atomic_write(c.path, text.as_bytes()).map_err(|e| SceneError::file("write", c.path, e))
 }
 
 /// Run a scene file end to end.
@@ -269,7 +306,7 @@ pub fn run_observed(
     // uniform scene is then exactly zero, and the observation pure noise.
     let lit = op.apply(&vec![1.0; op.cols()]);
     if lit.iter().all(|&v| v == 0.0) {
-        return Err(SceneError(format!(
+        return Err(SceneError::Infeasible(format!(
             "no light reaches the observation: at geometry.depth = {} and geometry.distance = {} the open cells of this occluder are seen by no sensor pixel; choose a depth nearer 0.5, a larger n or more open cells",
             crate::display::num(s.geometry.depth),
             crate::display::num(s.geometry.distance)
@@ -284,8 +321,8 @@ pub fn run_observed(
     // The plan named its solver before the operator existed; the reconstructor decides again
     // from the built operator, and the two must agree (the plan printed is the plan run).
     if rec.route() != pl.solver.route {
-        return Err(SceneError(format!(
-            "internal: the plan chose {} but the built operator takes {}",
+        return Err(SceneError::Internal(format!(
+            "the plan chose {} but the built operator takes {}",
             pl.solver.route,
             rec.route()
         )));
@@ -299,11 +336,14 @@ pub fn run_observed(
         None => None,
     };
     if done.len() > s.run.samples {
-        return Err(SceneError(format!(
-            "the checkpoint holds {} samples but the scene asks for run.samples = {}: it is not this run's; delete it",
-            done.len(),
-            s.run.samples
-        )));
+        return Err(SceneError::checkpoint(
+            cp.map_or(std::path::Path::new(""), |c| c.path),
+            format!(
+                "it holds {} samples but the scene asks for run.samples = {}: it is not this run's; delete it",
+                done.len(),
+                s.run.samples
+            ),
+        ));
     }
     let mut errs: Vec<f64> = done.clone();
     let mut first: Option<Traces> = None;
@@ -346,16 +386,19 @@ pub fn run_observed(
         let xh = solved.x_hat;
         let mse = xh.iter().zip(&x).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / x.len() as f64;
         if !mse.is_finite() {
-            return Err(SceneError(
+            return Err(SceneError::Infeasible(
                 "the reconstruction is not finite: the system is too ill-conditioned for this route".into(),
             ));
         }
         if k < done.len() {
             if mse.to_bits() != done[k].to_bits() {
-                return Err(SceneError(format!(
-                    "the checkpoint's sample {k} does not reproduce ({} saved, {mse} now): the scene, a file it names or umbra's build changed since it was written; delete it",
-                    done[k]
-                )));
+                return Err(SceneError::checkpoint(
+                    cp.map_or(std::path::Path::new(""), |c| c.path),
+                    format!(
+                        "its sample {k} does not reproduce ({} saved, {mse} now): the scene, a file it names or umbra's build changed since it was written; delete it",
+                        done[k]
+                    ),
+                ));
             }
         } else {
             errs.push(mse);

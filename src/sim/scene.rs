@@ -274,26 +274,106 @@ fn one_us() -> usize {
 /// The largest scene file read, in bytes.
 pub const MAX_SCENE_FILE_BYTES: u64 = 1 << 20;
 
-/// A scene-file error: where and what.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{0}")]
-pub struct SceneError(pub String);
-
-impl From<super::operator::OperatorError> for SceneError {
-    fn from(e: super::operator::OperatorError) -> Self {
-        SceneError(e.to_string())
-    }
+/// A scene-file or simulation error: which key or file, what is wrong, and (for a library or
+/// system error underneath) its source.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    /// A key whose value is not accepted, or keys that do not go together; the message names
+    /// the key and what would be accepted.
+    #[error("{message}")]
+    Key {
+        /// The key (`noise.theta`, `occluder.kind`, ...).
+        key: String,
+        /// What is wrong and what would be accepted.
+        message: String,
+    },
+    /// The scene file is not TOML of the documented shape.
+    #[error("scene file: {}", crate::display::clip_lines(&.0.to_string()))]
+    Syntax(#[source] toml::de::Error),
+    /// A file that cannot be read or written.
+    #[error("cannot {action} {}: {source}", path.display())]
+    File {
+        /// `read` or `write`.
+        action: &'static str,
+        /// The file.
+        path: std::path::PathBuf,
+        /// The operating system's reason.
+        #[source]
+        source: std::io::Error,
+    },
+    /// An image scene (`scene.image`) that cannot be used.
+    #[error("scene.image: {}: {problem}", path.display())]
+    Image {
+        /// The image file.
+        path: std::path::PathBuf,
+        /// What is wrong with it.
+        #[source]
+        problem: super::run::ImageProblem,
+    },
+    /// A checkpoint that cannot be used (unreadable, another scene's, not reproducing).
+    #[error("checkpoint {}: {reason}", path.display())]
+    Checkpoint {
+        /// The checkpoint file.
+        path: std::path::PathBuf,
+        /// What is wrong and what to do.
+        reason: String,
+    },
+    /// A checkpoint that cannot be serialised.
+    #[error("cannot serialise the checkpoint: {0}")]
+    Serialise(#[from] serde_json::Error),
+    /// A well-formed scene that cannot be simulated as asked (no light reaches the sensor, no
+    /// representation applies, the system is too ill-conditioned); the message says what to change.
+    #[error("{0}")]
+    Infeasible(String),
+    /// A broken invariant of umbra itself (a defect: please report it).
+    #[error("internal: {0}")]
+    Internal(String),
+    /// An operator that cannot be built.
+    #[error(transparent)]
+    Operator(#[from] super::operator::OperatorError),
+    /// A picture that cannot be drawn or written.
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
+    /// A refusal of the information engine.
+    #[error(transparent)]
+    Info(#[from] crate::info::InfoError),
 }
 
-impl From<crate::plot::PlotError> for SceneError {
-    fn from(e: crate::plot::PlotError) -> Self {
-        SceneError(e.to_string())
+impl SceneError {
+    /// A key's value refused, with the message naming the key and what would be accepted.
+    pub fn key(key: impl Into<String>, message: impl Into<String>) -> SceneError {
+        SceneError::Key {
+            key: key.into(),
+            message: message.into(),
+        }
     }
-}
 
-impl From<crate::info::InfoError> for SceneError {
-    fn from(e: crate::info::InfoError) -> Self {
-        SceneError(e.to_string())
+    /// A checkpoint refused.
+    pub fn checkpoint(path: &Path, reason: impl Into<String>) -> SceneError {
+        SceneError::Checkpoint {
+            path: path.to_path_buf(),
+            reason: reason.into(),
+        }
+    }
+
+    /// A file that cannot be read (`action = "read"`) or written.
+    pub fn file(action: &'static str, path: &Path, source: std::io::Error) -> SceneError {
+        SceneError::File {
+            action,
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+
+    /// The key or file the error is about, when there is one (`noise.theta`, `scene.image`,
+    /// `checkpoint`).
+    pub fn key_name(&self) -> Option<&str> {
+        match self {
+            SceneError::Key { key, .. } => Some(key),
+            SceneError::Image { .. } => Some("scene.image"),
+            SceneError::Checkpoint { .. } => Some("checkpoint"),
+            _ => None,
+        }
     }
 }
 
@@ -304,7 +384,7 @@ fn bad(key: &str, value: impl std::fmt::Display, accepted: &str) -> SceneError {
         Ok(x) if v.len() > 12 => crate::display::num(x),
         _ => v,
     };
-    SceneError(format!("{key} = {v} is not accepted: {accepted}"))
+    SceneError::key(key, format!("{key} = {v} is not accepted: {accepted}"))
 }
 
 impl OccluderSpec {
@@ -456,8 +536,7 @@ impl SceneFile {
 
     /// Parse and validate TOML text. `base` resolves relative file paths.
     pub fn parse(text: &str, base: &Path) -> Result<SceneFile, SceneError> {
-        let s: SceneFile = toml::from_str(text)
-            .map_err(|e| SceneError(format!("scene file: {}", crate::display::clip_lines(&e.to_string()))))?;
+        let s: SceneFile = toml::from_str(text).map_err(SceneError::Syntax)?;
         s.validated(base)
     }
 
@@ -475,8 +554,8 @@ impl SceneFile {
 
     /// Read, parse and validate a scene file.
     pub fn load(path: &Path) -> Result<SceneFile, SceneError> {
-        let text = crate::io::read_text_limited(path, MAX_SCENE_FILE_BYTES)
-            .map_err(|e| SceneError(format!("cannot read {}: {e}", path.display())))?;
+        let text =
+            crate::io::read_text_limited(path, MAX_SCENE_FILE_BYTES).map_err(|e| SceneError::file("read", path, e))?;
         Self::parse(&text, path.parent().unwrap_or(Path::new(".")))
     }
 
@@ -538,10 +617,10 @@ impl SceneFile {
             if v {
                 Ok(())
             } else {
-                Err(SceneError(format!(
-                    "occluder.{key} is required when occluder.kind = \"{}\"",
-                    o.kind
-                )))
+                Err(SceneError::key(
+                    format!("occluder.{key}"),
+                    format!("occluder.{key} is required when occluder.kind = \"{}\"", o.kind),
+                ))
             }
         };
         match o.kind {
@@ -556,9 +635,9 @@ impl SceneFile {
                     return Err(bad("occluder.p", p, "strictly between 0 and 1"));
                 }
             }
-            OccluderKind::Doorway if g.dimension != 2 => return Err(SceneError(
-                "occluder.kind = \"doorway\" is a 2D occluder: set geometry.dimension = 2 (in flatland use \"edge\")"
-                    .into(),
+            OccluderKind::Doorway if g.dimension != 2 => return Err(SceneError::key(
+                "occluder.kind",
+                "occluder.kind = \"doorway\" is a 2D occluder: set geometry.dimension = 2 (in flatland use \"edge\")",
             )),
             _ => {}
         }
@@ -574,7 +653,7 @@ impl SceneFile {
                 return Err(bad("glass.index", gl.index, "a refractive index >= 1"));
             }
             if g.dimension != 1 || (g.depth - 0.5).abs() > 1e-12 || o.repeat || !g.extra_scene_distances.is_empty() {
-                return Err(SceneError("[glass] frames are simulated in flatland, halfway, non-repeating (occluder.repeat = false), one scene plane".into()));
+                return Err(SceneError::key("glass", "[glass] frames are simulated in flatland, halfway, non-repeating (occluder.repeat = false), one scene plane"));
             }
         }
         for (i, l) in self.extra_layer.iter().enumerate() {
@@ -593,8 +672,9 @@ impl SceneFile {
                 ));
             }
             if g.dimension != 1 || self.glass.is_some() {
-                return Err(SceneError(
-                    "[[extra_layer]] occluders are simulated in flatland, without glass".into(),
+                return Err(SceneError::key(
+                    "extra_layer",
+                    "[[extra_layer]] occluders are simulated in flatland, without glass",
                 ));
             }
         }
@@ -602,9 +682,9 @@ impl SceneFile {
         match sc.prior {
             PriorKind::Iid => {}
             PriorKind::ExpDecay => {
-                let b = sc
-                    .beta
-                    .ok_or_else(|| SceneError("scene.beta is required when scene.prior = \"exp-decay\"".into()))?;
+                let b = sc.beta.ok_or_else(|| {
+                    SceneError::key("scene.beta", "scene.beta is required when scene.prior = \"exp-decay\"")
+                })?;
                 if !(b > 0.0 && b < 1.0) {
                     return Err(bad(
                         "scene.beta",
@@ -615,8 +695,9 @@ impl SceneFile {
             }
         }
         if sc.image.is_some() && !g.extra_scene_distances.is_empty() {
-            return Err(SceneError(
-                "scene.image is one scene plane: with geometry.extra_scene_distances the planes are drawn from the prior (remove one of the two)".into(),
+            return Err(SceneError::key(
+                "scene.image",
+                "scene.image is one scene plane: with geometry.extra_scene_distances the planes are drawn from the prior (remove one of the two)",
             ));
         }
         if !sc.mean.is_finite() {
@@ -630,11 +711,24 @@ impl SceneFile {
             return Err(bad("noise.j", nz.j, "finite and >= 0"));
         }
         if nz.w == 0.0 && nz.j == 0.0 {
-            return Err(SceneError("noise.w = noise.j = 0 is not accepted: with no noise the MI is infinite and LMMSE is an inverse; give W > 0 or J > 0".into()));
+            return Err(SceneError::key(
+                "noise.w",
+                "noise.w = noise.j = 0 is not accepted: with no noise the MI is infinite and LMMSE is an inverse; give W > 0 or J > 0",
+            ));
         }
         match (nz.theta, nz.snr_db) {
-            (Some(_), Some(_)) => return Err(SceneError("give noise.theta or noise.snr_db, not both".into())),
-            (None, None) => return Err(SceneError("noise.theta or noise.snr_db is required".into())),
+            (Some(_), Some(_)) => {
+                return Err(SceneError::key(
+                    "noise.theta",
+                    "give noise.theta or noise.snr_db, not both",
+                ))
+            }
+            (None, None) => {
+                return Err(SceneError::key(
+                    "noise.theta",
+                    "noise.theta or noise.snr_db is required",
+                ))
+            }
             (Some(t), None) if !(t.is_finite() && t > 0.0) => return Err(bad("noise.theta", t, "finite and > 0")),
             (None, Some(db)) if !db.is_finite() || nz.w == 0.0 => {
                 return Err(bad(
@@ -647,7 +741,7 @@ impl SceneFile {
         }
         let theta = self.theta();
         if !(theta.is_normal() && (1e-300..=1e300).contains(&theta)) {
-            return Err(SceneError(format!(
+            return Err(SceneError::key("noise.theta", format!(
                 "theta = {theta:e} (from noise.theta or noise.snr_db and noise.w) is outside 1e-300 to 1e300: the SNR underflows or overflows; keep theta between 1e-300 and 1e300"
             )));
         }

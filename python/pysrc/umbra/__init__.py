@@ -12,7 +12,7 @@ Conditions shared by ``mi``, ``mse``, ``limit`` and ``design`` (``docs/conventio
 - ``theta``: scene variance (> 0); ``w``: ambient noise power W (default 1); ``j``: scene
   intensity J driving shot noise (default 0).
 - ``beta``: exponential-decay prior ``beta^(2k/n)`` in (0, 1); IID when ``None``.
-  ``exponent`` (``"2k/n"`` or ``"zero-to-one"``) and ``z`` (``"one"`` or ``"unit-mean"``)
+  ``exponent`` (``"two-k-over-n"``, also written ``"2k/n"``, or ``"zero-to-one"``) and ``z`` (``"one"`` or ``"unit-mean"``)
   choose its convention.
 - ``normalisation``: ``"per-pixel"`` (d_i = theta, default) or ``"total"`` (d_i = theta/n).
 - ``convention``: ``"log-det"`` (the thesis', log2 det(I + A Q A^T / sigma^2), default) or
@@ -243,7 +243,7 @@ def mi(
     beta: Optional[float] = None,
     normalisation: str = "per-pixel",
     convention: str = "log-det",
-    exponent: str = "2k/n",
+    exponent: str = "two-k-over-n",
     z: str = "one",
 ) -> Dict[str, Any]:
     """The exact mutual information of a periodic mask (thesis 3.6, 3.17).
@@ -272,7 +272,7 @@ def mse(
     beta: Optional[float] = None,
     normalisation: str = "per-pixel",
     t: float = 1.0,
-    exponent: str = "2k/n",
+    exponent: str = "two-k-over-n",
     z: str = "one",
 ) -> Dict[str, Any]:
     """The LMMSE reconstruction error of a periodic mask at exposure ``t`` (thesis 3.1):
@@ -294,7 +294,7 @@ def limit(
     convention: str = "log-det",
     p: Optional[float] = None,
     n: int = 1000,
-    exponent: str = "2k/n",
+    exponent: str = "two-k-over-n",
     z: str = "one",
 ) -> Dict[str, Any]:
     """The closed-form n -> infinity MI of an aperture (thesis 3.6-3.8, 3.13), as
@@ -346,7 +346,7 @@ def design(
     recommended occluder as a ``uint8`` array of the sensor's shape (for the edge camera, a
     non-repeating occluder, its 2n - 1 cells, the first n open). ``theta`` is required.
     """
-    cond = _conditions(theta, w, j, beta, normalisation, convention, "2k/n", "one")
+    cond = _conditions(theta, w, j, beta, normalisation, convention, "two-k-over-n", "one")
     m = None if mask is None else _native(mask, "the mask")
     ranking, best = _umbra.design(
         None if n is None else _whole("n", n, 2, 65536),

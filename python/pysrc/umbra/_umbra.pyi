@@ -1,7 +1,7 @@
 # Type stubs of the native module, written by python/stubgen.py from python/src/lib.rs: do not
 # edit by hand (CI fails when they drift). Use the wrappers in umbra/__init__.py, which document
 # every function and convert arrays to native byte order.
-from typing import Any, List, Optional, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 __version__: str
 
@@ -40,3 +40,6 @@ def verify(only: List[str], tier: str, catalog: Optional[str]) -> List[Any]:
 
 def claim_ids() -> List[str]:
     """The ids of the compiled-in catalogue, sorted."""
+
+def condition_words() -> Dict[str, Any]:
+    """Every modelling word the conditions take: ``{key: {"default": word, "accepted": [words]}}``, from the library's enums (what the package's defaults are tested against)."""

@@ -33,8 +33,11 @@ struct Setting {
     noise: Noise,
 }
 
-/// The noise of the thesis' simulation figures of 3.11, 3.12 and 3.21: `W = 1`, `J = 0`.
-const AMBIENT: Noise = Noise { w: 1.0, j: 0.0 };
+/// The declared noise `W`, `J` of a claim file (thesis 3.11, 3.12, 3.16 and 3.21 use one SNR,
+/// `W = 1`, `J = 0` in their claim files), refused when it is not a noise.
+fn declared_noise(w: f64, j: f64) -> Result<Noise, ClaimError> {
+    Noise::new(w, j).map_err(|e| out_of_range("w, j", e.to_string()))
+}
 
 impl Setting {
     /// The discretisation of `op` (one plane of `op.cols()` scene and `op.rows()` observation
@@ -128,6 +131,8 @@ pub struct StretchedVsAveraged {
     masks: u64,
     seed: u64,
     averaging: Averaging,
+    w: f64,
+    j: f64,
     halfway_tolerance: f64,
     /// Scene sub-pixels per pixel of the continuum reference.
     continuum_refinement: u64,
@@ -139,12 +144,15 @@ impl Check for StretchedVsAveraged {
         let step = self.depth_step as usize;
         let ks: Vec<usize> = (1..2 * n).filter(|k| k % step == 0 || *k == n).collect();
         let mut ev = vec![format!(
-            "n = {n}, {} random 0/1 masks of 2n - 1 = {} cells, IID scene, theta = {}, W = 1, J = 0; depths k/(2n) for k in steps of {step} plus halfway; averaging {}",
+            "n = {n}, {} random 0/1 masks of 2n - 1 = {} cells, IID scene, theta = {}, W = {}, J = {}; depths k/(2n) for k in steps of {step} plus halfway; averaging {}",
             self.masks,
             2 * n - 1,
             self.theta,
+            self.w,
+            self.j,
             self.averaging
         )];
+        let noise = declared_noise(self.w, self.j)?;
         // Per depth: the smallest ratio averaged / stretched over masks; and, against the
         // finely sampled continuum, the mean |MI - MI_continuum| of the stretched operator and
         // of both square averages.
@@ -163,7 +171,7 @@ impl Check for StretchedVsAveraged {
                         n,
                         theta: self.theta,
                         beta: None,
-                        noise: AMBIENT,
+                        noise,
                     };
                     let p = mean(&cells);
                     let s = at.mi(&stretched(&cells, n, k)?, p)?;
@@ -586,6 +594,8 @@ pub struct NearFieldSwitch {
     distance_points: u64,
     beta: f64,
     thetas: Vec<f64>,
+    w: f64,
+    j: f64,
     log10_distance_min: f64,
     log10_distance_max: f64,
 }
@@ -615,12 +625,15 @@ impl Check for NearFieldSwitch {
             .map(|i| 10f64.powf(lo + (hi - lo) * i as f64 / (points - 1) as f64))
             .collect();
         let mut ev = vec![format!(
-            "n = {n}, occluder halfway, point-sampled with falloff D^2/(D^2 + (s - x)^2), exponential-decay prior beta = {}, W = 1; candidates {:?}; D from {:.3} to {:.1}",
+            "n = {n}, occluder halfway, point-sampled with falloff D^2/(D^2 + (s - x)^2), exponential-decay prior beta = {}, W = {}, J = {}; candidates {:?}; D from {:.3} to {:.1}",
             self.beta,
+            self.w,
+            self.j,
             cands.iter().map(|c| c.0.clone()).collect::<Vec<_>>(),
             ds[0],
             ds[ds.len() - 1]
         )];
+        let noise = declared_noise(self.w, self.j)?;
         let mut all_single = true;
         let mut thresholds = vec![];
         for &theta in &self.thetas {
@@ -632,7 +645,7 @@ impl Check for NearFieldSwitch {
                         n,
                         theta,
                         beta: Some(self.beta),
-                        noise: AMBIENT,
+                        noise,
                     };
                     for (i, (_, cells)) in cands.iter().enumerate() {
                         let occ = Occluder::line(cells.clone(), n, true).map_err(ce)?;
@@ -689,17 +702,18 @@ impl Check for NearFieldSwitch {
 }
 
 /// Thesis-convention MI of a layered occluder for an IID scene of per-pixel variance `theta`
-/// over every plane, noise `W/n` (`I = log2 det(I + theta/sigma^2 sum_l A_l A_l^T)`).
+/// over every plane, noise `sigma^2 = W/n` (`I = log2 det(I + theta/sigma^2 sum_l A_l A_l^T)`).
 fn layered_mi(
     layers: &[crate::sim::layers::Layer],
     distances: &[f64],
     n: usize,
     theta: f64,
+    w: f64,
 ) -> Result<f64, ClaimError> {
     let op = crate::sim::layers::layered_operator(layers, distances, n).map_err(ce)?;
     let a = op.to_dense().map_err(ce)?;
     let q = nalgebra::DMatrix::identity(a.ncols(), a.ncols()) * theta;
-    Ok(crate::info::dense::mi_dense_matrix(&a, &q, 1.0 / n as f64)?)
+    Ok(crate::info::dense::mi_dense_matrix(&a, &q, w / n as f64)?)
 }
 
 /// Checker for `nonplanar-occluder` (Figs 3-32, 3-33).
@@ -709,6 +723,8 @@ pub struct NonplanarOccluder {
     n: u64,
     planes: u64,
     theta: f64,
+    w: f64,
+    j: f64,
     grid_layers: u64,
     grid_cells: u64,
     /// Layer height ranges `[lo, hi]` (fractions of the nearest plane's distance) searched
@@ -763,11 +779,20 @@ impl Check for NonplanarOccluder {
         if cells > 16 {
             return Err(out_of_range("grid_cells", "the exhaustive grid has at most 16 cells"));
         }
+        // A layered occluder's light budget is not one transmissivity p, so the shot-noise
+        // term p J has no single value: only J = 0 is computed.
+        declared_noise(self.w, self.j)?;
+        if self.j != 0.0 {
+            return Err(out_of_range(
+                "j",
+                "the layered occluder has no single transmissivity for the shot-noise term p J: only j = 0 is computed",
+            ));
+        }
         // Scene planes from distance 1 to 2.
         let distances: Vec<f64> = (0..k).map(|l| 1.0 + l as f64 / (k - 1).max(1) as f64).collect();
         let mut ev = vec![format!(
-            "IID scene of {k} planes at distances 1..2 (theta = {}, W = 1, J = 0), n = {n} pixels per plane; occluder cells on evenly spaced layers (heights as fractions of the nearest plane's distance); a ray is blocked by any opaque cell it crosses",
-            self.theta
+            "IID scene of {k} planes at distances 1..2 (theta = {}, W = {}, J = {}), n = {n} pixels per plane; occluder cells on evenly spaced layers (heights as fractions of the nearest plane's distance); a ray is blocked by any opaque cell it crosses",
+            self.theta, self.w, self.j
         )];
         let mut found = vec![];
         for &span in &self.spans {
@@ -776,7 +801,7 @@ impl Check for NonplanarOccluder {
                 .map(|b| {
                     Ok((
                         b,
-                        layered_mi(&self.layers(b, rows, cols, span), &distances, n, self.theta)?,
+                        layered_mi(&self.layers(b, rows, cols, span), &distances, n, self.theta, self.w)?,
                     ))
                 })
                 .collect();
@@ -821,7 +846,13 @@ impl Check for NonplanarOccluder {
             let full = (1u64 << gcells) - 1;
             let b0 = if start == 0 { full } else { rng.random::<u64>() & full };
             let r = crate::design::greedy::steepest_ascent(b0, gcells, self.tie, |b| {
-                layered_mi(&self.layers(b, gr, gc, self.greedy_span), &distances, gn, self.theta)
+                layered_mi(
+                    &self.layers(b, gr, gc, self.greedy_span),
+                    &distances,
+                    gn,
+                    self.theta,
+                    self.w,
+                )
             })?;
             if r.1 > gbest.1 {
                 gbest = r;
@@ -877,6 +908,8 @@ pub struct FlatGlass {
     n: u64,
     theta: f64,
     beta: f64,
+    w: f64,
+    j: f64,
     width: f64,
     distance: f64,
     indices: Vec<f64>,
@@ -889,7 +922,7 @@ impl FlatGlass {
     fn best_glass(&self, t: f64, ng: f64) -> Result<(u32, f64), ClaimError> {
         let n = self.n as usize;
         let m = 2 * n - 1;
-        let at = self.setting();
+        let at = self.setting()?;
         // The glass operator depends on lengths in units of the observation width only.
         let recipe = Recipe::Glass {
             n,
@@ -913,13 +946,13 @@ impl FlatGlass {
             .fold((0, f64::NEG_INFINITY), |a, x| if x.1 > a.1 { x } else { a }))
     }
 
-    fn setting(&self) -> Setting {
-        Setting {
+    fn setting(&self) -> Result<Setting, ClaimError> {
+        Ok(Setting {
             n: self.n as usize,
             theta: self.theta,
             beta: Some(self.beta),
-            noise: AMBIENT,
-        }
+            noise: declared_noise(self.w, self.j)?,
+        })
     }
 }
 
@@ -929,7 +962,7 @@ impl Check for FlatGlass {
         let m = 2 * n - 1;
         // The best occluder under the same geometry: 0/1 cells halfway, point-sampled with the
         // same near-field falloff (the elementwise product of 3.12), exhaustive.
-        let at = self.setting();
+        let at = self.setting()?;
         let recipe = Recipe::PointSampled {
             n,
             depth: 0.5,
@@ -950,8 +983,8 @@ impl Check for FlatGlass {
             .into_iter()
             .fold((0, f64::NEG_INFINITY), |a, x| if x.1 > a.1 { x } else { a });
         let mut ev = vec![format!(
-            "n = {n}, width = {}, distance y = {}, theta = {}, beta = {}, W = 1; frames of 2n - 1 = {m} elements, exhaustive over all 2^{m} for each glass and for occluders; best occluder {:.3} bits ({:0m$b})",
-            self.width, self.distance, self.theta, self.beta, best_occ.1, best_occ.0
+            "n = {n}, width = {}, distance y = {}, theta = {}, beta = {}, W = {}, J = {}; frames of 2n - 1 = {m} elements, exhaustive over all 2^{m} for each glass and for occluders; best occluder {:.3} bits ({:0m$b})",
+            self.width, self.distance, self.theta, self.beta, self.w, self.j, best_occ.1, best_occ.0
         )];
         // Per index: the scan over thicknesses, then the crossover by bisection in the first
         // bracket where glass goes from losing to winning.
@@ -1034,3 +1067,51 @@ impl Check for FlatGlass {
 super::display_by_name!(Averaging);
 
 super::display_by_name!(DepthCount);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    // The declared W reaches the MI: with J = 0 the MI depends on theta / W only, so theta at
+    // W equals theta / W at W = 1 (and differs from theta at W = 1), for a single-plane setting
+    // and for the layered occluder.
+    #[test]
+    fn the_declared_ambient_noise_scales_the_snr() {
+        let n = 7;
+        let cells: Vec<f64> = [1, 0, 1, 1, 0, 0, 1, 0, 1, 1, 1, 0, 1]
+            .iter()
+            .map(|&c| c as f64)
+            .collect();
+        let occ = Occluder::line(cells.clone(), n, false).unwrap();
+        let op = Recipe::PointSampled {
+            n,
+            depth: 0.5,
+            falloff_distance: Some(2.0),
+        }
+        .build(&occ)
+        .unwrap();
+        let at = |theta: f64, w: f64| Setting {
+            n,
+            theta,
+            beta: Some(0.3),
+            noise: declared_noise(w, 0.0).unwrap(),
+        };
+        let p = mean(&cells);
+        let (a, b, c) = (
+            at(50.0, 4.0).mi(&op, p).unwrap(),
+            at(12.5, 1.0).mi(&op, p).unwrap(),
+            at(50.0, 1.0).mi(&op, p).unwrap(),
+        );
+        assert!((a - b).abs() <= 1e-12 * b, "{a} against {b}");
+        assert!(c > a + 0.1, "{c} against {a}");
+        let layers = vec![crate::sim::layers::Layer {
+            height: 0.3,
+            cells: vec![1.0, 0.0, 1.0, 1.0, 0.0],
+            grid: crate::sim::layers::Grid::Even,
+        }];
+        let l = |theta, w| layered_mi(&layers, &[1.0, 1.5], 5, theta, w).unwrap();
+        assert!((l(50.0, 4.0) - l(12.5, 1.0)).abs() <= 1e-12 * l(12.5, 1.0));
+        assert!(l(50.0, 1.0) > l(50.0, 4.0) + 0.1);
+        assert!(declared_noise(0.0, 0.0).is_err());
+    }
+}

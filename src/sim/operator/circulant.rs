@@ -36,3 +36,48 @@ pub(super) fn occluder_adjoint(x: &[f64], y: &[f64]) -> Vec<f64> {
     fft::inverse(&mut fy);
     fy.iter().map(|z| z.re / n as f64).collect()
 }
+
+/// `A = C(a)/n`, `C_ij = a[(j - i) mod n]`: a repeating mask halfway, paraxial (thesis 3.6). FFT
+/// products; the occluder products are the same circulant with the roles of mask and scene
+/// exchanged.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Circulant {
+    /// First row `a`.
+    pub row: Vec<f64>,
+}
+
+impl super::Representation for Circulant {
+    fn rows(&self) -> usize {
+        self.row.len()
+    }
+    fn cols(&self) -> usize {
+        self.row.len()
+    }
+    fn kind(&self) -> &'static str {
+        super::kind::CIRCULANT
+    }
+    fn cost(&self) -> super::Cost {
+        cost(self.row.len())
+    }
+    fn apply(&self, x: &[f64]) -> Vec<f64> {
+        apply(&self.row, x, false)
+    }
+    fn apply_t(&self, y: &[f64]) -> Vec<f64> {
+        apply(&self.row, y, true)
+    }
+    fn occluder_len(&self) -> Option<usize> {
+        Some(self.row.len())
+    }
+    fn apply_occluder(&self, m: &[f64], x: &[f64]) -> Option<Vec<f64>> {
+        Some(apply(m, x, false))
+    }
+    fn occluder_adjoint(&self, x: &[f64], y: &[f64]) -> Option<Vec<f64>> {
+        Some(occluder_adjoint(x, y))
+    }
+    fn closed_form_dense(&self) -> Option<nalgebra::DMatrix<f64>> {
+        let n = self.row.len();
+        Some(nalgebra::DMatrix::from_fn(n, n, |i, j| {
+            self.row[(j + n - i) % n] / n as f64
+        }))
+    }
+}

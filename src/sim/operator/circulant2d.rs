@@ -34,3 +34,45 @@ pub(super) fn occluder_adjoint(rows: usize, cols: usize, x: &[f64], y: &[f64]) -
     let s = 1.0 / (rows * cols) as f64;
     fy.iter().map(|z| z.re * s).collect()
 }
+
+/// A repeating 2D mask halfway (thesis 3.17): `Y = (1/(r c)) sum_kl M[k-i, l-j] X[k, l]`
+/// (indices mod the shape), the 2D circulant with first "row" `M`. 2D FFT products.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Circulant2D {
+    /// Rows of the image.
+    pub rows: usize,
+    /// Columns of the image.
+    pub cols: usize,
+    /// Row-major mask, `rows x cols`.
+    pub mask: Vec<f64>,
+}
+
+impl super::Representation for Circulant2D {
+    fn rows(&self) -> usize {
+        self.rows * self.cols
+    }
+    fn cols(&self) -> usize {
+        self.rows * self.cols
+    }
+    fn kind(&self) -> &'static str {
+        super::kind::CIRCULANT_2D
+    }
+    fn cost(&self) -> super::Cost {
+        cost(self.rows, self.cols)
+    }
+    fn apply(&self, x: &[f64]) -> Vec<f64> {
+        apply(self.rows, self.cols, &self.mask, x, false)
+    }
+    fn apply_t(&self, y: &[f64]) -> Vec<f64> {
+        apply(self.rows, self.cols, &self.mask, y, true)
+    }
+    fn occluder_len(&self) -> Option<usize> {
+        Some(self.mask.len())
+    }
+    fn apply_occluder(&self, m: &[f64], x: &[f64]) -> Option<Vec<f64>> {
+        Some(apply(self.rows, self.cols, m, x, false))
+    }
+    fn occluder_adjoint(&self, x: &[f64], y: &[f64]) -> Option<Vec<f64>> {
+        Some(occluder_adjoint(self.rows, self.cols, x, y))
+    }
+}

@@ -227,3 +227,40 @@ fn extract(buf: &[f64], width: usize, offset: (usize, usize), shape: (usize, usi
     }
     out
 }
+
+/// A finite 2D occluder's shadow (thesis 3.17): the 2D linear convolution, full, valid or a
+/// window of the full output.
+impl super::Representation for Conv2D {
+    fn rows(&self) -> usize {
+        let (r, c) = self.out_shape();
+        r * c
+    }
+    fn cols(&self) -> usize {
+        self.scene.0 * self.scene.1
+    }
+    fn kind(&self) -> &'static str {
+        match self.output {
+            ConvOutput::Full => super::kind::CONV_2D_FULL,
+            ConvOutput::Valid => super::kind::CONV_2D_VALID,
+            ConvOutput::Window { .. } => super::kind::CONV_2D_WINDOW,
+        }
+    }
+    fn cost(&self) -> super::Cost {
+        Conv2D::cost(self)
+    }
+    fn apply(&self, x: &[f64]) -> Vec<f64> {
+        Conv2D::apply(self, x)
+    }
+    fn apply_t(&self, y: &[f64]) -> Vec<f64> {
+        Conv2D::apply_t(self, y)
+    }
+    fn occluder_len(&self) -> Option<usize> {
+        Some(self.mask.len())
+    }
+    fn apply_occluder(&self, m: &[f64], x: &[f64]) -> Option<Vec<f64>> {
+        Some(Conv2D::apply_occluder(self, m, x))
+    }
+    fn occluder_adjoint(&self, x: &[f64], y: &[f64]) -> Option<Vec<f64>> {
+        Some(Conv2D::occluder_adjoint(self, x, y))
+    }
+}

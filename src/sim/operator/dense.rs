@@ -20,3 +20,29 @@ pub(super) fn cost(rows: usize, cols: usize) -> super::Cost {
         bytes: 8.0 * e,
     }
 }
+
+/// Any matrix (near-field falloff, point-sampled off-halfway planes, glass): products by
+/// matrix-vector multiplication.
+impl super::Representation for DMatrix<f64> {
+    fn rows(&self) -> usize {
+        self.nrows()
+    }
+    fn cols(&self) -> usize {
+        self.ncols()
+    }
+    fn kind(&self) -> &'static str {
+        super::kind::DENSE
+    }
+    fn cost(&self) -> super::Cost {
+        cost(self.nrows(), self.ncols())
+    }
+    fn apply(&self, x: &[f64]) -> Vec<f64> {
+        apply(self, x, false)
+    }
+    fn apply_t(&self, y: &[f64]) -> Vec<f64> {
+        apply(self, y, true)
+    }
+    fn closed_form_dense(&self) -> Option<DMatrix<f64>> {
+        Some(self.clone())
+    }
+}

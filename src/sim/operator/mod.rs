@@ -27,9 +27,13 @@ mod separable;
 mod stack;
 mod toeplitz;
 
+pub use circulant::Circulant;
+pub use circulant2d::Circulant2D;
 pub use conv2d::{Conv2D, ConvOutput};
 use nalgebra::{DMatrix, DVector};
+pub use separable::Separable;
 use serde::Serialize;
+pub use toeplitz::Toeplitz;
 
 /// The cost of one product (forward or adjoint): floating-point operations and the bytes of
 /// working memory it touches. FFT flops are counted as `5 N log2 N` per complex transform.
@@ -120,133 +124,109 @@ pub mod costs {
 /// Largest number of entries of a dense operator the simulator builds (2^27 = 1 GiB).
 pub const MAX_DENSE_ENTRIES: usize = 1 << 27;
 
-/// A linear map from the scene (`cols()` values) to the observation (`rows()` values).
+/// What every representation provides: its shape, name and [`Cost`], the forward and adjoint
+/// products, and, for the operators that are a convolution with an occluder, the products with
+/// respect to the occluder. Each representation is a type in its own file implementing this;
+/// [`Operator`] is the closed set of them, and its one `match` ([`Operator::representation`])
+/// is the only place a new representation is listed.
+pub trait Representation: std::fmt::Debug + Send + Sync {
+    /// Observation values.
+    fn rows(&self) -> usize;
+    /// Scene values.
+    fn cols(&self) -> usize;
+    /// Short name (one of [`kind`]).
+    fn kind(&self) -> &'static str;
+    /// Cost of one product (forward or adjoint).
+    fn cost(&self) -> Cost;
+    /// `A x`.
+    fn apply(&self, x: &[f64]) -> Vec<f64>;
+    /// `A^T y`.
+    fn apply_t(&self, y: &[f64]) -> Vec<f64>;
+    /// Cells of the occluder the operator convolves with, when it is such a convolution.
+    fn occluder_len(&self) -> Option<usize> {
+        None
+    }
+    /// `A(m) x`: the same geometry with occluder `m`, when it is a convolution.
+    fn apply_occluder(&self, _m: &[f64], _x: &[f64]) -> Option<Vec<f64>> {
+        None
+    }
+    /// The adjoint of `m -> A(m) x` applied to `y`, when it is a convolution.
+    fn occluder_adjoint(&self, _x: &[f64], _y: &[f64]) -> Option<Vec<f64>> {
+        None
+    }
+    /// The dense matrix written down directly, where that is cheaper than one product per
+    /// column (the default, in [`Operator::to_dense`]).
+    fn closed_form_dense(&self) -> Option<DMatrix<f64>> {
+        None
+    }
+}
+
+/// A linear map from the scene (`cols()` values) to the observation (`rows()` values): one of
+/// the representations, each a type in its own file (the table in the module doc).
 #[derive(Debug, Clone)]
 pub enum Operator {
-    /// `A = C(a)/n`, `C_ij = a[(j - i) mod n]` (a repeating mask halfway, paraxial). FFT.
-    Circulant {
-        /// First row `a`.
-        row: Vec<f64>,
-    },
-    /// Rectangular Toeplitz `A_ij = scale * c[j - i + rows - 1]`, `c` of length
-    /// `rows + cols - 1` (a non-repeating mask; off halfway, the stretched operator of 3.11).
-    /// FFT of the linear correlation.
-    Toeplitz {
-        /// Observation pixels.
-        rows: usize,
-        /// Scene pixels.
-        cols: usize,
-        /// Diagonal values.
-        c: Vec<f64>,
-        /// Overall factor (`1/n_s`).
-        scale: f64,
-    },
-    /// Any matrix (near-field falloff, point-sampled off-halfway planes).
+    /// A repeating mask halfway (`circulant.rs`).
+    Circulant(Circulant),
+    /// A non-repeating mask, and the stretched operator off halfway (`toeplitz.rs`).
+    Toeplitz(Toeplitz),
+    /// Any matrix (`dense.rs`).
     Dense(DMatrix<f64>),
-    /// Several scene planes seen at once: `y = sum_l A_l x_l`, `x = [x_1; x_2; ...]` (3.16).
+    /// Several scene planes seen at once: `y = sum_l A_l x_l`, `x = [x_1; x_2; ...]` (`stack.rs`).
     Stack(Vec<Operator>),
-    /// A 2D rank-1 occluder: `Y = U X V^T` for `X` of shape `U.cols() x V.cols()` (3.18).
-    Separable {
-        /// Acts on columns (the row index of the image).
-        u: Box<Operator>,
-        /// Acts on rows.
-        v: Box<Operator>,
-    },
-    /// A finite 2D occluder's shadow: 2D linear convolution, full or valid output.
+    /// A 2D rank-1 occluder, `Y = U X V^T` (`separable.rs`).
+    Separable(Separable),
+    /// A finite 2D occluder's shadow (`conv2d.rs`).
     Conv2D(Conv2D),
-    /// A repeating 2D mask halfway: `Y = (1/(r c)) sum_kl M[k-i, l-j] X[k, l]` (indices mod
-    /// the shape), i.e. the 2D circulant with first "row" `M`. 2D FFT.
-    Circulant2D {
-        /// Rows of the image.
-        rows: usize,
-        /// Columns of the image.
-        cols: usize,
-        /// Row-major mask, `rows x cols`.
-        mask: Vec<f64>,
-    },
+    /// A repeating 2D mask halfway (`circulant2d.rs`).
+    Circulant2D(Circulant2D),
 }
 
 impl Operator {
-    /// Observation length.
+    /// The representation behind the operator: the one place every variant is listed.
+    pub fn representation(&self) -> &dyn Representation {
+        match self {
+            Self::Circulant(o) => o,
+            Self::Toeplitz(o) => o,
+            Self::Dense(o) => o,
+            Self::Stack(o) => o,
+            Self::Separable(o) => o,
+            Self::Conv2D(o) => o,
+            Self::Circulant2D(o) => o,
+        }
+    }
+
+    /// Observation values.
     pub fn rows(&self) -> usize {
-        match self {
-            Self::Circulant { row } => row.len(),
-            Self::Toeplitz { rows, .. } => *rows,
-            Self::Dense(m) => m.nrows(),
-            Self::Stack(parts) => parts.first().map_or(0, |p| p.rows()),
-            Self::Separable { u, v } => u.rows() * v.rows(),
-            Self::Circulant2D { rows, cols, .. } => rows * cols,
-            Self::Conv2D(c) => c.out_shape().0 * c.out_shape().1,
-        }
+        self.representation().rows()
     }
 
-    /// Scene length.
+    /// Scene values.
     pub fn cols(&self) -> usize {
-        match self {
-            Self::Circulant { row } => row.len(),
-            Self::Toeplitz { cols, .. } => *cols,
-            Self::Dense(m) => m.ncols(),
-            Self::Stack(parts) => parts.iter().map(|p| p.cols()).sum(),
-            Self::Separable { u, v } => u.cols() * v.cols(),
-            Self::Circulant2D { rows, cols, .. } => rows * cols,
-            Self::Conv2D(c) => c.scene.0 * c.scene.1,
-        }
+        self.representation().cols()
     }
 
-    /// A short name of the representation.
+    /// Short name of the representation (one of [`kind`]).
     pub fn kind(&self) -> &'static str {
-        match self {
-            Self::Circulant { .. } => kind::CIRCULANT,
-            Self::Toeplitz { .. } => kind::TOEPLITZ,
-            Self::Dense(_) => kind::DENSE,
-            Self::Stack(_) => kind::STACK,
-            Self::Separable { .. } => kind::SEPARABLE,
-            Self::Circulant2D { .. } => kind::CIRCULANT_2D,
-            Self::Conv2D(c) => match c.output {
-                ConvOutput::Full => kind::CONV_2D_FULL,
-                ConvOutput::Valid => kind::CONV_2D_VALID,
-                ConvOutput::Window { .. } => kind::CONV_2D_WINDOW,
-            },
-        }
+        self.representation().kind()
     }
 
-    /// The cost of one product (forward or adjoint).
+    /// Cost of one product (forward or adjoint).
     pub fn cost(&self) -> Cost {
-        match self {
-            Self::Circulant { row } => circulant::cost(row.len()),
-            Self::Toeplitz { rows, cols, .. } => toeplitz::cost(*rows, *cols),
-            Self::Dense(m) => dense::cost(m.nrows(), m.ncols()),
-            Self::Stack(parts) => stack::cost(parts.iter().map(|p| p.cost())),
-            Self::Separable { u, v } => separable::cost(u.cost(), v.cost(), u.cols(), v.rows()),
-            Self::Circulant2D { rows, cols, .. } => circulant2d::cost(*rows, *cols),
-            Self::Conv2D(c) => c.cost(),
-        }
+        self.representation().cost()
     }
 
-    /// Length of the occluder the observation is linear in, for the operators that are a
-    /// convolution with one (`None` otherwise).
+    /// Cells of the occluder this operator convolves with, when it is such a convolution
+    /// (circulant, Toeplitz, 2D circulant, 2D convolution).
     pub fn occluder_len(&self) -> Option<usize> {
-        match self {
-            Self::Circulant { row } => Some(row.len()),
-            Self::Toeplitz { c, .. } => Some(c.len()),
-            Self::Circulant2D { mask, .. } => Some(mask.len()),
-            Self::Conv2D(c) => Some(c.mask.len()),
-            _ => None,
-        }
+        self.representation().occluder_len()
     }
 
-    /// `A(m) x`: the same geometry with occluder `m` (length [`Operator::occluder_len`]) in place
-    /// of this operator's own; `None` for operators that are not a convolution with an occluder.
+    /// `A(m) x`: the same geometry with occluder `m` in place of the built one, applied to the
+    /// scene `x` (`None` for representations that are not a convolution with an occluder).
     pub fn apply_occluder(&self, m: &[f64], x: &[f64]) -> Option<Vec<f64>> {
         assert_eq!(Some(m.len()), self.occluder_len(), "occluder length");
         assert_eq!(x.len(), self.cols(), "scene length");
-        Some(match self {
-            Self::Circulant { .. } => circulant::apply(m, x, false),
-            Self::Toeplitz { rows, cols, scale, .. } => toeplitz::apply(*rows, *cols, m, *scale, x),
-            Self::Circulant2D { rows, cols, .. } => circulant2d::apply(*rows, *cols, m, x, false),
-            Self::Conv2D(c) => c.apply_occluder(m, x),
-            _ => return None,
-        })
+        self.representation().apply_occluder(m, x)
     }
 
     /// The adjoint of `m -> A(m) x` applied to `y` (an occluder-shaped vector): with
@@ -254,71 +234,36 @@ impl Operator {
     pub fn occluder_adjoint(&self, x: &[f64], y: &[f64]) -> Option<Vec<f64>> {
         assert_eq!(x.len(), self.cols(), "scene length");
         assert_eq!(y.len(), self.rows(), "observation length");
-        Some(match self {
-            Self::Circulant { .. } => circulant::occluder_adjoint(x, y),
-            Self::Toeplitz { rows, cols, scale, .. } => toeplitz::occluder_adjoint(*rows, *cols, *scale, x, y),
-            Self::Circulant2D { rows, cols, .. } => circulant2d::occluder_adjoint(*rows, *cols, x, y),
-            Self::Conv2D(c) => c.occluder_adjoint(x, y),
-            _ => return None,
-        })
+        self.representation().occluder_adjoint(x, y)
     }
 
     /// `A x`.
     pub fn apply(&self, x: &[f64]) -> Vec<f64> {
         assert_eq!(x.len(), self.cols(), "scene length");
-        match self {
-            Self::Circulant { row } => circulant::apply(row, x, false),
-            Self::Toeplitz { rows, cols, c, scale } => toeplitz::apply(*rows, *cols, c, *scale, x),
-            Self::Dense(m) => dense::apply(m, x, false),
-            Self::Stack(parts) => stack::apply(parts, self.rows(), x),
-            Self::Separable { u, v } => separable::apply(u, v, x, false),
-            Self::Circulant2D { rows, cols, mask } => circulant2d::apply(*rows, *cols, mask, x, false),
-            Self::Conv2D(c) => c.apply(x),
-        }
+        self.representation().apply(x)
     }
 
     /// `A^T y`.
     pub fn apply_t(&self, y: &[f64]) -> Vec<f64> {
         assert_eq!(y.len(), self.rows(), "observation length");
-        match self {
-            Self::Circulant { row } => circulant::apply(row, y, true),
-            Self::Toeplitz { rows, cols, c, scale } => {
-                // A^T is Toeplitz with the diagonals reversed.
-                let rc: Vec<f64> = c.iter().rev().copied().collect();
-                toeplitz::apply(*cols, *rows, &rc, *scale, y)
-            }
-            Self::Dense(m) => dense::apply(m, y, true),
-            Self::Stack(parts) => stack::apply_t(parts, y),
-            Self::Separable { u, v } => separable::apply(u, v, y, true),
-            Self::Circulant2D { rows, cols, mask } => circulant2d::apply(*rows, *cols, mask, y, true),
-            Self::Conv2D(c) => c.apply_t(y),
-        }
+        self.representation().apply_t(y)
     }
 
     /// The dense matrix, refused beyond [`MAX_DENSE_ENTRIES`] with the memory it would need.
     pub fn to_dense(&self) -> Result<DMatrix<f64>, OperatorError> {
         let (r, c) = (self.rows(), self.cols());
         check_dense(r, c)?;
-        Ok(match self {
-            Self::Dense(m) => m.clone(),
-            Self::Circulant { row } => {
-                let n = row.len();
-                DMatrix::from_fn(n, n, |i, j| row[(j + n - i) % n] / n as f64)
-            }
-            Self::Toeplitz { rows, c, scale, .. } => {
-                DMatrix::from_fn(r, self.cols(), |i, j| scale * c[j + rows - 1 - i])
-            }
-            _ => {
-                let mut m = DMatrix::zeros(r, c);
-                let mut e = vec![0.0; c];
-                for j in 0..c {
-                    e[j] = 1.0;
-                    m.set_column(j, &DVector::from_vec(self.apply(&e)));
-                    e[j] = 0.0;
-                }
-                m
-            }
-        })
+        if let Some(m) = self.representation().closed_form_dense() {
+            return Ok(m);
+        }
+        let mut m = DMatrix::zeros(r, c);
+        let mut e = vec![0.0; c];
+        for j in 0..c {
+            e[j] = 1.0;
+            m.set_column(j, &DVector::from_vec(self.apply(&e)));
+            e[j] = 0.0;
+        }
+        Ok(m)
     }
 }
 

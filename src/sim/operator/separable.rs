@@ -43,3 +43,33 @@ pub(super) fn cost(cu: super::Cost, cv: super::Cost, xr: usize, yc: usize) -> su
         bytes: cu.bytes.max(cv.bytes) + 8.0 * (xr * yc) as f64,
     }
 }
+
+/// A 2D rank-1 occluder (thesis 3.18): `Y = U X V^T` for `X` of shape `U.cols() x V.cols()`.
+#[derive(Debug, Clone)]
+pub struct Separable {
+    /// Acts on columns (the row index of the image).
+    pub u: Box<Operator>,
+    /// Acts on rows.
+    pub v: Box<Operator>,
+}
+
+impl super::Representation for Separable {
+    fn rows(&self) -> usize {
+        self.u.rows() * self.v.rows()
+    }
+    fn cols(&self) -> usize {
+        self.u.cols() * self.v.cols()
+    }
+    fn kind(&self) -> &'static str {
+        super::kind::SEPARABLE
+    }
+    fn cost(&self) -> super::Cost {
+        cost(self.u.cost(), self.v.cost(), self.u.cols(), self.v.rows())
+    }
+    fn apply(&self, x: &[f64]) -> Vec<f64> {
+        apply(&self.u, &self.v, x, false)
+    }
+    fn apply_t(&self, y: &[f64]) -> Vec<f64> {
+        apply(&self.u, &self.v, y, true)
+    }
+}

@@ -26,3 +26,26 @@ pub(super) fn cost(parts: impl Iterator<Item = super::Cost>) -> super::Cost {
         bytes: a.bytes.max(b.bytes),
     })
 }
+
+/// Several scene planes seen at once (thesis 3.16): the planes' operators, each taking its own
+/// block of the scene vector.
+impl super::Representation for Vec<Operator> {
+    fn rows(&self) -> usize {
+        self.first().map_or(0, |p| p.rows())
+    }
+    fn cols(&self) -> usize {
+        self.iter().map(|p| p.cols()).sum()
+    }
+    fn kind(&self) -> &'static str {
+        super::kind::STACK
+    }
+    fn cost(&self) -> super::Cost {
+        cost(self.iter().map(|p| p.cost()))
+    }
+    fn apply(&self, x: &[f64]) -> Vec<f64> {
+        apply(self, super::Representation::rows(self), x)
+    }
+    fn apply_t(&self, y: &[f64]) -> Vec<f64> {
+        apply_t(self, y)
+    }
+}

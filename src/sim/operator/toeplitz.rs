@@ -53,3 +53,54 @@ pub(super) fn occluder_adjoint(rows: usize, cols: usize, scale: f64, x: &[f64], 
     fft::inverse(&mut fx);
     (0..rows + cols - 1).map(|k| scale * fx[k].re).collect()
 }
+
+/// Rectangular Toeplitz `A_ij = scale * c[j - i + rows - 1]`, `c` of length `rows + cols - 1`: a
+/// non-repeating mask (thesis 3.5), and off halfway the stretched operator of 3.11. Products by
+/// the FFT of the linear correlation; `A^T` is Toeplitz with the diagonals reversed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Toeplitz {
+    /// Observation pixels.
+    pub rows: usize,
+    /// Scene pixels.
+    pub cols: usize,
+    /// Diagonal values.
+    pub c: Vec<f64>,
+    /// Overall factor (`1/n_s`).
+    pub scale: f64,
+}
+
+impl super::Representation for Toeplitz {
+    fn rows(&self) -> usize {
+        self.rows
+    }
+    fn cols(&self) -> usize {
+        self.cols
+    }
+    fn kind(&self) -> &'static str {
+        super::kind::TOEPLITZ
+    }
+    fn cost(&self) -> super::Cost {
+        cost(self.rows, self.cols)
+    }
+    fn apply(&self, x: &[f64]) -> Vec<f64> {
+        apply(self.rows, self.cols, &self.c, self.scale, x)
+    }
+    fn apply_t(&self, y: &[f64]) -> Vec<f64> {
+        let rc: Vec<f64> = self.c.iter().rev().copied().collect();
+        apply(self.cols, self.rows, &rc, self.scale, y)
+    }
+    fn occluder_len(&self) -> Option<usize> {
+        Some(self.c.len())
+    }
+    fn apply_occluder(&self, m: &[f64], x: &[f64]) -> Option<Vec<f64>> {
+        Some(apply(self.rows, self.cols, m, self.scale, x))
+    }
+    fn occluder_adjoint(&self, x: &[f64], y: &[f64]) -> Option<Vec<f64>> {
+        Some(occluder_adjoint(self.rows, self.cols, self.scale, x, y))
+    }
+    fn closed_form_dense(&self) -> Option<nalgebra::DMatrix<f64>> {
+        Some(nalgebra::DMatrix::from_fn(self.rows, self.cols, |i, j| {
+            self.scale * self.c[j + self.rows - 1 - i]
+        }))
+    }
+}

@@ -235,7 +235,7 @@ pub fn plan(s: &SceneFile) -> Result<Plan, SceneError> {
             .then(ia.cmp(ib))
     }) else {
         let why: Vec<String> = reports.iter().map(|r| format!("{}: {}", r.rule, r.reason)).collect();
-        return Err(SceneError(format!(
+        return Err(SceneError::Infeasible(format!(
             "no representation applies to this scene ({})",
             why.join("; ")
         )));

@@ -6,7 +6,7 @@
 
 use crate::sim::builders::{conv_window_2d, halfway_1d, point_sampled, point_sampled_2d, rank_one, tensor_entry};
 use crate::sim::occluder::Occluder;
-use crate::sim::operator::{check_dense, costs, kind, ConvOutput, Cost, Operator};
+use crate::sim::operator::{check_dense, costs, kind, Circulant2D, ConvOutput, Cost, Operator, Separable, Toeplitz};
 use crate::sim::scene::SceneError;
 use nalgebra::DMatrix;
 use serde::Serialize;
@@ -341,12 +341,12 @@ impl Recipe {
                 falloff_distance,
                 ..
             } => Operator::Dense(point_sampled(occ, *depth, *falloff_distance)?),
-            Self::StretchedToeplitz { ns, no } => Operator::Toeplitz {
+            Self::StretchedToeplitz { ns, no } => Operator::Toeplitz(Toeplitz {
                 rows: *no,
                 cols: *ns,
                 c: (0..ns + no - 1).map(|k| occ.cell(k)).collect(),
                 scale: 1.0 / *ns as f64,
-            },
+            }),
             Self::Circulant { .. } | Self::HalfwayToeplitz { .. } => halfway_1d(occ),
             Self::PointSampled2D {
                 depth,
@@ -356,22 +356,22 @@ impl Recipe {
             Self::ConvWindow2D { ns, no } => conv_window_2d(occ, *ns, *no)?,
             Self::Separable { n, repeat } => {
                 let Some((r, c)) = rank_one(occ.cells(), occ.side()) else {
-                    return Err(SceneError(
+                    return Err(SceneError::Internal(
                         "the separable recipe needs a rank-1 mask; this one has rank > 1".into(),
                     ));
                 };
-                Operator::Separable {
+                Operator::Separable(Separable {
                     u: Box::new(halfway_1d(&Occluder::line(r, *n, *repeat)?)),
                     v: Box::new(halfway_1d(&Occluder::line(c, *n, *repeat)?)),
-                }
+                })
             }
             Self::Circulant2D { n } => {
                 let n = *n;
-                Operator::Circulant2D {
+                Operator::Circulant2D(Circulant2D {
                     rows: n,
                     cols: n,
                     mask: (0..n * n).map(|q| occ.cell_2d(q / n + n - 1, q % n + n - 1)).collect(),
-                }
+                })
             }
             Self::DenseTensor2D { n, repeat } => {
                 let n = *n;

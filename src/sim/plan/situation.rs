@@ -98,8 +98,9 @@ impl Situation {
         let mut rank1 = false;
         if two_d {
             if planes == 1 && off && !near && g.off_halfway != OffHalfway::Stretched {
-                return Err(SceneError(
-                    "2D scenes off halfway use the stretched representation: set geometry.off_halfway = \"stretched\" (point sampling is 1D only)".into(),
+                return Err(SceneError::key(
+                    "geometry.off_halfway",
+                    "2D scenes off halfway use the stretched representation: set geometry.off_halfway = \"stretched\" (point sampling is 1D only)",
                 ));
             }
             rank1 = rank_one(occluder.cells(), occluder.side()).is_some();
