@@ -78,6 +78,13 @@ pub fn checkers() -> Vec<Entry> {
         entry::<geometry::FlatGlass>("flat_glass"),
         entry::<separable::SeparableRank1>("separable_rank1"),
         entry::<separable::EquivalentOccluders>("equivalent_occluders"),
+        entry::<hadamard::PmOneDetDivisible>("pm1_det_divisible"),
+        entry::<hadamard::HadamardSharp>("hadamard_sharp"),
+        entry::<hadamard::LeftStochasticDet>("left_stochastic_det"),
+        entry::<families::PaleyNearby>("paley_nearby"),
+        entry::<circulant::CirculantOnce>("circulant_once"),
+        entry::<maxdet::GreedySteps>("greedy_steps"),
+        entry::<info::LogSinIntegral>("log_sin_integral"),
     ]
 }
 

@@ -12,7 +12,9 @@ pub mod diffset;
 pub mod dsearch;
 pub mod hadamard;
 pub mod phase;
+pub mod pm1;
 pub mod rank;
+pub mod stochastic;
 
 pub use correlation::{cross_correlation, periodic_autocorrelation};
 pub use diffset::{flatness_1d, Flatness1D};

@@ -18,6 +18,7 @@
 pub mod arrays;
 pub mod certify;
 pub mod chirp;
+pub mod coverage;
 pub mod mura;
 pub mod residue;
 pub mod singer;

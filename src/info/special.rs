@@ -1,4 +1,5 @@
-//! Special functions for the closed-form limits: `e^x E1(x)` and the dilogarithm.
+//! Special functions for the closed-form limits: `e^x E1(x)`, the dilogarithm, and the period
+//! integral of `log(1 + a sin^2 x)`.
 
 use std::f64::consts::PI;
 
@@ -80,6 +81,22 @@ pub fn li2(x: f64) -> f64 {
     sum
 }
 
+/// `int_0^pi ln(1 + a sin^2 x) dx = 2 pi ln((1 + sqrt(1 + a)) / 2)` for `a >= -1` (thesis 3.13:
+/// the limit of the pinhole sum "resembles" this integral at `a = 1`).
+///
+/// Derivation: `I(a)' = int sin^2 / (1 + a sin^2) dx = (pi / a)(1 - 1/sqrt(1 + a))` (the
+/// standard `int_0^pi dx / (1 + a sin^2 x) = pi / sqrt(1 + a)`), and `I(0) = 0`; the closed form
+/// has this derivative and value. Relative error about `1e-16` (for `a` near 0, through
+/// `ln_1p`; `a = -1` gives `-2 pi ln 2`). `NaN` below `-1`, where the integrand leaves the reals.
+pub fn log1p_sin2_period(a: f64) -> f64 {
+    if a.is_nan() || a < -1.0 {
+        return f64::NAN;
+    }
+    // (1 + s)/2 - 1 = (s - 1)/2 = a / (2 (1 + s)) with s = sqrt(1 + a): no cancellation near 0.
+    let s = (1.0 + a).sqrt();
+    2.0 * std::f64::consts::PI * (a / (2.0 * (1.0 + s))).ln_1p()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -102,5 +119,31 @@ mod tests {
         // Large x: e^x E1(x) ~ 1/x - 1/x^2 + 2/x^3.
         let x = 1e6;
         assert!((exp_e1(x) - (1.0 / x - 1.0 / (x * x) + 2.0 / (x * x * x))).abs() < 1e-20);
+    }
+
+    // Against composite Gauss-Legendre quadrature of the integrand itself (smooth and periodic,
+    // so 64 pieces reach rounding), over four decades of a and at the ends of its domain.
+    #[test]
+    fn the_period_integral_of_log_one_plus_a_sin2_has_its_closed_form() {
+        for a in [-1.0, -0.5, 1e-12, 1e-3, 0.5, 1.0, 10.0, 100.0, 1e4] {
+            let q = crate::info::quad::gauss_legendre(
+                |x: f64| (a * x.sin().powi(2)).ln_1p(),
+                0.0,
+                std::f64::consts::PI,
+                64,
+            );
+            let c = log1p_sin2_period(a);
+            if a == -1.0 {
+                // The integrand has a log singularity at pi/2: only a loose agreement.
+                assert!((q - c).abs() < 1e-2, "a = {a}: {q} against {c}");
+            } else {
+                assert!(
+                    (q - c).abs() <= 1e-13 * c.abs().max(1e-300) + 1e-300,
+                    "a = {a}: {q} against {c}"
+                );
+            }
+        }
+        assert!(log1p_sin2_period(-1.5).is_nan());
+        assert!((log1p_sin2_period(1.0) - 2.0 * std::f64::consts::PI * ((1.0 + 2f64.sqrt()) / 2.0).ln()).abs() < 1e-15);
     }
 }

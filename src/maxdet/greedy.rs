@@ -75,13 +75,33 @@ impl Spectrum {
     }
 }
 
+/// What one greedy run did: the local optimum reached, the flips taken (its steps) and the
+/// flipped determinants it evaluated (each `O(n)` from the running DFT; the run ends after `3n`
+/// evaluations in a row fail to improve).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GreedyRun {
+    /// The local optimum.
+    pub row: Vec<u8>,
+    /// Improving flips taken.
+    pub flips: usize,
+    /// Flipped determinants evaluated.
+    pub evaluations: usize,
+}
+
 /// One greedy run from `start`; returns the local optimum reached and the number of flips.
 pub fn greedy_from(start: Vec<u8>, rng: &mut ChaCha8Rng) -> (Vec<u8>, usize) {
+    let r = greedy_run(start, rng);
+    (r.row, r.flips)
+}
+
+/// One greedy run from `start` (thesis 3.3: flip a random cell, keep it if `|det|` grows, stop
+/// after `3n` failures in a row), with its counts.
+pub fn greedy_run(start: Vec<u8>, rng: &mut ChaCha8Rng) -> GreedyRun {
     let n = start.len();
     let mut row = start;
     let mut spec = Spectrum::new(&row);
     let mut cur = spec.ln_det();
-    let (mut fails, mut flips) = (0usize, 0usize);
+    let (mut fails, mut flips, mut evaluations) = (0usize, 0usize, 0usize);
     while fails < 3 * n {
         let t = rng.random_range(0..n);
         let nb = 1 - row[t];
@@ -100,8 +120,49 @@ pub fn greedy_from(start: Vec<u8>, rng: &mut ChaCha8Rng) -> (Vec<u8>, usize) {
         } else {
             fails += 1;
         }
+        evaluations += 1;
     }
-    (row, flips)
+    GreedyRun {
+        row,
+        flips,
+        evaluations,
+    }
+}
+
+/// The mean counts of `runs` greedy runs from uniformly random rows of length `n` (thesis 3.3:
+/// "greedy searches empirically take linear steps and quadratic time").
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct GreedyCost {
+    /// Row length.
+    pub n: usize,
+    /// Runs averaged.
+    pub runs: usize,
+    /// Mean improving flips per run (its steps).
+    pub mean_flips: f64,
+    /// Mean flipped determinants evaluated per run (each `O(n)`).
+    pub mean_evaluations: f64,
+}
+
+/// Measure [`GreedyCost`] at `n` over `runs` seeded runs (in parallel; the same numbers for the
+/// same seed).
+pub fn greedy_cost(n: usize, runs: usize, seed: u64) -> GreedyCost {
+    use rayon::prelude::*;
+    let counts: Vec<(usize, usize)> = (0..runs)
+        .into_par_iter()
+        .map(|r| {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (n as u64) << 24 ^ r as u64);
+            let start = random_row(n, &mut rng);
+            let g = greedy_run(start, &mut rng);
+            (g.flips, g.evaluations)
+        })
+        .collect();
+    let mean = |f: &dyn Fn(&(usize, usize)) -> usize| counts.iter().map(f).sum::<usize>() as f64 / runs.max(1) as f64;
+    GreedyCost {
+        n,
+        runs,
+        mean_flips: mean(&|c| c.0),
+        mean_evaluations: mean(&|c| c.1),
+    }
 }
 
 /// A uniformly random 0/1 row.
@@ -143,6 +204,21 @@ pub fn lower_bounds(n: usize, seed: u64) -> (BigInt, BigInt) {
 
 #[cfg(test)]
 mod tests {
+
+    // A run ends after 3n failures in a row, so it evaluates at least 3n flips beyond its
+    // improving ones; the same seed gives the same means.
+    #[test]
+    fn greedy_cost_counts_flips_and_evaluations() {
+        let a = greedy_cost(20, 8, 3);
+        assert_eq!(a, greedy_cost(20, 8, 3));
+        assert!(a.mean_evaluations >= 60.0 + a.mean_flips, "{a:?}");
+        assert!(a.mean_flips >= 1.0);
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let r = greedy_run(vec![0; 12], &mut rng);
+        // From the all-zero row (det 0) the first improving flip is the first evaluation.
+        assert!(r.flips >= 1 && r.evaluations >= 36 + r.flips);
+        assert_eq!(greedy_from(vec![0; 12], &mut ChaCha8Rng::seed_from_u64(1)).0, r.row);
+    }
     use super::*;
 
     #[test]

@@ -62,6 +62,14 @@ pub fn conv_window_2d(occ: &Occluder, ns: usize, no: usize) -> Result<Operator, 
     Ok(Operator::Conv2D(conv))
 }
 
+/// A period of `n` cells "repeated once" (thesis 3.2): the `2n - 1` cells `s[k mod n]`, the period
+/// followed by its first `n - 1` cells, as a finite mask halfway needs. Its halfway Toeplitz
+/// operator `T_ij = s[(j - i + n - 1) mod n] / n` is the circulant of the repeating mask.
+pub fn repeated_once(period: &[f64]) -> Vec<f64> {
+    let n = period.len();
+    (0..(2 * n).saturating_sub(1)).map(|k| period[k % n]).collect()
+}
+
 /// The halfway, paraxial 1D operator of `cells` (`n` repeating or `2n - 1`).
 pub fn halfway_1d(occ: &Occluder) -> Operator {
     let n = occ.n();

@@ -297,3 +297,98 @@ impl Check for QuarticOcticFlat {
         Ok(o.with_evidence(ev))
     }
 }
+
+/// Checker for `paley-nearby` (thesis 3.2.2): every resolution has a Paley length nearby.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaleyNearby {
+    ranges: Vec<[u64; 2]>,
+    /// The largest relative distance to a Paley length called "nearby".
+    tolerance: f64,
+    /// The first `n` the tolerance is asked of.
+    tolerance_from: u64,
+}
+
+impl Check for PaleyNearby {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        if self
+            .ranges
+            .iter()
+            .any(|r| r[0] < 1 || r[1] <= r[0] || r[1] > 100_000_000)
+        {
+            return Err(crate::claims::params::out_of_range(
+                "ranges",
+                "each [from, to) needs 1 <= from < to <= 10^8",
+            ));
+        }
+        Ok(())
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        use crate::families::coverage::coverage;
+        let ranges: Vec<(u64, u64)> = self.ranges.iter().map(|r| (r[0], r[1])).collect();
+        let rows = coverage(Family::Paley, &ranges);
+        let judged: Vec<_> = rows.iter().filter(|r| r.from >= self.tolerance_from).collect();
+        let worst = judged.iter().max_by(|a, b| a.relative.total_cmp(&b.relative));
+        // The worst relative distance per range against the range's geometric midpoint.
+        let rate = super::Rate::fit(
+            &rows
+                .iter()
+                .map(|r| (((r.from * r.to) as f64).sqrt(), r.relative))
+                .collect::<Vec<_>>(),
+        );
+        let ev: Vec<String> = rows
+            .iter()
+            .map(|r| {
+                format!(
+                    "n in [{}, {}): {} Paley lengths; worst n = {} ({:.3}% from {}); widest gap {}..{}",
+                    r.from,
+                    r.to,
+                    r.admissible,
+                    r.worst_n,
+                    100.0 * r.relative,
+                    r.nearest,
+                    r.widest_gap.0,
+                    r.widest_gap.1
+                )
+            })
+            .collect();
+        let Some(w) = worst else {
+            return Err(crate::claims::params::out_of_range(
+                "tolerance_from",
+                "no range starts at or after it",
+            ));
+        };
+        let top = ranges.iter().map(|r| r.1).max().unwrap_or(1);
+        let (from, last_far) = crate::families::coverage::within_from(Family::Paley, self.tolerance, top);
+        let s = format!(
+            "every n from {from} to {top} is within {}% of a Paley length (the last farther one is n = {}); from n = {} the worst is {:.3}% (n = {}, nearest {}); the worst relative distance per range falls as {}",
+            100.0 * self.tolerance,
+            last_far.map_or("none".into(), |n| n.to_string()),
+            self.tolerance_from,
+            100.0 * w.relative,
+            w.worst_n,
+            w.nearest,
+            rate.describe()
+        );
+        let mut o = Outcome::new(
+            if from <= self.tolerance_from {
+                Verdict::Supported
+            } else {
+                Verdict::HoldsCorrected
+            },
+            s,
+        );
+        if from > self.tolerance_from {
+            o = o.with_correction(format!(
+                "a Paley length within {}% exists for every n >= {from} (checked to {top}), not for every n >= {}: n = {} is {:.3}% from the nearest ({})",
+                100.0 * self.tolerance,
+                self.tolerance_from,
+                w.worst_n,
+                100.0 * w.relative,
+                w.nearest
+            ));
+        }
+        Ok(o.with_evidence(ev))
+    }
+}

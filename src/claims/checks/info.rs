@@ -1017,3 +1017,64 @@ impl Check for BetaRaisesPstar {
         Ok(o.with_evidence(ev))
     }
 }
+
+/// Checker for `log-sin-integral` (thesis 3.13): the integral the pinhole limit "resembles",
+/// `int log(sin^2 x + 1)`, said to have no closed form.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LogSinIntegral {
+    /// The integral the text names: `a = 1` in `int_0^pi log(1 + a sin^2 x) dx`.
+    named_a: f64,
+    /// Further `a` at which the closed form is checked.
+    a_values: Vec<f64>,
+    /// Agreement asked of the closed form and the quadrature (relative).
+    tolerance: f64,
+}
+
+impl Check for LogSinIntegral {
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        use crate::info::special::log1p_sin2_period;
+        let pi = std::f64::consts::PI;
+        let mut rows = vec![];
+        for &a in std::iter::once(&self.named_a).chain(&self.a_values) {
+            if !(a > -1.0 && a.is_finite()) {
+                return Err(crate::claims::params::out_of_range(
+                    "a_values",
+                    "every a must be finite and > -1",
+                ));
+            }
+            let q = integrate(|x| (a * x.sin().powi(2)).ln_1p(), 0.0, pi, 1e-14)?;
+            let c = log1p_sin2_period(a);
+            rows.push((a, q.value, q.error, c, rel(c, q.value)));
+        }
+        let worst = rows.iter().map(|r| r.4.max(r.2 / r.1.abs())).fold(0.0, f64::max);
+        if worst > self.tolerance {
+            return Err(ClaimError::Check(format!(
+                "the closed form and the quadrature differ by {worst:.1e} (relative), above {}",
+                self.tolerance
+            )));
+        }
+        let ev = rows
+            .iter()
+            .map(|r| {
+                format!(
+                    "a = {}: quadrature {:.15} (error estimate {:.1e}), closed form {:.15}, relative difference {:.1e}",
+                    r.0, r.1, r.2, r.3, r.4
+                )
+            })
+            .collect();
+        let named = rows[0];
+        Ok(Outcome::new(
+            Verdict::Refuted,
+            format!(
+                "the integral has a closed form: int_0^pi log(1 + sin^2 x) dx = 2 pi log((1 + sqrt 2)/2) = {:.15}, equal to adaptive quadrature ({:.15}) to {:.1e}, and the same form holds at every a checked (worst {worst:.1e})",
+                named.3, named.1, named.4
+            ),
+        )
+        .with_correction(format!(
+            "int_0^pi log(1 + a sin^2 x) dx = 2 pi log((1 + sqrt(1 + a))/2) for every a >= -1 (checked at a = {:?})",
+            rows.iter().map(|r| r.0).collect::<Vec<_>>()
+        ))
+        .with_evidence(ev))
+    }
+}

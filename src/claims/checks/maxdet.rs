@@ -370,3 +370,88 @@ impl Check for Satellites {
         Ok(o.with_evidence(ev))
     }
 }
+
+/// Checker for `greedy-steps` (thesis 3.3): greedy bit-flip searches "take linear steps and
+/// quadratic time".
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GreedySteps {
+    ns: Vec<u64>,
+    runs: u64,
+    seed: u64,
+    /// The thesis' exponents: steps `~ n^steps_exponent`, time `~ n^time_exponent`.
+    steps_exponent: f64,
+    time_exponent: f64,
+    /// How far a fitted exponent may be from the thesis' and still agree.
+    exponent_tolerance: f64,
+    /// Sub-ranges `[lo, hi]` of n refitted separately.
+    ranges: Vec<[u64; 2]>,
+}
+
+impl Check for GreedySteps {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        use crate::claims::params::in_range;
+        self.ns.iter().try_for_each(|&n| in_range("ns", n, 4, 4096))?;
+        in_range("runs", self.runs, 1, 100_000)
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        use crate::maxdet::greedy::{greedy_cost, GreedyCost};
+        let costs: Vec<GreedyCost> = self
+            .ns
+            .iter()
+            .map(|&n| greedy_cost(n as usize, self.runs as usize, self.seed))
+            .collect();
+        let fit = |lo: u64, hi: u64, f: &dyn Fn(&GreedyCost) -> f64| {
+            super::Rate::fit(
+                &costs
+                    .iter()
+                    .filter(|c| (lo..=hi).contains(&(c.n as u64)))
+                    .map(|c| (c.n as f64, f(c)))
+                    .collect::<Vec<_>>(),
+            )
+        };
+        let steps = |c: &GreedyCost| c.mean_flips;
+        let time = |c: &GreedyCost| c.mean_evaluations * c.n as f64;
+        let (all_steps, all_time) = (fit(0, u64::MAX, &steps), fit(0, u64::MAX, &time));
+        let mut ev: Vec<String> = costs
+            .iter()
+            .map(|c| {
+                format!(
+                    "n = {}: {:.1} flips, {:.0} flipped determinants evaluated (mean of {} runs)",
+                    c.n, c.mean_flips, c.mean_evaluations, c.runs
+                )
+            })
+            .collect();
+        for r in &self.ranges {
+            ev.push(format!(
+                "n in [{}, {}]: steps {}, time {}",
+                r[0],
+                r[1],
+                fit(r[0], r[1], &steps).describe(),
+                fit(r[0], r[1], &time).describe()
+            ));
+        }
+        let near = |rate: &super::Rate, want: f64| (rate.slope - want).abs() <= self.exponent_tolerance;
+        let s = format!(
+            "steps (improving flips) grow as {}, time (evaluations x the O(n) cost of each) as {}; the thesis says n^{} and n^{}",
+            all_steps.describe(),
+            all_time.describe(),
+            self.steps_exponent,
+            self.time_exponent
+        );
+        let mut o = match (
+            near(&all_steps, self.steps_exponent),
+            near(&all_time, self.time_exponent),
+        ) {
+            (true, true) => Outcome::new(Verdict::Supported, s),
+            (false, false) => Outcome::new(Verdict::Refuted, s),
+            _ => Outcome::new(Verdict::HoldsCorrected, s.clone()).with_correction(format!(
+                "steps grow as n^{:.2} and time as n^{:.2}",
+                all_steps.slope, all_time.slope
+            )),
+        };
+        o = o.with_evidence(ev);
+        Ok(o)
+    }
+}

@@ -46,3 +46,28 @@ impl super::Representation for DMatrix<f64> {
         Some(self.clone())
     }
 }
+
+/// Whether a square matrix is circulant, exactly: `M[i][j] = M[(i + 1) mod n][(j + 1) mod n]` for
+/// every entry (bitwise equality of the values; a non-square matrix is not circulant).
+pub fn is_circulant(m: &DMatrix<f64>) -> bool {
+    let n = m.nrows();
+    m.ncols() == n && (0..n).all(|i| (0..n).all(|j| m[(i, j)].to_bits() == m[((i + 1) % n, (j + 1) % n)].to_bits()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn circulants_are_recognised_exactly() {
+        let c = DMatrix::from_fn(4, 4, |i, j| [1.0, 2.0, 0.5, 0.0][(j + 4 - i) % 4]);
+        assert!(is_circulant(&c));
+        // Toeplitz but not circulant: the wrap-around differs.
+        let t = DMatrix::from_fn(4, 4, |i, j| (j as f64) - (i as f64));
+        assert!(!is_circulant(&t));
+        let mut almost = c.clone();
+        almost[(3, 0)] = f64::from_bits(almost[(3, 0)].to_bits() + 1);
+        assert!(!is_circulant(&almost), "one entry off by an ulp is not circulant");
+        assert!(!is_circulant(&DMatrix::<f64>::zeros(2, 3)));
+    }
+}

@@ -30,6 +30,7 @@ mod toeplitz;
 pub use circulant::Circulant;
 pub use circulant2d::Circulant2D;
 pub use conv2d::{Conv2D, ConvOutput};
+pub use dense::is_circulant;
 use nalgebra::{DMatrix, DVector};
 pub use separable::Separable;
 use serde::Serialize;

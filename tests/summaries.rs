@@ -1,0 +1,89 @@
+//! The counts, positions and ratios the newer checkers' summaries name, checked on small cases
+//! against computations written out here (by hand or by a direct count), not against the
+//! checkers themselves.
+
+use umbra::claims::registry::lookup;
+use umbra::claims::{Outcome, Verdict};
+
+fn run(checker: &str, table: &str) -> Outcome {
+    let t: toml::Table = toml::from_str(table).unwrap();
+    (lookup(checker).unwrap().run)(&t).unwrap_or_else(|e| panic!("{checker}: {e}"))
+}
+
+#[test]
+fn circulant_once_counts_periods_and_repeating_masks() {
+    let o = run(
+        "circulant_once",
+        "exhaustive_max_n = 4\nconverse_max_n = 3\nrandom_n = [5]\nseed = 1\n",
+    );
+    assert_eq!(o.verdict, Verdict::Holds, "{}", o.summary);
+    // Periods: every 0/1 row of length 2, 3, 4 plus one random: 4 + 8 + 16 + 1.
+    assert!(o.summary.contains("for all 29 periods"), "{}", o.summary);
+    // Masks of 2n - 1 cells that repeat with period n are fixed by their first n cells: 2^2 + 2^3.
+    assert!(o.summary.contains("exactly the 12 that repeat"), "{}", o.summary);
+}
+
+#[test]
+fn left_stochastic_grid_reports_its_count_and_runner_up() {
+    // n = 2, q = 2: columns (1, 0), (1/2, 1/2), (0, 1): 9 matrices; |det| is 1 at the two
+    // permutations, 1/2 for a unit column beside the (1/2, 1/2) column, else 0.
+    let o = run("left_stochastic_det", "grids = [[2, 2]]\n");
+    assert_eq!(o.verdict, Verdict::Holds);
+    assert!(
+        o.summary.contains("(9 matrices in all)") && o.summary.contains("at most 0.5000"),
+        "{}",
+        o.summary
+    );
+}
+
+#[test]
+fn paley_nearby_names_the_crossover_and_the_worst_n() {
+    // Primes = 3 mod 4 below 24: 3, 7, 11, 19, 23. Within 30%: n = 5 is 2/5 away from 3 and 7,
+    // every n from 6 on is within (15 is 4/15 = 26.667% from 11 and 19, the worst of [12, 24)).
+    let o = run(
+        "paley_nearby",
+        "ranges = [[12, 24]]\ntolerance = 0.3\ntolerance_from = 12\n",
+    );
+    assert_eq!(o.verdict, Verdict::Supported, "{}", o.summary);
+    assert!(o.summary.contains("every n from 6 to 24"), "{}", o.summary);
+    assert!(o.summary.contains("the last farther one is n = 5"), "{}", o.summary);
+    assert!(o.summary.contains("26.667% (n = 15"), "{}", o.summary);
+    // Asked from n = 4, the crossover 6 comes too late: corrected, naming it.
+    let c = run(
+        "paley_nearby",
+        "ranges = [[4, 24]]\ntolerance = 0.3\ntolerance_from = 4\n",
+    );
+    assert_eq!(c.verdict, Verdict::HoldsCorrected);
+    assert!(
+        c.correction.as_deref().unwrap_or("").contains("every n >= 6"),
+        "{:?}",
+        c.correction
+    );
+}
+
+#[test]
+fn pm1_divisibility_reports_the_exact_power_and_the_example() {
+    let o = run(
+        "pm1_det_divisible",
+        "exhaustive_orders = [2, 3]\nrandom_orders = [4]\nrandom_samples = 3\nseed = 1\nexample_b = [[1, 0, 1], [1, 1, 0], [0, 1, 1]]\nexample_legible_rows = [[2, -1, 1, 1, -1]]\n",
+    );
+    assert_eq!(o.verdict, Verdict::Holds, "{}", o.summary);
+    // 2^4 + 2^9 matrices and 3 random ones of order 4; at order 2 the determinants are 0, +-2, at
+    // order 3 0, +-4: the power is exactly 2^(m-1) at both. det B = 1*1 - 0 + 1*1 = 2, so det A = 2^3 * 2 = 16 = 4^2.
+    assert!(
+        o.summary.contains("(531 matrices)") && o.summary.contains("orders [2, 3"),
+        "{}",
+        o.summary
+    );
+    assert!(
+        o.summary.contains("det B = 2 and det A = 16") && o.summary.contains("attains"),
+        "{}",
+        o.summary
+    );
+    // A legible row that the reconstruction does not match refutes the example.
+    let bad = run(
+        "pm1_det_divisible",
+        "exhaustive_orders = [2]\nrandom_orders = [3]\nrandom_samples = 1\nseed = 1\nexample_b = [[1, 0, 1], [1, 1, 0], [0, 1, 1]]\nexample_legible_rows = [[2, 1, 1, 1, -1]]\n",
+    );
+    assert_eq!(bad.verdict, Verdict::Refuted);
+}
