@@ -87,3 +87,29 @@ fn pm1_divisibility_reports_the_exact_power_and_the_example() {
     );
     assert_eq!(bad.verdict, Verdict::Refuted);
 }
+
+#[test]
+fn constant_ranking_counts_the_nonsingular_finite_masks() {
+    // Every 0/1 mask of 9 cells at n = 5, its Toeplitz matrix T_ij = c[j - i + 4], singular or
+    // not by nalgebra's LU determinant (entries 0/1: |det| >= 1 when nonzero, rounding far below).
+    let n = 5;
+    let nonsingular = (0u64..1 << (2 * n - 1))
+        .filter(|b| {
+            nalgebra::DMatrix::from_fn(n, n, |i, j| ((b >> (j + n - 1 - i)) & 1) as f64)
+                .determinant()
+                .abs()
+                > 0.5
+        })
+        .count();
+    let o = run(
+        "constant_ranking",
+        "n = 5\nregime = \"high-snr\"\ndistances = [1.0]\nthetas = [1.0]\ntie = 1e-9\n",
+    );
+    assert_eq!(o.verdict, Verdict::Holds, "{}", o.summary);
+    assert!(
+        o.summary
+            .contains(&format!("each of the {nonsingular} nonsingular finite masks (of 512)")),
+        "{nonsingular}: {}",
+        o.summary
+    );
+}

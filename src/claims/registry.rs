@@ -85,6 +85,9 @@ pub fn checkers() -> Vec<Entry> {
         entry::<circulant::CirculantOnce>("circulant_once"),
         entry::<maxdet::GreedySteps>("greedy_steps"),
         entry::<info::LogSinIntegral>("log_sin_integral"),
+        entry::<occluders::DmbcBestToeplitz>("dmbc_best_toeplitz"),
+        entry::<occluders::ConstantRanking>("constant_ranking"),
+        entry::<info::PriorResolution>("prior_resolution"),
     ]
 }
 

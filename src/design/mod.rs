@@ -14,6 +14,7 @@ pub mod menu;
 pub mod pinhole;
 pub mod rank;
 pub mod rank2d;
+pub mod toeplitz;
 
 use crate::info::model::{DecayExponent, DecayNormaliser, Model, Noise, Normalisation, Prior};
 use crate::info::InfoError;

@@ -1078,3 +1078,71 @@ impl Check for LogSinIntegral {
         .with_evidence(ev))
     }
 }
+
+/// Checker for `prior-resolution` (thesis 1.4.2): the exponential-decay prior describes one
+/// continuous scene at every resolution.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PriorResolution {
+    /// `(N, n)`: the fine grid and the coarse grid it is averaged to.
+    grids: Vec<[u64; 2]>,
+    betas: Vec<f64>,
+    exponent: DecayExponent,
+    /// The largest `|ln|` of the ratio of the coarse-grained to the coarse prior's spectrum
+    /// (each relative to its DC term) still called the same scene.
+    tolerance: f64,
+}
+
+impl Check for PriorResolution {
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        use crate::info::spectrum::coarse_grained;
+        let shape = |d: &[f64], k: usize| (d[k] / d[0]).ln();
+        let (mut worst_own, mut worst_ref) = ((0.0f64, 0.0, 0, 0), 0.0f64);
+        let mut ev = vec![];
+        for &[big, n] in &self.grids {
+            let (big, n) = (big as usize, n as usize);
+            if n < 2 || big % n != 0 {
+                return Err(crate::claims::params::out_of_range("grids", "n must divide N, n >= 2"));
+            }
+            for &beta in &self.betas {
+                let prior = Prior::exp_decay(beta, self.exponent, DecayNormaliser::One)?;
+                let coarse = coarse_grained(&prior.spectrum(big)?, big / n)?;
+                let (own, referred) = (prior.spectrum(n)?, prior.spectrum_on_grid(n, big)?);
+                let dev = |d: &[f64]| {
+                    (1..=n / 2)
+                        .map(|k| (shape(&coarse, k) - shape(d, k)).abs())
+                        .fold(0.0, f64::max)
+                };
+                let (d_own, d_ref) = (dev(&own), dev(&referred));
+                let nyq = n / 2;
+                ev.push(format!(
+                    "beta = {beta}, N = {big} averaged to n = {n}: at k = {nyq} the coarse-grained spectrum is {:.4} of its DC, the prior at n says {:.4} (largest |ln ratio| {d_own:.3}); with the exponent referred to the fine grid {:.4} ({d_ref:.3})",
+                    shape(&coarse, nyq).exp(),
+                    shape(&own, nyq).exp(),
+                    shape(&referred, nyq).exp()
+                ));
+                if d_own > worst_own.0 {
+                    worst_own = (d_own, beta, big, n);
+                }
+                worst_ref = worst_ref.max(d_ref);
+            }
+        }
+        let (d, beta, big, n) = worst_own;
+        let o = if d <= self.tolerance {
+            Outcome::new(Verdict::Holds, format!("the coarse-grained fine prior matches the prior at the coarse n to |ln ratio| {d:.3} (tolerance {})", self.tolerance))
+        } else {
+            Outcome::new(
+                Verdict::Refuted,
+                format!(
+                    "with the same beta at every n the prior is not one continuous scene: averaging the N = {big} prior (beta = {beta}) to n = {n} gives a spectrum up to e^{d:.2} = {:.1} times the n-pixel prior's (tolerance |ln ratio| {})",
+                    d.exp(),
+                    self.tolerance
+                ),
+            )
+            .with_correction(format!(
+                "one continuous scene needs the exponent referred to one grid, d_k = beta^(2k/N) at every n (umbra's scene prior does this); the coarse-grained spectrum then stays within |ln ratio| {worst_ref:.3} of it"
+            ))
+        };
+        Ok(o.with_evidence(ev))
+    }
+}

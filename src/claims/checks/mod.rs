@@ -12,6 +12,7 @@ pub mod grey;
 pub mod hadamard;
 pub mod info;
 pub mod maxdet;
+pub mod occluders;
 pub mod paraxial;
 pub mod phase;
 pub mod reconstruction;
