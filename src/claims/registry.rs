@@ -88,6 +88,7 @@ pub fn checkers() -> Vec<Entry> {
         entry::<occluders::DmbcBestToeplitz>("dmbc_best_toeplitz"),
         entry::<occluders::ConstantRanking>("constant_ranking"),
         entry::<info::PriorResolution>("prior_resolution"),
+        entry::<phase::QuadraticOptimal>("quadratic_optimal"),
     ]
 }
 

@@ -53,7 +53,7 @@ pub fn high_snr_mi_of_bits(bits: u64, n: usize, s: f64) -> Option<f64> {
     let l = chol.l();
     let diag: Vec<f64> = l.diagonal().iter().copied().collect();
     // A pivot at rounding level is a singular mask, not a tiny determinant.
-    if diag.iter().any(|&x| !(x > 1e-6 * s.sqrt())) {
+    if diag.iter().any(|&x| x.is_nan() || x <= 1e-6 * s.sqrt()) {
         return None;
     }
     Some(2.0 * diag.iter().map(|x| x.ln()).sum::<f64>() / std::f64::consts::LN_2)

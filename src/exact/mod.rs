@@ -11,6 +11,7 @@ pub mod det;
 pub mod diffset;
 pub mod dsearch;
 pub mod hadamard;
+pub mod perfect;
 pub mod phase;
 pub mod pm1;
 pub mod rank;

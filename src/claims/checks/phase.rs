@@ -126,3 +126,78 @@ impl Check for PhaseArrayFlat {
 }
 
 super::display_by_name!(Branch);
+
+/// Checker for `quadratic-optimal` (thesis 3.22): is the complex quadratic the optimal
+/// unimodular sequence, and the only one?
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct QuadraticOptimal {
+    lengths: Vec<u64>,
+    /// The alphabet at length `n`: the `(alphabet_factor n)`-th roots of unity.
+    alphabet_factor: u64,
+}
+
+impl Check for QuadraticOptimal {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        self.lengths
+            .iter()
+            .try_for_each(|&n| crate::claims::params::in_range("lengths", n, 2, 9))?;
+        crate::claims::params::in_range("alphabet_factor", self.alphabet_factor, 1, 4)
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        use crate::exact::perfect::census;
+        use crate::families::chirp::{chirp_exponents, ChirpRule};
+        let mut ev = vec![];
+        let (mut others, mut missing, mut several) = (vec![], vec![], vec![]);
+        for &n in &self.lengths {
+            let roots = self.alphabet_factor * n;
+            // The chirp lives on the 2n-th roots; on another alphabet it is rescaled when it fits.
+            let chirp: Vec<u64> = chirp_exponents(n, ChirpRule::ByLengthParity)
+                .iter()
+                .map(|&e| e * roots / (2 * n))
+                .collect();
+            let c = census(n as usize, roots, &chirp).map_err(ClaimError::Check)?;
+            let with = c.classes.iter().filter(|k| k.holds_chirp).count();
+            let quadratics = c.classes.iter().filter(|k| k.holds_quadratic).count();
+            let extra: Vec<&Vec<u64>> = c
+                .classes
+                .iter()
+                .filter(|k| !k.holds_quadratic)
+                .map(|k| &k.canonical)
+                .collect();
+            ev.push(format!(
+                "n = {n}, {roots}-th roots: {} sequences, {} perfect, {} classes ({with} holding the Zadoff-Chu quadratic, {quadratics} holding some quadratic); classes with no quadratic: {extra:?}",
+                c.scanned,
+                c.perfect,
+                c.classes.len(),
+            ));
+            if with == 0 {
+                missing.push(n);
+            }
+            if !extra.is_empty() {
+                others.push((n, extra.len()));
+            }
+            if quadratics > 1 {
+                several.push((n, quadratics));
+            }
+        }
+        let o = if !missing.is_empty() {
+            Outcome::new(
+                Verdict::Refuted,
+                format!("the quadratic is not perfect (not optimal) at n = {missing:?}"),
+            )
+        } else if others.is_empty() {
+            Outcome::new(Verdict::Holds, format!("at n = {:?} every perfect sequence over the alphabet is equivalent to a quadratic (inequivalent quadratics: {several:?})", self.lengths))
+        } else {
+            let s = others
+                .iter()
+                .map(|(n, k)| format!("n = {n}: {k}"))
+                .collect::<Vec<_>>()
+                .join(", ");
+            Outcome::new(Verdict::HoldsCorrected, format!("the quadratic attains |det| = n^(n/2) at every n, but not every optimum is a quadratic: classes of perfect sequences with no quadratic member ({s}); inequivalent quadratic classes (n, count): {several:?}"))
+                .with_correction(format!("a complex quadratic is an optimal sequence, not the only kind: perfect sequences not equivalent to any quadratic under shifts, phases, conjugation and decimation exist ({s})"))
+        };
+        Ok(o.with_evidence(ev))
+    }
+}
