@@ -89,6 +89,8 @@ pub fn checkers() -> Vec<Entry> {
         entry::<occluders::ConstantRanking>("constant_ranking"),
         entry::<info::PriorResolution>("prior_resolution"),
         entry::<phase::QuadraticOptimal>("quadratic_optimal"),
+        entry::<design::HighSnrFlat>("high_snr_flat"),
+        entry::<discretisation::NonbinaryEntries>("nonbinary_entries"),
     ]
 }
 

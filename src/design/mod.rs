@@ -9,6 +9,7 @@
 //! - [`rank2d`]: the same for a 2D sensor (3.17): 2D families, separable products, boxes.
 
 pub mod edge;
+pub mod exhaustive;
 pub mod greedy;
 pub mod menu;
 pub mod pinhole;

@@ -15,6 +15,29 @@ pub fn averaged_square(cells: &[f64], n: usize, repeat: bool, f: f64) -> DMatrix
     averaged_square_sub(cells, n, repeat, f, 1)
 }
 
+/// The entries of an averaged transfer matrix (of `n` observation pixels, open entries `1/n`)
+/// that are neither 0 nor `1/n`: thesis 3.11's "nonbinary elements", which exist only because
+/// scene and observation are cut into pixels. An entry counts when `1e-12 < n A_ij < 1 - 1e-12`
+/// (the interval lengths are exact to rounding).
+pub fn nonbinary_entries(m: &DMatrix<f64>, n: usize) -> usize {
+    m.iter()
+        .filter(|&&x| {
+            let v = x * n as f64;
+            v > 1e-12 && v < 1.0 - 1e-12
+        })
+        .count()
+}
+
+/// The `2n - 1` cells of a fixed occluder at resolution `n`: the pattern of `pattern.len()`
+/// equal segments sampled at each cell's centre, so its number of edges stays that of the
+/// pattern however fine `n` is.
+pub fn fixed_pattern_cells(pattern: &[f64], n: usize) -> Vec<f64> {
+    let m = 2 * n - 1;
+    (0..m)
+        .map(|k| pattern[((2 * k + 1) * pattern.len()) / (2 * m)])
+        .collect()
+}
+
 /// The same averaged also over the scene pixel, by the midpoint rule on `sub` points of it
 /// (the t-averaged fraction is piecewise linear in `s`, so the rule's error is
 /// `O(1/sub^2)` near the kinks): the full cell average of the continuous transfer function
@@ -96,6 +119,24 @@ fn averaged_square_sub(cells: &[f64], n: usize, repeat: bool, f: f64, sub: usize
 
 #[cfg(test)]
 mod tests {
+    // Halfway every footprint is one cell: no nonbinary entry; a matrix written out by hand
+    // has the ones counted by hand; a fixed pattern keeps its segments.
+    #[test]
+    fn nonbinary_entries_are_counted_and_patterns_keep_their_edges() {
+        let cells: Vec<f64> = [1, 0, 1, 1, 0, 0, 1, 0, 1, 1, 0].iter().map(|&c| c as f64).collect();
+        assert_eq!(nonbinary_entries(&averaged_square(&cells, 6, false, 0.5), 6), 0);
+        let m = DMatrix::from_row_slice(2, 2, &[0.5, 0.25, 0.0, 0.5 - 1e-14]);
+        assert_eq!(
+            nonbinary_entries(&m, 2),
+            1,
+            "only 0.25 * 2 = 0.5 is strictly between 0 and 1"
+        );
+        assert_eq!(fixed_pattern_cells(&[1.0, 0.0], 2), vec![1.0, 0.0, 0.0]);
+        let fine = fixed_pattern_cells(&[1.0, 0.0, 1.0], 50);
+        let edges = fine.windows(2).filter(|w| w[0] != w[1]).count();
+        assert_eq!((fine.len(), edges), (99, 2));
+    }
+
     use super::*;
 
     #[test]

@@ -849,3 +849,71 @@ super::display_by_name!(PercentOf);
 super::display_by_name!(Resampling);
 
 super::display_by_name!(PixelCount);
+
+/// Checker for `high-snr-flat` (thesis 3.10, lines 2665-2666): MI and LMMSE both pick spectrally
+/// flat occluders at high SNR.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HighSnrFlat {
+    ns: Vec<u64>,
+    thetas: Vec<f64>,
+    w: f64,
+    j: f64,
+    t: f64,
+    normalisation: Normalisation,
+}
+
+impl Check for HighSnrFlat {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        self.ns
+            .iter()
+            .try_for_each(|&n| crate::claims::params::in_range("ns", n, 3, 22))
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        use crate::design::exhaustive::{best_circulants, cells_of};
+        let model = |theta: f64| Model::new(theta, Noise::new(self.w, self.j)?, Prior::Iid, self.normalisation);
+        let flat = |b: u64, n: usize| {
+            let cells: Vec<u8> = cells_of(b, n).iter().map(|&x| x as u8).collect();
+            crate::exact::diffset::flatness_1d(&cells).difference_set.is_some()
+        };
+        let mut ev = vec![];
+        let mut failures = vec![];
+        let mut from = vec![];
+        for &n in &self.ns {
+            let n = n as usize;
+            let rows = best_circulants(n, &self.thetas, &model, self.t)?;
+            // The smallest theta of the grid from which each metric's best mask is flat.
+            let crossover = |pick: &dyn Fn(&crate::design::exhaustive::MetricBest) -> u64| {
+                let last_not = rows.iter().rposition(|r| !flat(pick(r), n));
+                match last_not {
+                    None => Some(rows[0].theta),
+                    Some(i) if i + 1 < rows.len() => Some(rows[i + 1].theta),
+                    Some(_) => None,
+                }
+            };
+            let (mi_from, mse_from) = (crossover(&|r| r.mi_best), crossover(&|r| r.mse_best));
+            for r in &rows {
+                ev.push(format!(
+                    "n = {n}, theta = {:e}: best by MI {:0n$b} (flat: {}), by MSE {:0n$b} (flat: {})",
+                    r.theta,
+                    r.mi_best,
+                    flat(r.mi_best, n),
+                    r.mse_best,
+                    flat(r.mse_best, n)
+                ));
+            }
+            match (mi_from, mse_from) {
+                (Some(a), Some(b)) => from.push(format!("n = {n}: MI from theta = {a:e}, MSE from theta = {b:e}")),
+                _ => failures.push(n),
+            }
+        }
+        let top = self.thetas[self.thetas.len() - 1];
+        let o = if failures.is_empty() {
+            Outcome::new(Verdict::Holds, format!("over every binary circulant, both metrics' best occluder is spectrally flat (a difference set) at every SNR above a crossover: {}; checked to theta = {top:e}", from.join("; ")))
+        } else {
+            Outcome::new(Verdict::Refuted, format!("at n = {failures:?} a metric's best occluder is not spectrally flat at the highest SNR theta = {top:e}"))
+        };
+        Ok(o.with_evidence(ev))
+    }
+}

@@ -6,6 +6,7 @@
 pub mod attained;
 pub mod circulant;
 pub mod design;
+pub mod discretisation;
 pub mod families;
 pub mod geometry;
 pub mod grey;
