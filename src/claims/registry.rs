@@ -91,6 +91,7 @@ pub fn checkers() -> Vec<Entry> {
         entry::<phase::QuadraticOptimal>("quadratic_optimal"),
         entry::<design::HighSnrFlat>("high_snr_flat"),
         entry::<discretisation::NonbinaryEntries>("nonbinary_entries"),
+        entry::<paraxial::ParaxialConsistent>("paraxial_consistent"),
     ]
 }
 

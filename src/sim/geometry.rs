@@ -48,9 +48,63 @@ pub fn paraxial_error(distance: f64) -> f64 {
     1.0 / (1.0 + distance * distance)
 }
 
+/// The brightness of a flat Lambertian surface at distance `r` from the foot of a point source
+/// at `height` (thesis eq 1.1): `y / (2 pi (r^2 + y^2))` in flatland (`dimension = 1`),
+/// `z / (4 pi (r^2 + z^2)^(3/2))` in 3D (`dimension = 2`).
+pub fn illumination(r: f64, height: f64, dimension: usize) -> f64 {
+    let q = r * r + height * height;
+    if dimension == 1 {
+        height / (2.0 * std::f64::consts::PI * q)
+    } else {
+        height / (4.0 * std::f64::consts::PI * q.powf(1.5))
+    }
+}
+
+/// How much the brightness of a surface of half-width `half_width` (the radius in 3D) varies
+/// when the source is at `height` above its centre: `(I_centre - I_rim) / ((I_centre + I_rim)/2)`,
+/// the variation relative to the mean of the brightest and dimmest points (the primary reading
+/// of thesis 1.3's "won't vary by more than about 16%"; `docs/conventions.md`).
+pub fn paraxial_variation(half_width: f64, height: f64, dimension: usize) -> f64 {
+    let (c, r) = (
+        illumination(0.0, height, dimension),
+        illumination(half_width, height, dimension),
+    );
+    (c - r) / ((c + r) / 2.0)
+}
+
+/// The source height, in surface widths, at which [`paraxial_variation`] equals `target`
+/// (`0 < target < 2`): bisection on the decreasing variation, to `1e-12` relative.
+pub fn height_for_variation(target: f64, dimension: usize) -> f64 {
+    let (mut lo, mut hi) = (1e-6f64, 1e6f64);
+    for _ in 0..200 {
+        let mid = (lo * hi).sqrt();
+        if paraxial_variation(0.5, mid, dimension) > target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if hi / lo - 1.0 < 1e-12 {
+            break;
+        }
+    }
+    (lo * hi).sqrt()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    // The 3 m / 2 m example by hand: rim over centre is (9/10)^1.5 = 0.853815, so the variation
+    // is (1 - 0.853815) / ((1 + 0.853815)/2) = 0.15772. Flatland, width 20 at 30: rim over
+    // centre 900/1000, variation 0.1/0.95.
+    #[test]
+    fn paraxial_variations_by_hand() {
+        let r = 0.9f64.powf(1.5);
+        assert!((paraxial_variation(1.0, 3.0, 2) - (1.0 - r) / ((1.0 + r) / 2.0)).abs() < 1e-14);
+        assert!((paraxial_variation(10.0, 30.0, 1) - 0.1 / 0.95).abs() < 1e-14);
+        let h = height_for_variation(paraxial_variation(1.0, 3.0, 2), 2);
+        assert!((h - 1.5).abs() < 1e-9, "{h}");
+    }
 
     #[test]
     fn halfway_pixel_pairs_hit_one_cell_each() {

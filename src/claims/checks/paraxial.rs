@@ -181,3 +181,59 @@ impl Check for Paraxial16pct {
 }
 
 super::display_by_name!(Reference);
+
+/// Checker for `paraxial-consistent` (thesis 1.3, Fig 1-6, and 3.15): do the three statements of
+/// where the paraxial approximation becomes reasonable agree?
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParaxialConsistent {
+    /// Fig 1-6: `[dimension, surface width, source distance]`.
+    figure: [f64; 3],
+    /// The 3 m / 2 m example: `[dimension, surface width, source distance]`.
+    example: [f64; 3],
+    /// The rule of 3.15: distance over width.
+    rule_ratio: f64,
+}
+
+impl Check for ParaxialConsistent {
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        use crate::sim::geometry::{height_for_variation, paraxial_variation};
+        let v = |s: &[f64; 3]| paraxial_variation(s[1] / 2.0, s[2], s[0] as usize);
+        let (fig, ex) = (v(&self.figure), v(&self.example));
+        // The rule in the dimension of each example, on a unit width.
+        let rule_fig = paraxial_variation(0.5, self.rule_ratio, self.figure[0] as usize);
+        let rule_ex = paraxial_variation(0.5, self.rule_ratio, self.example[0] as usize);
+        let world = |d: f64| if d as usize == 1 { "flatland" } else { "3D" };
+        let ev = vec![
+            format!("Fig 1-6 ({}, width {}, source at {}): the brightness varies by {:.2}% of its mean", world(self.figure[0]), self.figure[1], self.figure[2], 100.0 * fig),
+            format!("the example ({}, width {}, source at {}): {:.2}%", world(self.example[0]), self.example[1], self.example[2], 100.0 * ex),
+            format!("the rule (distance {} widths): {:.2}% in flatland, {:.2}% in 3D", self.rule_ratio, 100.0 * paraxial_variation(0.5, self.rule_ratio, 1), 100.0 * paraxial_variation(0.5, self.rule_ratio, 2)),
+            format!(
+                "the distance (in widths) for a 16% variation: {:.3} in flatland, {:.3} in 3D; for 10%: {:.3} and {:.3}",
+                height_for_variation(0.16, 1),
+                height_for_variation(0.16, 2),
+                height_for_variation(0.10, 1),
+                height_for_variation(0.10, 2)
+            ),
+        ];
+        let consistent = rule_fig <= fig && rule_ex <= ex;
+        let s = format!(
+            "the rule of 3.15 (distance {} widths) accepts a variation of {:.2}% in the figure's dimension and {:.2}% in the example's, against {:.2}% at Fig 1-6's 'reasonable' distance and {:.2}% in the 3 m / 2 m example: {}",
+            self.rule_ratio,
+            100.0 * rule_fig,
+            100.0 * rule_ex,
+            100.0 * fig,
+            100.0 * ex,
+            if consistent { "the rule is the stricter, so the three agree" } else { "the rule is laxer than an example it should cover" }
+        );
+        Ok(Outcome::new(
+            if consistent {
+                Verdict::Supported
+            } else {
+                Verdict::Refuted
+            },
+            s,
+        )
+        .with_evidence(ev))
+    }
+}
