@@ -92,6 +92,7 @@ pub fn checkers() -> Vec<Entry> {
         entry::<design::HighSnrFlat>("high_snr_flat"),
         entry::<discretisation::NonbinaryEntries>("nonbinary_entries"),
         entry::<paraxial::ParaxialConsistent>("paraxial_consistent"),
+        entry::<info::PstarLowSnr>("pstar_low_snr"),
     ]
 }
 

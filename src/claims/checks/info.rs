@@ -1146,3 +1146,73 @@ impl Check for PriorResolution {
         Ok(o.with_evidence(ev))
     }
 }
+
+/// Checker for `pstar-low-snr` (thesis 3.7.2, Remark 1, lines 2259-2263): at very low SNR, with
+/// the noise not from the scene, letting in more light is better, through the scene's total
+/// intensity (the DC term, which the limit (3.15) drops).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PstarLowSnr {
+    ns: Vec<u64>,
+    thetas: Vec<f64>,
+    w: f64,
+    js: Vec<f64>,
+    normalisation: Normalisation,
+    /// How far above the limit's p* counts as letting in more light.
+    margin: f64,
+}
+
+impl Check for PstarLowSnr {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        self.ns
+            .iter()
+            .try_for_each(|&n| crate::claims::params::in_range("ns", n, 4, 1 << 16))
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        let mut ev = vec![];
+        let mut rows = vec![];
+        for &j in &self.js {
+            let limit = pstar(self.w, j)?;
+            for &n in &self.ns {
+                let ps: Vec<f64> = self
+                    .thetas
+                    .iter()
+                    .map(|&theta| {
+                        onoff_pstar_finite(
+                            n as usize,
+                            &Model::new(theta, Noise::new(self.w, j)?, Prior::Iid, self.normalisation)?,
+                        )
+                    })
+                    .collect::<Result<_, crate::info::InfoError>>()?;
+                // The largest theta of the grid at which p* is still above the limit's by the margin.
+                let above = self
+                    .thetas
+                    .iter()
+                    .zip(&ps)
+                    .filter(|(_, &p)| p > limit + self.margin)
+                    .map(|(&t, _)| t)
+                    .fold(f64::NAN, f64::max);
+                ev.push(format!(
+                    "J = {j}, n = {n}: (3.15) gives p* = {limit:.4}; finite-n p* over theta {:?}: {}",
+                    self.thetas,
+                    fmt_vals(&ps, 4)
+                ));
+                rows.push((j, n, limit, ps[0], *ps.last().unwrap_or(&f64::NAN), above));
+            }
+        }
+        let more_light = rows.iter().all(|r| r.3 > r.2 + self.margin);
+        let settles = rows.iter().all(|r| (r.4 - r.2).abs() <= self.margin);
+        let s = rows
+            .iter()
+            .map(|r| format!("J = {}, n = {}: p* = {:.3} at theta = {:e} against (3.15)'s {:.3}, above it up to theta = {:e}, {:.3} at theta = {:e}", r.0, r.1, r.3, self.thetas[0], r.2, r.5, r.4, self.thetas[self.thetas.len() - 1]))
+            .collect::<Vec<_>>()
+            .join("; ");
+        let v = if more_light && settles {
+            Verdict::Holds
+        } else {
+            Verdict::Refuted
+        };
+        Ok(Outcome::new(v, s).with_evidence(ev))
+    }
+}
