@@ -93,6 +93,7 @@ pub fn checkers() -> Vec<Entry> {
         entry::<discretisation::NonbinaryEntries>("nonbinary_entries"),
         entry::<paraxial::ParaxialConsistent>("paraxial_consistent"),
         entry::<info::PstarLowSnr>("pstar_low_snr"),
+        entry::<design::PinholeShrinks>("pinhole_shrinks"),
     ]
 }
 

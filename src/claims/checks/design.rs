@@ -917,3 +917,89 @@ impl Check for HighSnrFlat {
         Ok(o.with_evidence(ev))
     }
 }
+
+/// Checker for `pinhole-shrinks` (thesis 3.13, lines 3058-3060): a higher SNR makes the optimal
+/// pinhole smaller, a lower one larger.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PinholeShrinks {
+    n: u64,
+    snrs: Vec<f64>,
+    betas: Vec<f64>,
+    w: f64,
+    j: f64,
+    normalisation: Normalisation,
+    exponent: DecayExponent,
+    z: DecayNormaliser,
+}
+
+impl Check for PinholeShrinks {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        crate::claims::params::in_range("n", self.n, 4, 4096)
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        let n = self.n as usize;
+        let mut ev = vec![];
+        let mut rising = vec![];
+        let mut ends = vec![];
+        for &beta in &self.betas {
+            let r: Vec<f64> = self
+                .snrs
+                .iter()
+                .map(|&theta| {
+                    let m = Model::new(
+                        theta,
+                        Noise::new(self.w, self.j)?,
+                        Prior::exp_decay(beta, self.exponent, self.z)?,
+                        self.normalisation,
+                    )?;
+                    Ok(optimal_box(n, &m)?.0 as f64 / n as f64)
+                })
+                .collect::<Result<_, ClaimError>>()?;
+            let ups: Vec<f64> = self
+                .snrs
+                .windows(2)
+                .zip(r.windows(2))
+                .filter(|(_, w)| w[1] > w[0])
+                .map(|(t, _)| t[1])
+                .collect();
+            ev.push(format!(
+                "beta = {beta}: optimal width r* = m/n over theta {:?}: {}",
+                self.snrs,
+                fmt_vals(&r, 4)
+            ));
+            let narrowest = r.iter().cloned().fold(f64::INFINITY, f64::min);
+            ends.push(format!(
+                "beta = {beta}: r* {:.3} at theta = {:e}, narrowest {narrowest:.3}, {:.3} at theta = {:e} (the opaque part 1 - r*: {:.3} at the top)",
+                r[0],
+                self.snrs[0],
+                r[r.len() - 1],
+                self.snrs[self.snrs.len() - 1],
+                1.0 - r[r.len() - 1]
+            ));
+            if !ups.is_empty() || r[r.len() - 1] >= r[0] {
+                rising.push(format!("beta = {beta} (rises at theta = {ups:?})"));
+            }
+        }
+        let o = if rising.is_empty() {
+            Outcome::new(
+                Verdict::Holds,
+                format!(
+                    "at every beta the optimal pinhole narrows as the SNR grows, never widening along the grid: {}",
+                    ends.join("; ")
+                ),
+            )
+        } else {
+            Outcome::new(
+                Verdict::Refuted,
+                format!(
+                    "the optimal pinhole does not narrow steadily with SNR at {}; {}",
+                    rising.join(", "),
+                    ends.join("; ")
+                ),
+            )
+        };
+        Ok(o.with_evidence(ev))
+    }
+}
