@@ -94,6 +94,7 @@ pub fn checkers() -> Vec<Entry> {
         entry::<paraxial::ParaxialConsistent>("paraxial_consistent"),
         entry::<info::PstarLowSnr>("pstar_low_snr"),
         entry::<design::PinholeShrinks>("pinhole_shrinks"),
+        entry::<geometry::NearFieldProduct>("near_field_product"),
     ]
 }
 

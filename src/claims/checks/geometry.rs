@@ -1115,3 +1115,129 @@ mod tests {
         assert!(declared_noise(0.0, 0.0).is_err());
     }
 }
+
+/// Whether "no better than either" compares with both single effects or with the better one.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum Either {
+    /// No better than each of the two: `MI(F o O) <= min(MI(F), MI(O))`.
+    Both,
+    /// No better than the better of the two: `MI(F o O) <= max(MI(F), MI(O))`.
+    Better,
+}
+
+/// Checker for `near-field-product` (thesis 3.12, lines 3008-3013): occlusion and near-field
+/// falloff together (their elementwise product) are no better than either alone.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NearFieldProduct {
+    n: u64,
+    distances: Vec<f64>,
+    thetas: Vec<f64>,
+    beta: f64,
+    w: f64,
+    j: f64,
+    either: Either,
+    /// MIs within this (relative) are equal.
+    tie: f64,
+}
+
+impl Check for NearFieldProduct {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        crate::claims::params::in_range("n", self.n, 2, 7)
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        let n = self.n as usize;
+        let m = 2 * n - 1;
+        let noise = declared_noise(self.w, self.j)?;
+        let mi = |cells: &[f64], d: Option<f64>, theta: f64| -> Result<f64, ClaimError> {
+            let occ = Occluder::line(cells.to_vec(), n, false).map_err(ce)?;
+            let a = Recipe::PointSampled {
+                n,
+                depth: 0.5,
+                falloff_distance: d,
+            }
+            .build(&occ)
+            .map_err(ce)?;
+            Setting {
+                n,
+                theta,
+                beta: Some(self.beta),
+                noise,
+            }
+            .mi(&a, mean(cells))
+        };
+        let open = vec![1.0; m];
+        let (mut checked, mut better) = (0u64, vec![]);
+        let mut ev = vec![];
+        let mut per_distance = vec![];
+        for &d in &self.distances {
+            let mut largest = f64::NEG_INFINITY;
+            for &theta in &self.thetas {
+                let f_alone = mi(&open, Some(d), theta)?;
+                // Every occluder with at least one opaque and one open cell (the open aperture is
+                // the near field alone).
+                let rows: Vec<(u64, f64, f64)> = (1u64..(1 << m) - 1)
+                    .into_par_iter()
+                    .map(|b| {
+                        let cells: Vec<f64> = (0..m).map(|c| ((b >> c) & 1) as f64).collect();
+                        Ok((b, mi(&cells, Some(d), theta)?, mi(&cells, None, theta)?))
+                    })
+                    .collect::<Result<_, ClaimError>>()?;
+                let beats = |&(_, both, o): &(u64, f64, f64)| {
+                    let bound = match self.either {
+                        Either::Both => f_alone.min(o),
+                        Either::Better => f_alone.max(o),
+                    };
+                    both > bound * (1.0 + self.tie) + self.tie
+                };
+                let wins: Vec<&(u64, f64, f64)> = rows.iter().filter(|r| beats(r)).collect();
+                checked += rows.len() as u64;
+                ev.push(format!(
+                    "D = {d}, theta = {theta:e}: open aperture with falloff {f_alone:.4} bits; {} of {} occluders do better with both effects than {}",
+                    wins.len(),
+                    rows.len(),
+                    match self.either { Either::Both => "each effect alone", Either::Better => "the better effect alone" }
+                ));
+                let bound = |o: f64| match self.either {
+                    Either::Both => f_alone.min(o),
+                    Either::Better => f_alone.max(o),
+                };
+                largest = rows.iter().map(|r| r.1 - bound(r.2)).fold(largest, f64::max);
+                if let Some(w) = wins
+                    .iter()
+                    .max_by(|a, b| (a.1 - bound(a.2)).total_cmp(&(b.1 - bound(b.2))))
+                {
+                    better.push((
+                        w.1 - bound(w.2),
+                        format!(
+                            "D = {d}, theta = {theta:e}: occluder {:0m$b}: both {:.4} bits, {:.2e} bits above the bound (occlusion alone {:.4}, falloff alone {f_alone:.4})",
+                            w.0,
+                            w.1,
+                            w.1 - bound(w.2),
+                            w.2
+                        ),
+                    ));
+                }
+            }
+            per_distance.push(format!("D = {d}: {largest:+.2e} bits"));
+        }
+        let o = if better.is_empty() {
+            Outcome::new(Verdict::Holds, format!("over all {checked} (occluder, D, theta) cases at n = {n}, occlusion and falloff together never beat {}", match self.either { Either::Both => "either effect alone", Either::Better => "the better effect alone" }))
+        } else {
+            better.sort_by(|a, b| b.0.total_cmp(&a.0));
+            Outcome::new(
+                Verdict::Refuted,
+                format!(
+                    "together the two effects can do better, in {} of the {} (D, theta) settings; the largest MI above the bound per distance: {}; the largest cases: {}",
+                    better.len(),
+                    self.distances.len() * self.thetas.len(),
+                    per_distance.join(", "),
+                    better.iter().take(3).map(|b| b.1.clone()).collect::<Vec<_>>().join("; ")
+                ),
+            )
+        };
+        Ok(o.with_evidence(ev))
+    }
+}
