@@ -95,6 +95,7 @@ pub fn checkers() -> Vec<Entry> {
         entry::<info::PstarLowSnr>("pstar_low_snr"),
         entry::<design::PinholeShrinks>("pinhole_shrinks"),
         entry::<geometry::NearFieldProduct>("near_field_product"),
+        entry::<design::BoxSpectrum>("box_spectrum"),
     ]
 }
 

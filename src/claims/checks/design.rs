@@ -1003,3 +1003,48 @@ impl Check for PinholeShrinks {
         Ok(o.with_evidence(ev))
     }
 }
+
+/// Checker for `box-spectrum` (thesis 3.13, lines 3129-3161): the spectrum of the circulant
+/// pinhole, `|lambda_j|^2 = sin^2(pi j r) / sin^2(pi j / n)` with `r = m/n` its open fraction.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoxSpectrum {
+    max_n: u64,
+    /// Agreement asked, relative to the DC term `m^2`.
+    tolerance: f64,
+}
+
+impl Check for BoxSpectrum {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        crate::claims::params::in_range("max_n", self.max_n, 2, 1024)
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        use crate::info::apertures::box_power_spectrum;
+        use crate::info::mi::power_spectrum;
+        let (mut worst, mut at, mut cases) = (0.0f64, (0, 0), 0u64);
+        for n in 2..=self.max_n as usize {
+            for m in 1..=n {
+                let fft = power_spectrum(&box_aperture(n, m)?);
+                let formula = box_power_spectrum(n, m);
+                let e = fft.iter().zip(&formula).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / (m * m) as f64;
+                cases += 1;
+                if e > worst {
+                    (worst, at) = (e, (n, m));
+                }
+            }
+        }
+        let s = format!(
+            "the FFT of every circulant box (n = 2..{}, every width m, {cases} boxes) matches sin^2(pi j m/n) / sin^2(pi j/n) (and m^2 at j = 0) to {worst:.1e} of m^2 (worst at n = {}, m = {})",
+            self.max_n, at.0, at.1
+        );
+        Ok(Outcome::new(
+            if worst <= self.tolerance {
+                Verdict::Holds
+            } else {
+                Verdict::Refuted
+            },
+            s,
+        ))
+    }
+}
