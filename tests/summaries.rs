@@ -113,3 +113,18 @@ fn constant_ranking_counts_the_nonsingular_finite_masks() {
         o.summary
     );
 }
+
+#[test]
+fn an_odd_alphabet_that_would_truncate_the_chirp_is_refused() {
+    // The quadratic's exponents live on the 2n-th roots: on the n-th roots (factor 1) or any odd
+    // multiple they would be truncated, a silently wrong sequence.
+    for factor in [1, 3] {
+        let t: toml::Table = toml::from_str(&format!("lengths = [3]\nalphabet_factor = {factor}\n")).unwrap();
+        let e = (lookup("quadratic_optimal").unwrap().validate)(&t)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("alphabet_factor"), "{e}");
+    }
+    let t: toml::Table = toml::from_str("lengths = [3]\nalphabet_factor = 2\n").unwrap();
+    assert!((lookup("quadratic_optimal").unwrap().validate)(&t).is_ok());
+}

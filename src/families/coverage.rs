@@ -30,6 +30,21 @@ pub struct CoverageRow {
     pub widest_gap: (u64, u64),
 }
 
+/// The distance from `n` to the nearest of the sorted lengths `lens` and that length (the lower
+/// one on a tie; `(n, 0)` when there are none), with the neighbours below and above.
+fn nearest(lens: &[u64], n: u64) -> (u64, u64, Option<u64>, Option<u64>) {
+    let i = lens.partition_point(|&m| m < n);
+    let below = i.checked_sub(1).map(|k| lens[k]);
+    let above = lens.get(i).copied();
+    let (d, m) = match (below, above) {
+        (Some(a), Some(b)) if n - a <= b - n => (n - a, a),
+        (_, Some(b)) => (b - n, b),
+        (Some(a), None) => (n - a, a),
+        (None, None) => (n, 0),
+    };
+    (d, m, below, above)
+}
+
 /// The coverage of each range by `family`'s admissible lengths (ranges within `[1, 10^8)`).
 pub fn coverage(family: Family, ranges: &[(u64, u64)]) -> Vec<CoverageRow> {
     let top = ranges.iter().map(|r| r.1).max().unwrap_or(1);
@@ -42,15 +57,7 @@ pub fn coverage(family: Family, ranges: &[(u64, u64)]) -> Vec<CoverageRow> {
             let mut worst: Option<(u64, u64, u64)> = None;
             let mut widest = (0, 0);
             for n in from.max(1)..to {
-                let i = lens.partition_point(|&m| m < n);
-                let below = i.checked_sub(1).map(|k| lens[k]);
-                let above = lens.get(i).copied();
-                let (d, m) = match (below, above) {
-                    (Some(a), Some(b)) if n - a <= b - n => (n - a, a),
-                    (_, Some(b)) => (b - n, b),
-                    (Some(a), None) => (n - a, a),
-                    (None, None) => (n, 0),
-                };
+                let (d, m, below, above) = nearest(&lens, n);
                 // d / n > wd / wn, in integers.
                 if worst.is_none_or(|(wn, wd, _)| (d as u128) * (wn as u128) > (wd as u128) * (n as u128)) {
                     worst = Some((n, d, m));
@@ -81,19 +88,8 @@ pub fn coverage(family: Family, ranges: &[(u64, u64)]) -> Vec<CoverageRow> {
 pub fn within_from(family: Family, tolerance: f64, top: u64) -> (u64, Option<u64>) {
     let lens = family.admissible_below(top.saturating_mul(2).max(16));
     let mut last_far = None;
-    let mut i = 0;
     for n in 1..top {
-        while i < lens.len() && lens[i] < n {
-            i += 1;
-        }
-        let below = i.checked_sub(1).map(|k| n - lens[k]);
-        let above = lens.get(i).map(|&m| m - n);
-        let d = match (below, above) {
-            (Some(a), Some(b)) => a.min(b),
-            (Some(a), None) => a,
-            (None, Some(b)) => b,
-            (None, None) => n,
-        };
+        let d = nearest(&lens, n).0;
         if d as f64 > tolerance * n as f64 {
             last_far = Some(n);
         }

@@ -1185,13 +1185,11 @@ impl Check for NearFieldProduct {
                         Ok((b, mi(&cells, Some(d), theta)?, mi(&cells, None, theta)?))
                     })
                     .collect::<Result<_, ClaimError>>()?;
-                let beats = |&(_, both, o): &(u64, f64, f64)| {
-                    let bound = match self.either {
-                        Either::Both => f_alone.min(o),
-                        Either::Better => f_alone.max(o),
-                    };
-                    both > bound * (1.0 + self.tie) + self.tie
+                let bound = |o: f64| match self.either {
+                    Either::Both => f_alone.min(o),
+                    Either::Better => f_alone.max(o),
                 };
+                let beats = |&(_, both, o): &(u64, f64, f64)| both > bound(o) * (1.0 + self.tie) + self.tie;
                 let wins: Vec<&(u64, f64, f64)> = rows.iter().filter(|r| beats(r)).collect();
                 checked += rows.len() as u64;
                 ev.push(format!(
@@ -1200,10 +1198,6 @@ impl Check for NearFieldProduct {
                     rows.len(),
                     match self.either { Either::Both => "each effect alone", Either::Better => "the better effect alone" }
                 ));
-                let bound = |o: f64| match self.either {
-                    Either::Both => f_alone.min(o),
-                    Either::Better => f_alone.max(o),
-                };
                 largest = rows.iter().map(|r| r.1 - bound(r.2)).fold(largest, f64::max);
                 if let Some(w) = wins
                     .iter()

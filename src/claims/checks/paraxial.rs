@@ -193,6 +193,8 @@ pub struct ParaxialConsistent {
     example: [f64; 3],
     /// The rule of 3.15: distance over width.
     rule_ratio: f64,
+    /// Variations whose source distance (in widths) is reported in both dimensions.
+    reported_variations: Vec<f64>,
 }
 
 impl Check for ParaxialConsistent {
@@ -205,15 +207,38 @@ impl Check for ParaxialConsistent {
         let rule_ex = paraxial_variation(0.5, self.rule_ratio, self.example[0] as usize);
         let world = |d: f64| if d as usize == 1 { "flatland" } else { "3D" };
         let ev = vec![
-            format!("Fig 1-6 ({}, width {}, source at {}): the brightness varies by {:.2}% of its mean", world(self.figure[0]), self.figure[1], self.figure[2], 100.0 * fig),
-            format!("the example ({}, width {}, source at {}): {:.2}%", world(self.example[0]), self.example[1], self.example[2], 100.0 * ex),
-            format!("the rule (distance {} widths): {:.2}% in flatland, {:.2}% in 3D", self.rule_ratio, 100.0 * paraxial_variation(0.5, self.rule_ratio, 1), 100.0 * paraxial_variation(0.5, self.rule_ratio, 2)),
             format!(
-                "the distance (in widths) for a 16% variation: {:.3} in flatland, {:.3} in 3D; for 10%: {:.3} and {:.3}",
-                height_for_variation(0.16, 1),
-                height_for_variation(0.16, 2),
-                height_for_variation(0.10, 1),
-                height_for_variation(0.10, 2)
+                "Fig 1-6 ({}, width {}, source at {}): the brightness varies by {:.2}% of its mean",
+                world(self.figure[0]),
+                self.figure[1],
+                self.figure[2],
+                100.0 * fig
+            ),
+            format!(
+                "the example ({}, width {}, source at {}): {:.2}%",
+                world(self.example[0]),
+                self.example[1],
+                self.example[2],
+                100.0 * ex
+            ),
+            format!(
+                "the rule (distance {} widths): {:.2}% in flatland, {:.2}% in 3D",
+                self.rule_ratio,
+                100.0 * paraxial_variation(0.5, self.rule_ratio, 1),
+                100.0 * paraxial_variation(0.5, self.rule_ratio, 2)
+            ),
+            format!(
+                "the distance (in widths) for a given variation (flatland, 3D): {}",
+                self.reported_variations
+                    .iter()
+                    .map(|&v| format!(
+                        "{}%: {:.3}, {:.3}",
+                        100.0 * v,
+                        height_for_variation(v, 1),
+                        height_for_variation(v, 2)
+                    ))
+                    .collect::<Vec<_>>()
+                    .join("; ")
             ),
         ];
         let consistent = rule_fig <= fig && rule_ex <= ex;

@@ -142,7 +142,15 @@ impl Check for QuadraticOptimal {
         self.lengths
             .iter()
             .try_for_each(|&n| crate::claims::params::in_range("lengths", n, 2, 9))?;
-        crate::claims::params::in_range("alphabet_factor", self.alphabet_factor, 1, 4)
+        crate::claims::params::in_range("alphabet_factor", self.alphabet_factor, 2, 4)?;
+        // The chirp lives on the 2n-th roots: an odd factor would truncate its exponents.
+        if self.alphabet_factor % 2 != 0 {
+            return Err(crate::claims::params::out_of_range(
+                "alphabet_factor",
+                "must be even (2 or 4): the quadratic's exponents are in the 2n-th roots of unity",
+            ));
+        }
+        Ok(())
     }
 
     fn run(&self) -> Result<Outcome, ClaimError> {
