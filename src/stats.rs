@@ -40,6 +40,27 @@ pub fn golden_max<E>(mut f: impl FnMut(f64) -> Result<f64, E>, lo: f64, hi: f64,
     Ok(0.5 * (lo + hi))
 }
 
+/// The root of `f` on `[lo, hi]` (`0 < lo < hi`) by bisection in `log x`, `steps` halvings (the
+/// root to a relative `(hi/lo)^(2^-steps)`); `None` when `f(lo)` and `f(hi)` have the same sign.
+/// A sign change inside the bracket is all it needs (`f` need not be monotone; with several roots
+/// it finds one).
+pub fn log_bisect<E>(f: impl Fn(f64) -> Result<f64, E>, lo: f64, hi: f64, steps: usize) -> Result<Option<f64>, E> {
+    let (fa, fc) = (f(lo)?, f(hi)?);
+    if fa.signum() == fc.signum() {
+        return Ok(None);
+    }
+    let (mut a, mut c) = (lo.ln(), hi.ln());
+    for _ in 0..steps {
+        let m = 0.5 * (a + c);
+        if f(m.exp())?.signum() == fa.signum() {
+            a = m;
+        } else {
+            c = m;
+        }
+    }
+    Ok(Some((0.5 * (a + c)).exp()))
+}
+
 /// Ranks of `v`, 1-based, ties given their average rank.
 pub fn ranks(v: &[f64]) -> Vec<f64> {
     let mut idx: Vec<usize> = (0..v.len()).collect();

@@ -128,3 +128,65 @@ fn an_odd_alphabet_that_would_truncate_the_chirp_is_refused() {
     let t: toml::Table = toml::from_str("lengths = [3]\nalphabet_factor = 2\n").unwrap();
     assert!((lookup("quadratic_optimal").unwrap().validate)(&t).is_ok());
 }
+
+#[test]
+fn dmbc_rows_count_the_matrices_and_name_the_orders_that_fail() {
+    // Below 40: Paley (with and without 0) at 3, 7, 11, 19, 23, 31; twin primes at 15 = 3 * 5
+    // and 35 = 5 * 7 (with complements); Singer at 3, 7, 15, 31. 6 + 6 + 2 + 2 + 4 = 20 matrices.
+    let o = run(
+        "dmbc_rows_equidistant",
+        "dmbcs = \"hadamard-attaining\"\nfamilies = [\"paley-zero\", \"paley\", \"twin-prime-complement\", \"twin-prime\", \"singer\"]\nbelow = 40\norders = [3, 8]\n",
+    );
+    assert_eq!(o.verdict, Verdict::Holds, "{}", o.summary);
+    assert!(
+        o.summary.contains("all 20 transfer matrices") && o.summary.contains("up to n = 35"),
+        "{}",
+        o.summary
+    );
+    // Orders 3..=8: only 3 and 7 are 3 mod 4 with a difference set; (n+1)/2 is not even an
+    // integer at the even orders.
+    let e = run(
+        "dmbc_rows_equidistant",
+        "dmbcs = \"every-order\"\nfamilies = [\"paley\"]\nbelow = 40\norders = [3, 8]\n",
+    );
+    assert_eq!(e.verdict, Verdict::Refuted);
+    assert!(
+        e.summary.contains("4 of 6 transfer matrices") && e.summary.contains("only at n = [3, 7]"),
+        "{}",
+        e.summary
+    );
+}
+
+#[test]
+fn glass_frame_count_names_the_inert_end_elements() {
+    // n = 2: three elements; the end ones are crossed only by the straight rays (pixel 0 to 0,
+    // 1 to 1), so 2^3 frames give 2^1 glass matrices; the 8 occluders are all different.
+    let o = run(
+        "glass_frame_count",
+        "ns = [2]\nthicknesses = [0.5]\nindices = [1.5]\nwidth = 1.0\ndistance = 1.0\n",
+    );
+    assert_eq!(o.verdict, Verdict::HoldsCorrected, "{}", o.summary);
+    assert!(
+        o.summary.contains("1 of 1 settings") && o.summary.contains("1/4 as many") && o.summary.contains("[0, 2] of 3"),
+        "{}",
+        o.summary
+    );
+}
+
+#[test]
+fn focal_points_count_tilted_and_parallel_edges() {
+    // 8 edges, every fourth parallel: edges 3 and 7, so 6 tilted; 3 lights each.
+    let o = run(
+        "focal_points",
+        "edges = 8\nlights = 3\nbound = 50\ndenominator = 3\nseed = 1\nheight = 2\nslope_denominators = [1, 5]\n",
+    );
+    assert_eq!(o.verdict, Verdict::Holds, "{}", o.summary);
+    assert!(
+        o.summary.contains("all 18 shadows of 6 tilted edges")
+            && o.summary.contains("all 6 shadows of 2 parallel edges"),
+        "{}",
+        o.summary
+    );
+    // Rising 1 in d from height 2 meets the floor 2d away.
+    assert!(o.summary.contains("distance 2, 10 for d = [1, 5]"), "{}", o.summary);
+}

@@ -26,6 +26,13 @@ pub fn cells_of(bits: u64, n: usize) -> Vec<f64> {
     (0..n).map(|k| ((bits >> k) & 1) as f64).collect()
 }
 
+/// Whether the mask `bits` of length `n` is spectrally flat: a cyclic difference set, decided
+/// exactly from its periodic autocorrelation (`exact::diffset`).
+pub fn is_flat(bits: u64, n: usize) -> bool {
+    let cells: Vec<u8> = (0..n).map(|k| ((bits >> k) & 1) as u8).collect();
+    crate::exact::diffset::flatness_1d(&cells).difference_set.is_some()
+}
+
 /// Score every nonzero 0/1 circulant of length `n` under `model(theta)` at each `theta`
 /// (exposure `t` for the MSE).
 pub fn best_circulants(
@@ -67,6 +74,38 @@ pub fn best_circulants(
         .collect()
 }
 
+/// The SNR at which the Paley mask (with 0, weight `(n+1)/2`, spectrally flat) and the open mask
+/// (every cell 1) have equal MI at the prime `n = 3 mod 4` under `model(theta)`, by bisection in
+/// `log theta` on `[lo, hi]` (60 halvings). Below it the open mask, which passes only the scene's
+/// total, has the larger MI (thesis 3.7.1: the flat pattern's optimality "without considering
+/// the signal strength"). `None` when the difference keeps one sign on the bracket.
+pub fn flat_open_crossover(
+    n: usize,
+    model: &dyn Fn(f64) -> Result<Model, InfoError>,
+    lo: f64,
+    hi: f64,
+) -> Result<Option<f64>, InfoError> {
+    if crate::families::residue::paley_condition(n as u64).is_none() {
+        return Err(InfoError::Size(format!(
+            "n = {n}: the Paley mask needs a prime n = 3 mod 4"
+        )));
+    }
+    let flat: Vec<f64> = crate::families::residue::paley(n as u64, true)
+        .iter()
+        .map(|&b| b as f64)
+        .collect();
+    let open = vec![1.0; n];
+    crate::stats::log_bisect(
+        |theta: f64| {
+            let m = model(theta)?;
+            Ok(mi_circulant(&flat, &m)?.mi_bits - mi_circulant(&open, &m)?.mi_bits)
+        },
+        lo,
+        hi,
+        60,
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -84,5 +123,25 @@ mod tests {
         assert_eq!(r[1].mse_best.count_ones(), 2, "{r:?}");
         assert_eq!(r[0].mi_best, 0b111, "{r:?}");
         assert!(best_circulants(25, &[1.0], &model, 1.0).is_err());
+    }
+
+    #[test]
+    fn flat_and_open_cross_where_the_closed_forms_do() {
+        // Total normalisation, J = 0, large n: flat ~ log2(1 + theta/4) + theta/(4 ln 2), open
+        // = log2(1 + theta); they cross where those two are equal.
+        let model = |theta: f64| Model::new(theta, Noise::new(1.0, 0.0)?, Prior::Iid, Normalisation::Total);
+        let g = flat_open_crossover(10007, &model, 1e-3, 1e3).unwrap().unwrap();
+        let h = |t: f64| (1.0 + t / 4.0).log2() + t / (4.0 * std::f64::consts::LN_2) - (1.0 + t).log2();
+        let (mut a, mut c) = (0.01f64, 100.0f64);
+        for _ in 0..100 {
+            let m = (a * c).sqrt();
+            if h(m) < 0.0 {
+                a = m
+            } else {
+                c = m
+            }
+        }
+        assert!((g - a).abs() < 2e-3 * a, "{g} against {a}");
+        assert!(flat_open_crossover(12, &model, 1e-3, 1e3).is_err());
     }
 }

@@ -111,6 +111,21 @@ pub fn periodic_autocorrelation(a: &[u8]) -> Vec<u64> {
         .collect()
 }
 
+/// The Hamming distances between the rows of the 0/1 circulant `circ(a)` (thesis 3.2.2, Fig 3-3):
+/// rows `i` and `j` differ exactly as rows `0` and `j - i` do, in
+/// `d(u) = #{t : a_t != a_(t+u mod n)} = 2 (k - R(u))` places, `k` the weight and `R` the periodic
+/// autocorrelation. Returns each distinct distance with the number of shifts `u = 1..n-1` at it,
+/// in increasing order of distance (empty for `n < 2`). Exact in integers.
+pub fn row_distances(a: &[u8]) -> Vec<(u64, usize)> {
+    let r = periodic_autocorrelation(a);
+    let k = r.first().copied().unwrap_or(0);
+    let mut counts = std::collections::BTreeMap::new();
+    for &ru in r.iter().skip(1) {
+        *counts.entry(2 * (k - ru)).or_insert(0usize) += 1;
+    }
+    counts.into_iter().collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -170,5 +185,23 @@ mod tests {
         assert_eq!(cross_correlation(&a, &b, r, c), naive(&a, &b, r, c));
         let row: Vec<u8> = a[..c].to_vec();
         assert_eq!(periodic_autocorrelation(&row), naive(&row, &row, 1, c));
+    }
+
+    #[test]
+    fn row_distances_count_differing_cells_directly() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        for n in [1usize, 2, 3, 7, 12, 31, 64] {
+            let a: Vec<u8> = (0..n).map(|_| rng.random_range(0..2u8)).collect();
+            let mut direct = std::collections::BTreeMap::new();
+            for u in 1..n {
+                let d = (0..n).filter(|&t| a[t] != a[(t + u) % n]).count() as u64;
+                *direct.entry(d).or_insert(0usize) += 1;
+            }
+            assert_eq!(row_distances(&a), direct.into_iter().collect::<Vec<_>>(), "n = {n}");
+        }
+        // The Paley mask of Fig 3-3 (n = 11, 0 included): every pair of rows differs in 6 places.
+        let paley11 = crate::families::residue::paley(11, true);
+        assert_eq!(row_distances(&paley11), vec![(6, 10)]);
     }
 }

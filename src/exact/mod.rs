@@ -15,6 +15,7 @@ pub mod perfect;
 pub mod phase;
 pub mod pm1;
 pub mod rank;
+pub mod shadow;
 pub mod stochastic;
 
 pub use correlation::{cross_correlation, periodic_autocorrelation};

@@ -38,6 +38,31 @@ pub fn flat_total(p: f64, gamma_p: f64) -> f64 {
     (p * p * gamma_p).ln_1p() / LN_2 + p * (1.0 - p) * gamma_p / LN_2
 }
 
+/// Thesis (3.25), reconstructed (the OCR of line 2497 keeps only `n/4`, `log`, `2 sum log` and
+/// `W + J/2`): the large-`n` MI of a spectrally flat mask of odd length `n` under the
+/// exponential-decay prior `d_k = beta^(2k/n)` (`Z = 1`), with `gamma = theta / (W + J/2)`:
+///
+/// - total normalisation (`d_i = theta d_k / n`):
+///   `log2(1 + gamma/4) + 2 sum_{k=1}^{(n-1)/2} log2(1 + gamma beta^(2k/n) / (4n))`;
+/// - per pixel (`d_i = theta d_k`):
+///   `log2(1 + gamma n/4) + 2 sum_{k=1}^{(n-1)/2} log2(1 + gamma beta^(2k/n) / 4)`.
+///
+/// Each is the exact flat-mask MI with the spectrum `|lambda_0|^2 = ((n+1)/2n)^2`,
+/// `|lambda_k|^2 = (n+1)/(4n^2)` and the open fraction `(n+1)/2n` replaced by their large-`n`
+/// forms, so its relative error is `O(1/n)`; summing over `k` recovers (3.20) as `n -> infinity`
+/// in the total normalisation.
+pub fn flat_correlated_large_n(n: usize, gamma: f64, beta: f64, normalisation: super::model::Normalisation) -> f64 {
+    let nf = n as f64;
+    let (dc, ac) = match normalisation {
+        super::model::Normalisation::Total => (gamma / 4.0, gamma / (4.0 * nf)),
+        super::model::Normalisation::PerPixel => (gamma * nf / 4.0, gamma / 4.0),
+    };
+    let sum: f64 = (1..=(n - 1) / 2)
+        .map(|k| (ac * beta.powf(2.0 * k as f64 / nf)).ln_1p())
+        .sum();
+    (dc.ln_1p() + 2.0 * sum) / LN_2
+}
+
 /// Random on-off mask, Bernoulli(`p`), IID scene, per pixel: `E log2(1 + c E)`,
 /// `c = p(1-p) gamma_p`, `E ~ Exp(1)` (the limit law of `|a_hat_k|^2 / (n p(1-p))`).
 pub fn onoff_per_pixel(p: f64, gamma_p: f64) -> f64 {
@@ -75,6 +100,31 @@ pub fn uniform_total(gamma_half: f64) -> f64 {
 pub fn pinhole_total(n: usize, theta: f64, w: f64, j: f64) -> f64 {
     let nf = n as f64;
     nf * (theta / (nf * (nf * w + j))).ln_1p() / LN_2
+}
+
+/// The `n -> infinity` limit of the MI of a circulant box (pinhole) of open fraction `r`, IID
+/// scene, total normalisation (thesis 3.13, lines 3144-3165), with `gamma = theta / (W + rJ)`:
+/// the frequency-`j` term `log2(1 + gamma sin^2(pi j r) / (n^2 sin^2(pi j / n)))` tends to
+/// `log2(1 + gamma sin^2(pi j r) / (pi j)^2)` at each fixed `j` (and to `log2(1 + gamma r^2)`
+/// at `j = 0`), while the terms at `j ~ xn` vanish like `1/n^2`. So the limit is the series
+///
+/// `S = log2(1 + gamma r^2) + 2 sum_{j >= 1} log2(1 + gamma sin^2(pi j r) / (pi j)^2)`,
+///
+/// summed here to `terms` terms. Returns `(S_terms, tail)`: the omitted tail is positive and at
+/// most `2 gamma / (pi^2 ln 2 terms)` (from `log2(1 + x) <= x / ln 2` and `sum_{j > J} 1/j^2 < 1/J`).
+pub fn pinhole_box_series(r: f64, gamma: f64, terms: usize) -> (f64, f64) {
+    use std::f64::consts::PI;
+    let mut sum = 0.0f64;
+    let mut comp = 0.0f64; // Kahan compensation over millions of small terms
+    for j in 1..=terms {
+        let x = PI * j as f64;
+        let t = (gamma * (x * r).sin().powi(2) / (x * x)).ln_1p() - comp;
+        let next = sum + t;
+        comp = (next - sum) - t;
+        sum = next;
+    }
+    let value = ((gamma * r * r).ln_1p() + 2.0 * sum) / LN_2;
+    (value, 2.0 * gamma / (PI * PI * LN_2 * terms as f64))
 }
 
 /// Lens (`A = I`, `p = 1`), IID, total normalisation, per pixel: `log2(1 + theta / (W + J))`.
@@ -235,4 +285,45 @@ pub fn parseval_total(p: f64, theta: f64, noise: &super::model::Noise, prior: &s
 pub fn finite_n_per_pixel(n: usize, p: f64, gamma_p: f64, ac: f64) -> f64 {
     let nf = n as f64;
     ac * (nf - 1.0) / nf + (gamma_p * p * p * nf).ln_1p() / LN_2 / nf
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::info::model::Normalisation;
+
+    #[test]
+    fn the_pinhole_series_is_the_large_n_box_mi() {
+        use crate::info::model::{Model, Noise, Prior};
+        // r = 1/4, gamma = 100: the finite-n MI of the box of n/4 cells approaches the series.
+        let (s, tail) = pinhole_box_series(0.25, 100.0, 1_000_000);
+        assert!(tail < 1e-4);
+        let m = Model::new(100.0, Noise::new(1.0, 0.0).unwrap(), Prior::Iid, Normalisation::Total).unwrap();
+        let a = crate::info::apertures::box_aperture(40_000, 10_000).unwrap();
+        let v = crate::info::mi::mi_circulant(&a, &m).unwrap().mi_bits;
+        assert!((v - s).abs() < 1e-3 * s, "{v} against {s}");
+        // A half-open box kills every even frequency: only the odd terms remain.
+        let (h, _) = pinhole_box_series(0.5, 1.0, 2001);
+        let odd: f64 = (0..=1000)
+            .map(|k| {
+                let x = std::f64::consts::PI * (2 * k + 1) as f64;
+                (1.0 + 1.0 / (x * x)).log2()
+            })
+            .sum();
+        assert!((h - ((1.25f64).log2() + 2.0 * odd)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn eq_3_25_tends_to_eq_3_20_and_its_ac_sum_is_the_integral() {
+        // Total normalisation: 2 sum_k log2(1 + gamma beta^(2k/n) / 4n) -> gamma (1 - beta) /
+        // (4 ln 2 ln(1/beta)), the AC part of (3.20).
+        let (gamma, beta) = (10.0, 0.1);
+        let limit = (gamma / 4.0f64).ln_1p() / LN_2 + gamma * (1.0 - beta) / (4.0 * LN_2 * -beta.ln());
+        let v = flat_correlated_large_n(200_001, gamma, beta, Normalisation::Total);
+        assert!((v - limit).abs() < 1e-4 * limit, "{v} against {limit}");
+        // Per pixel the DC term carries gamma n / 4.
+        let pp = flat_correlated_large_n(3, gamma, beta, Normalisation::PerPixel);
+        let by_hand = ((1.0 + gamma * 3.0 / 4.0).log2()) + 2.0 * (1.0 + gamma * beta.powf(2.0 / 3.0) / 4.0).log2();
+        assert!((pp - by_hand).abs() < 1e-12);
+    }
 }

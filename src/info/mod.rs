@@ -9,6 +9,7 @@
 
 pub mod apertures;
 pub mod dense;
+pub mod estimator;
 pub mod expectation;
 pub mod figures;
 pub mod limits;
@@ -16,6 +17,7 @@ pub mod mi;
 pub mod model;
 pub mod montecarlo;
 pub mod quad;
+pub mod redirect;
 pub mod special;
 pub mod spectrum;
 pub mod toeplitz;

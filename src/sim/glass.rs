@@ -50,6 +50,68 @@ pub fn glass_operator(g: &[bool], n: usize, width: f64, y: f64, t: f64, index: f
     a
 }
 
+/// How many different transfer matrices the `2^(2n - 1)` frames of `2n - 1` elements give, for
+/// glass frames (thickness `t`, index `index`) and for occluding frames in the same near-field
+/// geometry (thesis 3.21: "`2^n` possibilities in both the former and latter case", `n` counting
+/// the frame's elements). Two matrices are the same when every entry agrees to `1e-12` of the
+/// largest entry (so rounding cannot split one matrix into two).
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+pub struct FrameCounts {
+    /// Frames (`2^(2n - 1)`).
+    pub frames: u64,
+    /// Distinct glass transfer matrices.
+    pub glass: u64,
+    /// Distinct occluder transfer matrices.
+    pub occluders: u64,
+    /// Glass elements that change no entry of the matrix when toggled (each ray crosses one
+    /// element, so toggling one element from all-air decides it for every frame).
+    pub inert_glass: Vec<usize>,
+}
+
+/// Count the distinct transfer matrices of every frame (see [`FrameCounts`]); `n <= 8`.
+pub fn distinct_frames(
+    n: usize,
+    width: f64,
+    y: f64,
+    t: f64,
+    index: f64,
+) -> Result<FrameCounts, super::scene::SceneError> {
+    use super::occluder::Occluder;
+    use std::collections::HashSet;
+    if !(2..=8).contains(&n) {
+        return Err(super::scene::SceneError::Key {
+            key: "n".into(),
+            message: format!("{n}: counting every frame takes 2 <= n <= 8 (2^(2n - 1) frames)"),
+        });
+    }
+    let m = 2 * n - 1;
+    let key = |a: &DMatrix<f64>| -> Vec<i64> {
+        let scale = a.amax().max(f64::MIN_POSITIVE);
+        a.iter().map(|x| (x / scale * 1e12).round() as i64).collect()
+    };
+    let (mut glass, mut occ) = (HashSet::new(), HashSet::new());
+    for b in 0u64..1 << m {
+        let g: Vec<bool> = (0..m).map(|c| (b >> c) & 1 == 1).collect();
+        glass.insert(key(&glass_operator(&g, n, width, y, t, index)));
+        let cells: Vec<f64> = g.iter().map(|&x| x as u8 as f64).collect();
+        let o = super::builders::point_sampled(&Occluder::line(cells, n, false)?, 0.5, Some(y / width))?;
+        occ.insert(key(&o));
+    }
+    let air = key(&glass_operator(&vec![false; m], n, width, y, t, index));
+    let inert_glass = (0..m)
+        .filter(|&c| {
+            let g: Vec<bool> = (0..m).map(|k| k == c).collect();
+            key(&glass_operator(&g, n, width, y, t, index)) == air
+        })
+        .collect();
+    Ok(FrameCounts {
+        frames: 1 << m,
+        glass: glass.len() as u64,
+        occluders: occ.len() as u64,
+        inert_glass,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -81,5 +143,15 @@ mod tests {
             assert!((a.column(j).sum() - b.column(j).sum()).abs() < 1e-12);
         }
         assert!((&a - &b).abs().max() > 1e-6);
+    }
+
+    #[test]
+    fn the_end_elements_only_see_normal_rays() {
+        // n = 3: 5 elements; the rays through the end elements go straight across, so glass
+        // there moves nothing and 2^5 frames give 2^3 glass matrices.
+        let c = distinct_frames(3, 1.0, 1.0, 0.5, 1.5).unwrap();
+        assert_eq!((c.frames, c.glass, c.occluders), (32, 8, 32));
+        assert_eq!(c.inert_glass, vec![0, 4]);
+        assert!(distinct_frames(9, 1.0, 1.0, 0.5, 1.5).is_err());
     }
 }

@@ -3,6 +3,7 @@
 
 use crate::claims::params::{in_range, Check};
 use crate::claims::{ClaimError, Outcome, Verdict};
+use crate::maxdet::{search, SearchOptions};
 use crate::sim::builders::{halfway_1d, repeated_once};
 use crate::sim::occluder::Occluder;
 use crate::sim::operator::is_circulant;
@@ -88,5 +89,106 @@ impl Check for CirculantOnce {
             )
         };
         Ok(Outcome::new(v, s))
+    }
+}
+
+/// Which determinant-maximising circulants `dmbc-rows-equidistant` examines.
+#[derive(Deserialize, Clone, Copy, PartialEq, Eq, Debug)]
+#[serde(rename_all = "kebab-case")]
+pub enum DmbcSet {
+    /// The difference-set constructions that attain Hadamard's bound (Paley with 0, as in
+    /// Fig 3-3, and the other families of weight `(n+1)/2`), over every admissible `n`.
+    HadamardAttaining,
+    /// The certifying row of the exhaustive maximum at every order of a range.
+    EveryOrder,
+}
+
+/// One examined matrix: its label, `n` and its distinct row distances with their counts.
+type Rows = (String, u64, Vec<(u64, usize)>);
+
+/// Checker for `dmbc-rows-equidistant` (thesis 3.2.2, Fig 3-3): every pair of rows of the
+/// transfer matrix differs in `(n+1)/2` places.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DmbcRowsEquidistant {
+    dmbcs: DmbcSet,
+    /// Families built at every admissible `n` below `below` (reading `hadamard-attaining`).
+    families: Vec<String>,
+    below: u64,
+    /// Orders searched exhaustively (reading `every-order`).
+    orders: [u64; 2],
+}
+
+impl Check for DmbcRowsEquidistant {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        in_range("below", self.below, 4, 100_000)?;
+        in_range("orders", self.orders[0], 2, self.orders[1])?;
+        in_range("orders", self.orders[1], self.orders[0], 24)
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        use crate::exact::correlation::row_distances;
+        use crate::families::Family;
+        // (label, n, distinct distances with their counts)
+        let mut rows: Vec<Rows> = vec![];
+        match self.dmbcs {
+            DmbcSet::HadamardAttaining => {
+                for name in &self.families {
+                    let f = Family::parse(name)
+                        .ok_or_else(|| ClaimError::Check(format!("families: unknown family {name:?}")))?;
+                    for n in f.admissible_below(self.below) {
+                        let c = f.construct(n).map_err(|e| ClaimError::Check(e.to_string()))?;
+                        rows.push((f.name().to_string(), n, row_distances(&c.seq)));
+                    }
+                }
+            }
+            DmbcSet::EveryOrder => {
+                for n in self.orders[0]..=self.orders[1] {
+                    let r = search(&SearchOptions::new(n as usize), &|_, _| {})?;
+                    let b = r
+                        .best01
+                        .ok_or_else(|| ClaimError::Check(format!("no nonsingular circulant at n = {n}")))?;
+                    rows.push(("maximum".to_string(), n, row_distances(&b.row)));
+                }
+            }
+        }
+        let equidistant = |n: u64, d: &[(u64, usize)]| d.len() == 1 && 2 * d[0].0 == n + 1;
+        let (good, bad): (Vec<_>, Vec<_>) = rows.iter().partition(|(_, n, d)| equidistant(*n, d));
+        let show = |(l, n, d): &&Rows| {
+            format!(
+                "{l} n = {n}: distances {}",
+                d.iter()
+                    .map(|(x, c)| format!("{x} (x{c})"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        };
+        let largest = good.iter().map(|r| r.1).max().unwrap_or(0);
+        let (v, s) = if bad.is_empty() && !good.is_empty() {
+            (
+                Verdict::Holds,
+                format!(
+                    "all {} transfer matrices examined ({}) have every pair of rows differing in exactly (n+1)/2 places, up to n = {largest}",
+                    good.len(),
+                    match self.dmbcs {
+                        DmbcSet::HadamardAttaining => format!("the families {:?} at every admissible n below {}", self.families, self.below),
+                        DmbcSet::EveryOrder => format!("the maxima of every order {}..={}", self.orders[0], self.orders[1]),
+                    }
+                ),
+            )
+        } else {
+            (
+                Verdict::Refuted,
+                format!(
+                    "{} of {} transfer matrices have rows at other distances than (n+1)/2 (orders {:?}); equidistant at (n+1)/2 only at n = {:?}",
+                    bad.len(),
+                    rows.len(),
+                    bad.iter().map(|r| r.1).collect::<Vec<_>>(),
+                    good.iter().map(|r| r.1).collect::<Vec<_>>()
+                ),
+            )
+        };
+        let evidence = bad.iter().chain(good.iter().take(12)).map(show).collect();
+        Ok(Outcome::new(v, s).with_evidence(evidence))
     }
 }

@@ -871,12 +871,9 @@ impl Check for HighSnrFlat {
     }
 
     fn run(&self) -> Result<Outcome, ClaimError> {
-        use crate::design::exhaustive::{best_circulants, cells_of};
+        use crate::design::exhaustive::best_circulants;
         let model = |theta: f64| Model::new(theta, Noise::new(self.w, self.j)?, Prior::Iid, self.normalisation);
-        let flat = |b: u64, n: usize| {
-            let cells: Vec<u8> = cells_of(b, n).iter().map(|&x| x as u8).collect();
-            crate::exact::diffset::flatness_1d(&cells).difference_set.is_some()
-        };
+        let flat = crate::design::exhaustive::is_flat;
         let mut ev = vec![];
         let mut failures = vec![];
         let mut from = vec![];
@@ -1046,5 +1043,96 @@ impl Check for BoxSpectrum {
             },
             s,
         ))
+    }
+}
+
+/// Checker for `sf-optimal-any-snr` (thesis 3.7.1, lines 2119-2125): with ambient noise dominant
+/// (W > J) spectrally flat patterns maximise the MI of an IID scene "without considering the
+/// strength of the signal".
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SfOptimalAnySnr {
+    ns: Vec<u64>,
+    thetas: Vec<f64>,
+    w: f64,
+    /// Shot-noise levels, each below `w`.
+    js: Vec<f64>,
+    normalisation: Normalisation,
+    /// Length at which the flat/open crossover stands for the large-n limit.
+    large_n: u64,
+    bracket: [f64; 2],
+}
+
+impl Check for SfOptimalAnySnr {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        self.ns
+            .iter()
+            .try_for_each(|&n| crate::claims::params::in_range("ns", n, 3, 22))?;
+        if self.js.iter().any(|&j| !(0.0..self.w).contains(&j)) {
+            return Err(out_of_range(
+                "js",
+                format!("each J must satisfy 0 <= J < W = {} (the claim is about W > J)", self.w),
+            ));
+        }
+        crate::claims::params::in_range("large_n", self.large_n, 3, 1_000_003)
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        use crate::design::exhaustive::{best_circulants, flat_open_crossover};
+        let flat = crate::design::exhaustive::is_flat;
+        let mut ev = vec![];
+        let mut lost = vec![];
+        let mut crossovers = vec![];
+        for &j in &self.js {
+            let model = |theta: f64| Model::new(theta, Noise::new(self.w, j)?, Prior::Iid, self.normalisation);
+            for &n in &self.ns {
+                let n = n as usize;
+                let rows = best_circulants(n, &self.thetas, &model, 1.0)?;
+                let not_flat: Vec<_> = rows.iter().filter(|r| !flat(r.mi_best, n)).collect();
+                if let Some(last) = not_flat.last() {
+                    lost.push(format!(
+                        "n = {n}, J = {j}: the MI-best circulant is not flat at theta up to {:e} (at theta = {:e} it has weight {} of {n})",
+                        last.theta,
+                        not_flat[0].theta,
+                        rows.iter().find(|r| r.theta == not_flat[0].theta).map_or(0, |r| r.mi_best.count_ones())
+                    ));
+                }
+                ev.extend(rows.iter().map(|r| {
+                    format!(
+                        "n = {n}, J = {j}, theta = {:e}: MI-best {:0n$b} (weight {}, flat: {})",
+                        r.theta,
+                        r.mi_best,
+                        r.mi_best.count_ones(),
+                        flat(r.mi_best, n)
+                    )
+                }));
+            }
+            let c = flat_open_crossover(self.large_n as usize, &model, self.bracket[0], self.bracket[1])?;
+            ev.push(format!(
+                "n = {}, J = {j}: Paley and open masks {}",
+                self.large_n,
+                c.map_or("do not cross on the bracket".to_string(), |c| format!(
+                    "have equal MI at theta = {c:.4}"
+                ))
+            ));
+            if let Some(c) = c {
+                crossovers.push((j, c));
+            }
+        }
+        let large = crossovers
+            .iter()
+            .map(|(j, c)| format!("J = {j}: theta = {c:.4}"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let o = if lost.is_empty() && crossovers.is_empty() {
+            Outcome::new(Verdict::Holds, format!("at every n of {:?}, J of {:?} and theta of the grid the MI-best binary circulant is spectrally flat, and at n = {} the open mask never beats the flat one", self.ns, self.js, self.large_n))
+        } else {
+            Outcome::new(
+                Verdict::Refuted,
+                format!("the signal strength matters: {}; at n = {} the open mask (all light, no pattern) beats the flat Paley mask below {}", lost.join("; "), self.large_n, if large.is_empty() { "no theta of the bracket".to_string() } else { large.clone() }),
+            )
+            .with_correction(format!("with W > J flat patterns maximise the MI only above a threshold SNR ({}); below it masks that let in more light win", if large.is_empty() { lost.join("; ") } else { format!("at large n, {large}") }))
+        };
+        Ok(o.with_evidence(ev))
     }
 }

@@ -1235,3 +1235,195 @@ impl Check for NearFieldProduct {
         Ok(o.with_evidence(ev))
     }
 }
+
+/// Checker for `focal-points` (thesis 3.20): every shadow edge of a straight occluder edge passes
+/// through one fixed point, where the edge meets the floor; parallel edges cast parallel shadows.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FocalPoints {
+    /// Random edges (every fourth parallel to the floor) and lights per edge.
+    edges: u64,
+    lights: u64,
+    /// Integer coordinates are drawn from `[-bound, bound]`, divided by `denominator`.
+    bound: i64,
+    denominator: i64,
+    seed: u64,
+    /// Height of the tilted edge and the slopes `1/d` of the approach to parallel.
+    height: i64,
+    slope_denominators: Vec<i64>,
+}
+
+impl Check for FocalPoints {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        crate::claims::params::in_range("edges", self.edges, 1, 100_000)?;
+        crate::claims::params::in_range("lights", self.lights, 1, 1000)?;
+        crate::claims::params::in_range("bound", self.bound as u64, 2, 1 << 30)?;
+        crate::claims::params::in_range("denominator", self.denominator as u64, 1, 1 << 30)
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        use crate::exact::shadow::{edge_shadows, focal_point, Point3};
+        let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
+        let (b, d) = (self.bound, self.denominator);
+        let mut totals = (0usize, 0usize, 0usize, 0usize); // (non-parallel lights, through, parallel lights, parallel ok)
+        let mut parallel_edges = 0u64;
+        for e in 0..self.edges {
+            let z0 = rng.random_range(1..=b);
+            let z1 = if e % 4 == 3 { z0 } else { rng.random_range(1..=b) };
+            let p0 = Point3::from_ints(rng.random_range(-b..=b), rng.random_range(-b..=b), z0, d);
+            let mut p1 = Point3::from_ints(rng.random_range(-b..=b), rng.random_range(-b..=b), z1, d);
+            if p1 == p0 {
+                p1.x += num_rational::BigRational::from_integer(1.into());
+            }
+            let lights: Vec<Point3> = (0..self.lights)
+                .map(|_| {
+                    Point3::from_ints(
+                        rng.random_range(-b..=b),
+                        rng.random_range(-b..=b),
+                        rng.random_range(z0.max(z1) + 1..=2 * b + 1),
+                        d,
+                    )
+                })
+                .collect();
+            let s = edge_shadows(&p0, &p1, &lights).map_err(|e| ClaimError::Check(e.to_string()))?;
+            if s.parallel {
+                parallel_edges += 1;
+                totals.2 += s.lights;
+                totals.3 += s.through_focal;
+            } else {
+                totals.0 += s.lights;
+                totals.1 += s.through_focal;
+            }
+        }
+        // The approach to parallel: an edge through (0, 0, h) rising 1 in d, for growing d.
+        let mut distances = vec![];
+        for &sd in &self.slope_denominators {
+            let p0 = Point3::from_ints(0, 0, self.height, 1);
+            let p1 = Point3::from_ints(sd, 0, self.height + 1, 1);
+            let f = focal_point(&p0, &p1)
+                .map_err(|e| ClaimError::Check(e.to_string()))?
+                .ok_or_else(|| ClaimError::Check("a tilted edge has no focal point".into()))?;
+            distances.push((sd, num_traits::Signed::abs(&f.0)));
+        }
+        let grows = distances.windows(2).all(|w| w[1].1 > w[0].1);
+        let ev = distances
+            .iter()
+            .map(|(sd, x)| {
+                format!(
+                    "edge at height {} rising 1 in {sd}: focal point at distance {x}",
+                    self.height
+                )
+            })
+            .collect();
+        let all = totals.1 == totals.0 && totals.3 == totals.2;
+        let (v, s) = if all && grows {
+            (
+                Verdict::Holds,
+                format!(
+                    "exactly (rational arithmetic): all {} shadows of {} tilted edges pass through the edge's focal point, and all {} shadows of {} parallel edges run parallel to their edge; an edge rising 1 in d from height {} focuses at distance {} for d = {:?}, growing without bound",
+                    totals.0,
+                    self.edges - parallel_edges,
+                    totals.2,
+                    parallel_edges,
+                    self.height,
+                    distances.iter().map(|x| x.1.to_string()).collect::<Vec<_>>().join(", "),
+                    self.slope_denominators
+                ),
+            )
+        } else {
+            (
+                Verdict::Refuted,
+                format!("{} of {} tilted-edge shadows miss the focal point; {} of {} parallel-edge shadows are not parallel; distances grow: {grows}", totals.0 - totals.1, totals.0, totals.2 - totals.3, totals.2),
+            )
+        };
+        Ok(Outcome::new(v, s).with_evidence(ev))
+    }
+}
+
+/// Checker for `glass-frame-count` (thesis 3.21): glass and occluding frames of the same number of
+/// elements give the same number of possibilities.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GlassFrameCount {
+    ns: Vec<u64>,
+    thicknesses: Vec<f64>,
+    indices: Vec<f64>,
+    width: f64,
+    distance: f64,
+}
+
+impl Check for GlassFrameCount {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        self.ns
+            .iter()
+            .try_for_each(|&n| crate::claims::params::in_range("ns", n, 2, 8))
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        let mut rows = vec![];
+        for &n in &self.ns {
+            for &t in &self.thicknesses {
+                for &ng in &self.indices {
+                    let c =
+                        crate::sim::glass::distinct_frames(n as usize, self.width, self.distance, t, ng).map_err(ce)?;
+                    rows.push((n, t, ng, c));
+                }
+            }
+        }
+        let ev = rows
+            .iter()
+            .map(|(n, t, ng, c)| format!("n = {n} ({} elements), t = {t}, index {ng}: {} frames, {} distinct glass matrices, {} distinct occluder matrices; inert glass elements {:?}", 2 * n - 1, c.frames, c.glass, c.occluders, c.inert_glass))
+            .collect();
+        let short: Vec<_> = rows
+            .iter()
+            .filter(|r| r.3.glass != r.3.frames || r.3.occluders != r.3.frames)
+            .collect();
+        let (v, s) = if short.is_empty() {
+            (
+                Verdict::Holds,
+                format!(
+                    "at every n of {:?}, thickness of {:?} and index of {:?}, all 2^m frames of m = 2n - 1 elements give distinct transfer matrices, for glass and for occluders alike ({} frames at the largest n)",
+                    self.ns,
+                    self.thicknesses,
+                    self.indices,
+                    rows.iter().map(|r| r.3.frames).max().unwrap_or(0)
+                ),
+            )
+        } else {
+            // Does the shortfall of every setting come from inert elements, 2^(m - inert)?
+            let explained = short
+                .iter()
+                .all(|r| r.3.occluders == r.3.frames && r.3.glass == r.3.frames >> r.3.inert_glass.len());
+            let inert: Vec<String> = {
+                let mut v: Vec<String> = short
+                    .iter()
+                    .map(|r| format!("{:?} of {}", r.3.inert_glass, 2 * r.0 - 1))
+                    .collect();
+                v.dedup();
+                v
+            };
+            let ratio = short
+                .iter()
+                .map(|r| r.3.frames / r.3.glass.max(1))
+                .collect::<std::collections::BTreeSet<_>>();
+            let o = Outcome::new(
+                if explained { Verdict::HoldsCorrected } else { Verdict::Refuted },
+                format!(
+                    "{} of {} settings give fewer distinct glass matrices than frames (occluders: all {} distinct): the glass frames give 1/{} as many, {}",
+                    short.len(),
+                    rows.len(),
+                    if short.iter().all(|r| r.3.occluders == r.3.frames) { "frames" } else { "not" },
+                    ratio.iter().map(|r| r.to_string()).collect::<Vec<_>>().join(" or 1/"),
+                    if explained { format!("because toggling glass at elements {} (indexed from 0) changes no entry: those elements are crossed only by rays at normal incidence, which flat glass does not displace", inert.join(", ")) } else { "not all of it from inert elements".to_string() }
+                ),
+            );
+            let o = if explained {
+                o.with_correction(format!("a flat-glass frame of m elements has 2^(m - {}) distinct transfer matrices against 2^m for occluders, in the thesis' discretisation", short[0].3.inert_glass.len()))
+            } else {
+                o
+            };
+            return Ok(o.with_evidence(ev));
+        };
+        Ok(Outcome::new(v, s).with_evidence(ev))
+    }
+}

@@ -1216,3 +1216,313 @@ impl Check for PstarLowSnr {
         Ok(Outcome::new(v, s).with_evidence(ev))
     }
 }
+
+/// Which redirecting apertures `lens-optimal-redirecting` ranges over.
+#[derive(Deserialize, Clone, Copy, PartialEq, Eq, Debug)]
+#[serde(rename_all = "kebab-case")]
+pub enum Redirections {
+    /// Circulant left-stochastic transfer matrices (the circulant framework of 3.7).
+    Circulant,
+    /// Every left-stochastic transfer matrix (3.21's framing), searched over binning lenses.
+    General,
+}
+
+/// Checker for `lens-optimal-redirecting` (thesis 3.7.5, 3.21).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LensRedirect {
+    transfer: Redirections,
+    n: u64,
+    /// Exponential-decay priors (`u_k = 2k/n`, `Z = 1`); the IID prior is always included.
+    betas: Vec<f64>,
+    /// `gamma = theta / W` values for the circulant search.
+    gammas: Vec<f64>,
+    samples: u64,
+    seed: u64,
+    /// Bin sizes `2..=max_bin` for the general search.
+    max_bin: u64,
+    /// The bisection bracket for the crossover SNR.
+    bracket: [f64; 2],
+    /// An MI gain over the lens below this (bits) is round-off.
+    tol_bits: f64,
+}
+
+impl Check for LensRedirect {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        crate::claims::params::in_range("n", self.n, 2, 512)?;
+        crate::claims::params::in_range("max_bin", self.max_bin, 2, self.n)
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        use crate::info::redirect::{circulant_margin, merge_crossover};
+        let n = self.n as usize;
+        let mut priors = vec![("IID".to_string(), nalgebra::DMatrix::identity(n, n))];
+        for &b in &self.betas {
+            let p = Prior::exp_decay(b, DecayExponent::TwoKOverN, DecayNormaliser::One)?;
+            priors.push((
+                format!("beta = {b}"),
+                crate::info::dense::circulant_from_spectrum(&p.spectrum(n)?),
+            ));
+        }
+        match self.transfer {
+            Redirections::Circulant => {
+                let mut worst = f64::NEG_INFINITY;
+                let mut ev = vec![];
+                for (name, q) in &priors {
+                    for &g in &self.gammas {
+                        let (m, lens) = circulant_margin(q, g, self.samples as usize, self.seed)?;
+                        worst = worst.max(m);
+                        ev.push(format!("{name}, theta/W = {g}: lens {lens:.4} bits; best of {} random circulant redirections {m:.4} bits relative to it", self.samples));
+                    }
+                }
+                let cases = priors.len() * self.gammas.len();
+                let (v, s) = if worst <= self.tol_bits {
+                    (Verdict::Holds, format!("no circulant redirecting aperture beats the lens: over {} random circulant left-stochastic matrices at each of {cases} (prior, SNR) pairs, n = {n}, the best comes {:.3e} bits short of it", self.samples, -worst))
+                } else {
+                    (
+                        Verdict::Refuted,
+                        format!("a circulant redirecting aperture beats the lens by {worst:.3e} bits"),
+                    )
+                };
+                Ok(Outcome::new(v, s).with_evidence(ev))
+            }
+            Redirections::General => {
+                let mut found = vec![];
+                let mut ev = vec![];
+                for (name, q) in &priors {
+                    for b in 2..=self.max_bin as usize {
+                        let g = merge_crossover(q, b, self.bracket[0], self.bracket[1])?;
+                        ev.push(format!(
+                            "{name}, bins of {b}: {}",
+                            g.map_or("the lens wins on the whole bracket".into(), |g| format!(
+                                "binning beats the lens below theta/W = {g:.4}"
+                            ))
+                        ));
+                        match (g, name == "IID") {
+                            (Some(g), true) => {
+                                return Err(ClaimError::Check(format!(
+                                "binning beats the lens for an IID scene below {g}: contradicts Jensen's inequality"
+                            )))
+                            }
+                            (Some(g), false) => found.push((name.clone(), b, g)),
+                            _ => {}
+                        }
+                    }
+                }
+                let (v, s) = if found.is_empty() {
+                    (
+                        Verdict::Holds,
+                        format!(
+                            "no binning lens of 2..={} pixels beats the lens at any theta/W in {:?}, n = {n}",
+                            self.max_bin, self.bracket
+                        ),
+                    )
+                } else {
+                    let (name, b, g) = found
+                        .iter()
+                        .max_by(|x, y| x.2.total_cmp(&y.2))
+                        .ok_or_else(|| ClaimError::Check("no crossover".into()))?;
+                    (
+                        Verdict::Refuted,
+                        format!("with a correlated scene a left-stochastic (non-circulant) aperture that merges adjacent pixels beats the lens at low SNR: {} of {} (prior, bin) pairs cross over, the latest for {name} with bins of {b} at theta/W = {g:.4}; for the IID scene the lens wins at every SNR", found.len(), (priors.len() - 1) * (self.max_bin as usize - 1)),
+                    )
+                };
+                let out = Outcome::new(v, s).with_evidence(ev);
+                Ok(if found.is_empty() {
+                    out
+                } else {
+                    let g_min = found.iter().map(|f| f.2).fold(f64::INFINITY, f64::min);
+                    out.with_correction(format!("the lens is MI-optimal among circulant redirecting apertures, and among all left-stochastic ones for an IID scene; with correlated scenes only above the crossover SNR (theta/W from {g_min:.4} to {:.4} here)", found.iter().map(|f| f.2).fold(0.0, f64::max)))
+                })
+            }
+        }
+    }
+}
+
+/// Checker for `flat-correlated-finite` (thesis 3.7.4, eq 3.25): the large-n MI of flat masks
+/// under the exponential-decay prior against the exact finite-n MI of Paley masks.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlatCorrelatedFinite {
+    n: Vec<u64>,
+    betas: Vec<f64>,
+    gammas: Vec<f64>,
+    normalisation: Normalisation,
+    w: f64,
+    j: f64,
+    /// The largest relative error allowed at the largest n.
+    tolerance: f64,
+}
+
+impl Check for FlatCorrelatedFinite {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        self.n
+            .iter()
+            .try_for_each(|&n| crate::claims::params::in_range("n", n, 3, 2_000_003))
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        let noise = Noise::new(self.w, self.j)?;
+        let mut per_n: Vec<(f64, f64, String)> = vec![];
+        for &n in &self.n {
+            let a = paley(n)?;
+            let mut worst = (0.0f64, String::new());
+            for &beta in &self.betas {
+                let prior = Prior::exp_decay(beta, DecayExponent::TwoKOverN, DecayNormaliser::One)?;
+                for &gamma in &self.gammas {
+                    let m = Model::new(gamma * noise.power(0.5), noise, prior, self.normalisation)?;
+                    let exact = mi_circulant(&a, &m)?.mi_bits;
+                    let e = rel(
+                        flat_correlated_large_n(n as usize, gamma, beta, self.normalisation),
+                        exact,
+                    );
+                    if e > worst.0 {
+                        worst = (e, format!("beta = {beta}, gamma = {gamma}"));
+                    }
+                }
+            }
+            per_n.push((n as f64, worst.0, worst.1));
+        }
+        let rate = Rate::fit(&per_n.iter().map(|p| (p.0, p.1)).collect::<Vec<_>>());
+        let last = per_n
+            .last()
+            .ok_or_else(|| ClaimError::Check("n: give at least one length".into()))?;
+        let ev = per_n
+            .iter()
+            .map(|(n, e, at)| format!("n = {n}: worst relative error {e:.3e} (at {at})"))
+            .collect();
+        let shrinks = rate.interval.1 < 0.0;
+        let (v, s) = if last.1 <= self.tolerance && shrinks {
+            (
+                Verdict::Holds,
+                format!(
+                    "(3.25) as reconstructed matches the exact MI of Paley masks to {:.2e} (relative) at n = {}, over beta in {:?} and gamma in {:?}; the error falls as {}",
+                    last.1, last.0, self.betas, self.gammas, rate.describe()
+                ),
+            )
+        } else {
+            (
+                Verdict::Refuted,
+                format!(
+                    "(3.25) as reconstructed is off by {:.2e} (relative, at {}) at n = {}; the error goes as {}",
+                    last.1,
+                    last.2,
+                    last.0,
+                    rate.describe()
+                ),
+            )
+        };
+        Ok(Outcome::new(v, s).with_evidence(ev))
+    }
+}
+
+/// Checker for `pinhole-limit-series` (thesis 3.13, lines 3163-3165): the `n -> infinity` limit of
+/// the circulant pinhole's MI.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PinholeLimitSeries {
+    /// Open fractions as `[numerator, denominator]`.
+    rs: Vec<[u64; 2]>,
+    gammas: Vec<f64>,
+    w: f64,
+    j: f64,
+    /// Lengths (each a multiple of every denominator).
+    ns: Vec<u64>,
+    terms: u64,
+    /// Largest relative distance from the series allowed at the largest n.
+    tolerance: f64,
+}
+
+impl Check for PinholeLimitSeries {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        crate::claims::params::in_range("terms", self.terms, 10, 100_000_000)?;
+        for &n in &self.ns {
+            crate::claims::params::in_range("ns", n, 2, 10_000_000)?;
+            if let Some(r) = self
+                .rs
+                .iter()
+                .find(|r| r[1] == 0 || r[0] == 0 || r[0] > r[1] || n % r[1] != 0)
+            {
+                return Err(crate::claims::params::out_of_range(
+                    "ns",
+                    format!(
+                        "n = {n} must be a multiple of the denominator of r = {}/{} (0 < r <= 1)",
+                        r[0], r[1]
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        use crate::info::apertures::box_aperture;
+        let noise = Noise::new(self.w, self.j)?;
+        let mut per_n = vec![];
+        let mut ev = vec![];
+        let mut worst_tail = 0.0f64;
+        // The series depends on (r, gamma) only: once each.
+        let mut series = std::collections::HashMap::new();
+        for &[a, b] in &self.rs {
+            for (g, &gamma) in self.gammas.iter().enumerate() {
+                series.insert(
+                    (a, b, g),
+                    pinhole_box_series(a as f64 / b as f64, gamma, self.terms as usize),
+                );
+            }
+        }
+        for &n in &self.ns {
+            let mut worst = (0.0f64, String::new());
+            for &[a, b] in &self.rs {
+                let r = a as f64 / b as f64;
+                let mask = box_aperture(n as usize, (n * a / b) as usize)?;
+                for (g, &gamma) in self.gammas.iter().enumerate() {
+                    let m = Model::new(gamma * noise.power(r), noise, Prior::Iid, Normalisation::Total)?;
+                    let (s, tail) = series[&(a, b, g)];
+                    worst_tail = worst_tail.max(tail / s);
+                    let e = rel(mi_circulant(&mask, &m)?.mi_bits, s);
+                    if e > worst.0 {
+                        worst = (e, format!("r = {a}/{b}, gamma = {gamma}"));
+                    }
+                    if n == self.ns[self.ns.len() - 1] {
+                        ev.push(format!(
+                            "r = {a}/{b}, gamma = {gamma}: series {s:.6} bits (tail below {tail:.1e}); n = {n}: {:.6}",
+                            mi_circulant(&mask, &m)?.mi_bits
+                        ));
+                    }
+                }
+            }
+            ev.push(format!(
+                "n = {n}: worst relative distance from the series {:.3e} (at {})",
+                worst.0, worst.1
+            ));
+            per_n.push((n as f64, worst.0));
+        }
+        let rate = Rate::fit(&per_n);
+        let last = per_n[per_n.len() - 1];
+        let o = if last.1 <= self.tolerance && rate.interval.1 < 0.0 {
+            Outcome::new(
+                Verdict::HoldsCorrected,
+                format!(
+                    "the pinhole's MI has a finite n -> infinity limit, but it is a series over the integer frequencies, not an integral over a period: the exact finite-n MI of boxes of open fraction {:?} approaches S = log2(1 + gamma r^2) + 2 sum_j log2(1 + gamma sin^2(pi j r)/(pi j)^2) to {:.2e} (relative) at n = {}, the distance falling as {}; the terms at frequencies j ~ xn vanish like 1/n^2, so no integral survives",
+                    self.rs.iter().map(|r| format!("{}/{}", r[0], r[1])).collect::<Vec<_>>(),
+                    last.1,
+                    last.0,
+                    rate.describe()
+                ),
+            )
+            .with_correction(format!("lim I = S (truncated at {} terms, tail below {:.1e} of S)", self.terms, worst_tail))
+        } else {
+            Outcome::new(
+                Verdict::Refuted,
+                format!(
+                    "the finite-n MI does not approach the series: {:.2e} at n = {}, rate {}",
+                    last.1,
+                    last.0,
+                    rate.describe()
+                ),
+            )
+        };
+        Ok(o.with_evidence(ev))
+    }
+}

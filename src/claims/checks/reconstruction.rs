@@ -119,3 +119,122 @@ impl Check for SfVsRandom {
         .with_evidence(ev))
     }
 }
+
+/// Checker for `lmmse-printed` (thesis 3.6): the printed estimator against the posterior mean,
+/// with a Monte Carlo regression that uses neither formula as the referee.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LmmsePrinted {
+    form: crate::info::estimator::PrintedLmmse,
+    n: u64,
+    beta: f64,
+    rho: f64,
+    sigmas: Vec<f64>,
+    samples: u64,
+    seed: u64,
+    /// The printed gain agrees with the posterior when their relative distance is below this.
+    exact_tol: f64,
+    /// The regression's relative excess MSE over the posterior gain must stay below this (its
+    /// sampling error).
+    mc_tol: f64,
+}
+
+impl Check for LmmsePrinted {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        crate::claims::params::in_range("n", self.n, 3, 200)?;
+        crate::claims::params::in_range("samples", self.samples, 100, 10_000_000)
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        let rows = crate::info::estimator::printed_against_posterior(
+            self.form,
+            self.n as usize,
+            self.beta,
+            self.rho,
+            &self.sigmas,
+            self.samples as usize,
+            self.seed,
+        )?;
+        let worst_mc = rows.iter().map(|r| r.regression_excess).fold(0.0, f64::max);
+        if worst_mc > self.mc_tol {
+            return Err(ClaimError::Check(format!(
+                "the Monte Carlo regression's MSE is {worst_mc:.3e} (relative) above the posterior mean's, above mc_tol = {}: raise samples",
+                self.mc_tol
+            )));
+        }
+        let case = |r: &crate::info::estimator::GainComparison| format!("{} A with {} prior", r.transfer, r.prior);
+        let cases = |right: bool| {
+            let mut v: Vec<String> = vec![];
+            for r in rows.iter().filter(|r| (r.printed < self.exact_tol) == right) {
+                if !v.contains(&case(r)) {
+                    v.push(case(r));
+                }
+            }
+            v
+        };
+        let (right, wrong) = (cases(true), cases(false));
+        let evidence = rows
+            .iter()
+            .map(|r| {
+                format!(
+                    "{}, sigma = {}: printed gain {:.2e} from the posterior gain, its MSE {:.3e} above the optimum (relative); the regression's MSE {:.1e} above; ||A^T Q A - A^T A Q|| / ||A^T A Q|| = {:.1e}",
+                    case(r),
+                    r.sigma,
+                    r.printed,
+                    r.printed_excess,
+                    r.regression_excess,
+                    r.commutation
+                )
+            })
+            .collect();
+        let agree = format!(
+            "the printed estimator equals the posterior mean Q A^T (A Q A^T + I/sigma)^-1 y (to {:.1e}) for {}",
+            rows.iter()
+                .filter(|r| r.printed < self.exact_tol)
+                .map(|r| r.printed)
+                .fold(0.0, f64::max),
+            if right.is_empty() {
+                "no case".to_string()
+            } else {
+                right.join(", ")
+            }
+        );
+        let bad: Vec<_> = rows.iter().filter(|r| r.printed >= self.exact_tol).collect();
+        let outcome = if bad.is_empty() {
+            Outcome::new(Verdict::Holds, format!("{agree}, at every sigma of {:?}; a regression of x on y over {} draws comes within {worst_mc:.1e} (relative MSE) of it", self.sigmas, self.samples))
+        } else {
+            let (lo, hi) = bad.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), r| {
+                (lo.min(r.printed_excess), hi.max(r.printed_excess))
+            });
+            let resolved = bad
+                .iter()
+                .filter(|r| r.printed_excess > 10.0 * r.regression_excess)
+                .count();
+            // Agreement exactly where A^T Q A = A^T A Q: then the printed form is right for
+            // commuting A and Q and wrong otherwise.
+            let commuting = rows
+                .iter()
+                .all(|r| (r.commutation < self.exact_tol) == (r.printed < self.exact_tol));
+            let verdict = if commuting {
+                Verdict::HoldsCorrected
+            } else {
+                Verdict::Refuted
+            };
+            Outcome::new(
+                verdict,
+                format!(
+                    "{agree}{}; for {} its reconstructions' mean squared error exceeds the posterior mean's by a relative {lo:.1e} to {hi:.2}; a regression of x on y over {} draws (using neither formula) comes within {worst_mc:.1e} of the posterior mean and resolves the excess in {resolved} of these {} cases",
+                    if commuting { ", exactly the cases where A and Q commute (||A^T Q A - A^T A Q|| = 0)" } else { "" },
+                    wrong.join(", "),
+                    self.samples,
+                    bad.len()
+                ),
+            )
+            .with_correction(format!(
+                "x_hat = sigma (sigma Q A^T A + I)^-1 Q A^T y = Q A^T (A Q A^T + I/sigma)^-1 y for every A and Q{}, the gain the regression converges to (within {worst_mc:.1e} in relative MSE)",
+                if commuting { " (the printed form only where A Q = Q A, as for a circulant A with a stationary prior)" } else { "" }
+            ))
+        };
+        Ok(outcome.with_evidence(evidence))
+    }
+}
