@@ -74,6 +74,97 @@ pub fn continuum_operator(cells: &[f64], n: usize, repeat: bool, f: f64, r: usiz
     })
 }
 
+/// [`averaged_square`] at depth `f = k / (2n)` (non-repeating `2n - 1` cells of 0/1) in exact
+/// integers: every interval end and cell boundary is a multiple of `1/(4n^2)`, so
+/// `M_ij = (open length of the interval, in units of 1/(4n^2))` is an integer and
+/// `A = M / (2 n (2n - k))`. Observation pixel `i` spans `[(2n-k) 2i', (2n-k)(2i'+2)]` plus the
+/// scene term `k (2j + 1)`, `i' = n - 1 - i` (observation pixels run right to left, as in
+/// [`averaged_square`]); cell `c` spans `[(2c+1) n, (2c+3) n]`, the end cells extended.
+pub fn averaged_square_integer(cells: &[u8], n: usize, k: usize) -> Vec<Vec<i64>> {
+    let (n_, k_) = (n as i64, k as i64);
+    let lo = |c: usize| if c == 0 { i64::MIN / 4 } else { (2 * c as i64 + 1) * n_ };
+    let hi = |c: usize| {
+        if c == 2 * n - 2 {
+            i64::MAX / 4
+        } else {
+            (2 * c as i64 + 3) * n_
+        }
+    };
+    (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|j| {
+                    let shift = k_ * (2 * j as i64 + 1);
+                    // Observation pixels are labelled right to left (`geometry::obs_pos`).
+                    let ii = (n - 1 - i) as i64;
+                    let (a, b) = ((2 * n_ - k_) * 2 * ii + shift, (2 * n_ - k_) * (2 * ii + 2) + shift);
+                    (0..2 * n - 1)
+                        .map(|c| cells[c] as i64 * (b.min(hi(c)) - a.max(lo(c))).max(0))
+                        .sum()
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The rank of an off-halfway occluder's transfer matrix at depth `f = k / (2n)` (thesis 3.11,
+/// lines 2931-2935: "skewing those diagonals decreases the rank"), in both discretisations.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SkewRank {
+    /// Depth index: the occluder is `k / (2n)` of the way from the observation to the scene.
+    pub k: usize,
+    /// Exact rank of the stretched binary Toeplitz operator (`k` scene x `2n - k` observation
+    /// pixels), by fraction-free elimination in integers.
+    pub stretched: usize,
+    /// Its shape's bound `min(k, 2n - k)`.
+    pub stretched_bound: usize,
+    /// Whether the averaged square operator ([`averaged_square`]) is singular, decided
+    /// exactly: its determinant in integers ([`averaged_square_integer`]) is zero.
+    pub averaged_singular: bool,
+    /// `sigma_min / sigma_max` of the averaged square operator.
+    pub averaged_sigma_ratio: f64,
+}
+
+/// [`SkewRank`] at every depth index `k` of `ks` for the `2n - 1` cells `cells` (0/1).
+pub fn skew_ranks(cells: &[f64], n: usize, ks: &[usize]) -> Result<Vec<SkewRank>, super::scene::SceneError> {
+    use super::plan::Recipe;
+    let occ = super::occluder::Occluder::line(cells.to_vec(), n, false)?;
+    ks.iter()
+        .map(|&k| {
+            if k == 0 || k >= 2 * n {
+                return Err(super::scene::SceneError::Key {
+                    key: "k".into(),
+                    message: format!("depth index {k}: accepted 1..{} (depth k/(2n) strictly inside)", 2 * n),
+                });
+            }
+            let st = Recipe::StretchedToeplitz { ns: k, no: 2 * n - k }
+                .build(&occ)?
+                .to_dense()?;
+            // Entries are 0 or 1/k: scale to integers and insist they are exactly that.
+            let ints: Vec<i128> = st.transpose().iter().map(|&x| (x * k as f64).round() as i128).collect();
+            if st.iter().any(|&x| (x * k as f64 - (x * k as f64).round()).abs() > 1e-9) {
+                return Err(super::scene::SceneError::Internal(
+                    "the stretched operator is not binary".into(),
+                ));
+            }
+            let stretched = crate::exact::rank::rank_i128(&ints, st.nrows(), st.ncols())
+                .ok_or_else(|| super::scene::SceneError::Internal("exact rank overflowed i128".into()))?;
+            let av = averaged_square(cells, n, false, k as f64 / (2 * n) as f64);
+            let sv = av.svd(false, false).singular_values;
+            let bits: Vec<u8> = cells.iter().map(|&x| x as u8).collect();
+            let det = crate::exact::hadamard::det_exact(&averaged_square_integer(&bits, n, k))
+                .map_err(|e| super::scene::SceneError::Internal(e.to_string()))?;
+            Ok(SkewRank {
+                k,
+                stretched,
+                stretched_bound: k.min(2 * n - k),
+                averaged_singular: num_traits::Zero::is_zero(&det),
+                averaged_sigma_ratio: sv.min() / sv.max(),
+            })
+        })
+        .collect()
+}
+
 /// The open fraction of the occluder interval `[a, b]` (`a < b`) for the `2n - 1` cells of
 /// width `1/(2n)` (or `n` cells repeating); the end cells extend to 0 and 1.
 fn open_fraction(cells: &[f64], n: usize, repeat: bool, a: f64, b: f64) -> f64 {
@@ -192,5 +283,79 @@ mod tests {
             let (a, b) = (c1.row(i).sum(), c2.row(i).sum());
             assert!((a - b).abs() < 1e-2 / n as f64, "row {i}: {a} vs {b}");
         }
+    }
+
+    #[test]
+    fn the_integer_average_is_the_float_average_scaled() {
+        let n = 7;
+        let cells: Vec<u8> = (0..2 * n - 1).map(|c| ((c * 5 + 1) % 3 == 0) as u8).collect();
+        let f: Vec<f64> = cells.iter().map(|&x| x as f64).collect();
+        for k in [1usize, 5, 7, 9, 13] {
+            let m = averaged_square_integer(&cells, n, k);
+            let a = averaged_square(&f, n, false, k as f64 / (2 * n) as f64);
+            let scale = (2 * n * (2 * n - k)) as f64;
+            for i in 0..n {
+                for j in 0..n {
+                    assert!(
+                        (m[i][j] as f64 - a[(i, j)] * scale).abs() < 1e-9,
+                        "k = {k} ({i}, {j}): {} vs {}",
+                        m[i][j],
+                        a[(i, j)] * scale
+                    );
+                }
+            }
+        }
+    }
+
+    /// Rank of an integer matrix modulo the prime `p` (Gaussian elimination in `Z_p`).
+    fn rank_mod(m: &[Vec<i64>], p: i64) -> usize {
+        let mut a: Vec<Vec<i64>> = m.iter().map(|r| r.iter().map(|x| x.rem_euclid(p)).collect()).collect();
+        let (rows, cols) = (a.len(), a[0].len());
+        let pow = |mut b: i64, mut e: i64| {
+            let mut r = 1i64;
+            while e > 0 {
+                if e & 1 == 1 {
+                    r = r * b % p;
+                }
+                b = b * b % p;
+                e >>= 1;
+            }
+            r
+        };
+        let mut rank = 0;
+        for c in 0..cols {
+            let Some(piv) = (rank..rows).find(|&r| a[r][c] != 0) else {
+                continue;
+            };
+            a.swap(piv, rank);
+            let inv = pow(a[rank][c], p - 2);
+            for r in 0..rows {
+                if r != rank && a[r][c] != 0 {
+                    let f = a[r][c] * inv % p;
+                    let pivot_row = a[rank].clone();
+                    for (x, y) in a[r].iter_mut().zip(&pivot_row) {
+                        *x = (*x - f * y).rem_euclid(p);
+                    }
+                }
+            }
+            rank += 1;
+        }
+        rank
+    }
+
+    #[test]
+    fn exact_singularity_matches_a_modular_rank_and_the_stretched_shape() {
+        let n = 7;
+        let paley = crate::families::residue::paley(7, true);
+        let cells: Vec<f64> = (0..2 * n - 1).map(|t| paley[t % n] as f64).collect();
+        let bits: Vec<u8> = cells.iter().map(|&x| x as u8).collect();
+        let ks: Vec<usize> = (1..2 * n).collect();
+        for r in skew_ranks(&cells, n, &ks).unwrap() {
+            // Full rank mod a prime proves nonsingular; a zero determinant forces a lower rank.
+            let full = rank_mod(&averaged_square_integer(&bits, n, r.k), 1_000_000_007) == n;
+            assert_eq!(r.averaged_singular, !full, "k = {}", r.k);
+            assert_eq!(r.stretched, r.k.min(2 * n - r.k));
+        }
+        assert!(skew_ranks(&cells, n, &[0]).is_err());
     }
 }

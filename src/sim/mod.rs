@@ -16,11 +16,14 @@
 pub mod averaged;
 pub mod builders;
 pub mod compare;
+pub mod cost;
 pub mod discretisation;
 pub mod equivalent;
 pub mod geometry;
 pub mod glass;
+pub mod integration;
 pub mod layers;
+pub mod lightfield;
 pub mod occluder;
 pub mod operator;
 pub mod picture;

@@ -1427,3 +1427,171 @@ impl Check for GlassFrameCount {
         Ok(Outcome::new(v, s).with_evidence(ev))
     }
 }
+
+/// Which discretisation `skew-lowers-rank` reads.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum OffHalfway {
+    /// The stretched rectangular Toeplitz operator the thesis uses (3.11).
+    Stretched,
+    /// The naive averaged square operator.
+    Averaged,
+}
+
+/// Checker for `skew-lowers-rank` (thesis 3.11): moving a DMBC occluder off halfway skews the
+/// diagonals of constancy and lowers the transfer matrix's rank.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SkewLowersRank {
+    discretisation: OffHalfway,
+    family: String,
+    ns: Vec<u64>,
+}
+
+impl Check for SkewLowersRank {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        self.ns
+            .iter()
+            .try_for_each(|&n| crate::claims::params::in_range("ns", n, 3, 61))
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        let fam = crate::families::Family::parse(&self.family)
+            .ok_or_else(|| out_of_range("family", "not a sequence family (see `umbra families`)"))?;
+        let mut ev = vec![];
+        let mut lowered = 0usize;
+        let mut depths = 0usize;
+        let mut worst_ratio = (f64::INFINITY, 0u64, 0usize);
+        for &n in &self.ns {
+            let c = fam.construct(n).map_err(ce)?;
+            // The mask repeated once into 2n - 1 cells, as halfway.
+            let cells: Vec<f64> = (0..2 * n as usize - 1).map(|t| c.seq[t % n as usize] as f64).collect();
+            let ks: Vec<usize> = (1..2 * n as usize).collect();
+            let rows = crate::sim::averaged::skew_ranks(&cells, n as usize, &ks).map_err(ce)?;
+            let half = rows.iter().find(|r| r.k == n as usize).map_or(0, |r| r.stretched);
+            for r in rows.iter().filter(|r| r.k != n as usize) {
+                depths += 1;
+                let lower = match self.discretisation {
+                    OffHalfway::Stretched => r.stretched < half,
+                    OffHalfway::Averaged => r.averaged_singular,
+                };
+                lowered += lower as usize;
+                if !r.averaged_singular && r.averaged_sigma_ratio < worst_ratio.0 {
+                    worst_ratio = (r.averaged_sigma_ratio, n, r.k);
+                }
+            }
+            ev.push(format!(
+                "n = {n}: halfway rank {half}; stretched ranks by k = 1..{}: {:?} (shape bounds {:?}); averaged square singular (exact determinant 0) at k = {:?} of 1..{}, sigma_min/sigma_max from {:.2e} to {:.2e} elsewhere",
+                2 * n - 1,
+                rows.iter().map(|r| r.stretched).collect::<Vec<_>>(),
+                rows.iter().map(|r| r.stretched_bound).collect::<Vec<_>>(),
+                rows.iter().filter(|r| r.averaged_singular).map(|r| r.k).collect::<Vec<_>>(),
+                rows.len(),
+                rows.iter().filter(|r| !r.averaged_singular).map(|r| r.averaged_sigma_ratio).fold(f64::INFINITY, f64::min),
+                rows.iter().map(|r| r.averaged_sigma_ratio).fold(0.0, f64::max)
+            ));
+        }
+        let o = match self.discretisation {
+            OffHalfway::Stretched if lowered == depths => Outcome::new(
+                Verdict::Holds,
+                format!("at every one of the {depths} off-halfway depths k/(2n) of the {} masks (n = {:?}) the stretched operator's exact rank is min(k, 2n - k), below the halfway rank n", self.family, self.ns),
+            ),
+            OffHalfway::Averaged => Outcome::new(
+                if lowered == depths { Verdict::Holds } else { Verdict::Refuted },
+                format!(
+                    "the averaged square operator is singular (exact integer determinant 0) at only {lowered} of the {depths} off-halfway depths, n = {:?}; elsewhere it keeps full rank n and skewing lowers its conditioning instead, down to sigma_min/sigma_max = {:.2e} (n = {}, k = {})",
+                    self.ns, worst_ratio.0, worst_ratio.1, worst_ratio.2
+                ),
+            ),
+            _ => Outcome::new(
+                Verdict::Refuted,
+                format!("the stretched rank is lowered at only {lowered} of {depths} off-halfway depths"),
+            ),
+        };
+        Ok(o.with_evidence(ev))
+    }
+}
+
+/// Checker for `integration-gain` (thesis 3.17): integrating an `n x n` observation along one
+/// dimension increases the signal strength by a factor of `n`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IntegrationGainCheck {
+    ns: Vec<u64>,
+    /// Noise `(W, J)` pairs.
+    noises: Vec<[f64; 2]>,
+    /// Columns of the signal and its seeded draw.
+    columns: u64,
+    trials: u64,
+    seed: u64,
+}
+
+impl Check for IntegrationGainCheck {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        self.ns
+            .iter()
+            .try_for_each(|&n| crate::claims::params::in_range("ns", n, 1, 4096))?;
+        crate::claims::params::in_range("trials", self.trials, 10, 1_000_000)?;
+        crate::claims::params::in_range("columns", self.columns, 2, 4096)
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        use crate::sim::integration::integration_gain;
+        let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
+        let signal: Vec<f64> = (0..self.columns).map(|_| rng.random::<f64>()).collect();
+        let mut ev = vec![];
+        let mut outside = vec![];
+        let mut rates = vec![];
+        for (q, &[w, j]) in self.noises.iter().enumerate() {
+            let mut pts = vec![];
+            for (k, &n) in self.ns.iter().enumerate() {
+                let g = integration_gain(
+                    &signal,
+                    n as usize,
+                    w,
+                    j,
+                    self.trials as usize,
+                    self.seed + 1 + (q * self.ns.len() + k) as u64,
+                );
+                if !(g.interval.0 <= n as f64 && n as f64 <= g.interval.1) {
+                    outside.push(format!(
+                        "W = {w}, J = {j}, n = {n}: {:.3} [{:.3}, {:.3}]",
+                        g.gain, g.interval.0, g.interval.1
+                    ));
+                }
+                ev.push(format!(
+                    "W = {w}, J = {j}, n = {n}: SNR gain {:.3} (95% interval [{:.3}, {:.3}])",
+                    g.gain, g.interval.0, g.interval.1
+                ));
+                pts.push((n as f64, g.gain));
+            }
+            let r = super::Rate::fit(&pts);
+            ev.push(format!("W = {w}, J = {j}: gain ~ {}", r.describe()));
+            rates.push(r);
+        }
+        // The per-point F intervals decide; the fitted exponent (whose residual-based interval
+        // ignores the known sampling error of each point) is reported beside them.
+        let (v, s) = if outside.is_empty() {
+            (
+                Verdict::Holds,
+                format!(
+                    "summing the n pixels of each column multiplies the SNR by n: every measured gain's 95% interval contains n (n = {:?}, noises (W, J) = {:?}, {} frames each); fitted exponents of gain against n: {}",
+                    self.ns,
+                    self.noises,
+                    self.trials,
+                    rates.iter().map(|r| r.describe()).collect::<Vec<_>>().join(", ")
+                ),
+            )
+        } else {
+            (
+                Verdict::Refuted,
+                format!(
+                    "the gain departs from n: {}; exponents {}",
+                    outside.join("; "),
+                    rates.iter().map(|r| r.describe()).collect::<Vec<_>>().join(", ")
+                ),
+            )
+        };
+        Ok(Outcome::new(v, s).with_evidence(ev))
+    }
+}

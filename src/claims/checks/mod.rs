@@ -12,6 +12,7 @@ pub mod geometry;
 pub mod grey;
 pub mod hadamard;
 pub mod info;
+pub mod lightfield;
 pub mod maxdet;
 pub mod occluders;
 pub mod paraxial;

@@ -325,3 +325,79 @@ fn equivalent_occluders(p: &EquivalentOccluders) -> Result<Outcome, ClaimError> 
         .with_correction(correction)
         .with_evidence(ev))
 }
+
+/// Checker for `reconstruction-cost` (thesis 3.18): the transfer tensor's reconstruction costs
+/// `n^4` per image against `n^omega` for the separable factors, counted on the code that
+/// computes both.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReconstructionCost {
+    /// Primes `3 mod 4` (the Paley factors are invertible there).
+    ns: Vec<u64>,
+    seed: u64,
+    /// The fitted per-image exponents must be within this of 4 (tensor) and 3 (separable,
+    /// classical products: omega <= 3).
+    exponent_tolerance: f64,
+    /// The two reconstructions must agree to this (absolute, scene values of order 1).
+    agreement: f64,
+}
+
+impl Check for ReconstructionCost {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        self.ns
+            .iter()
+            .try_for_each(|&n| crate::claims::params::in_range("ns", n, 3, 40))
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        use crate::sim::cost::reconstruction_cost;
+        let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
+        let mut rows = vec![];
+        for &n in &self.ns {
+            let a: Vec<f64> = crate::families::Family::PaleyZero
+                .construct(n)
+                .map_err(|e| ClaimError::Check(e.to_string()))?
+                .seq
+                .iter()
+                .map(|&b| b as f64)
+                .collect();
+            let u = crate::info::dense::transfer_matrix(&a);
+            let x = nalgebra::DMatrix::from_fn(n as usize, n as usize, |_, _| rng.random::<f64>());
+            let y = &u * &x * u.transpose();
+            rows.push(reconstruction_cost(&u, &u, &y).ok_or_else(|| {
+                ClaimError::Check(format!("n = {n}: a Paley factor is singular to working precision"))
+            })?);
+        }
+        let fit = |f: &dyn Fn(&crate::sim::cost::CostRow) -> u64| {
+            super::Rate::fit(&rows.iter().map(|r| (r.n as f64, f(r) as f64)).collect::<Vec<_>>())
+        };
+        let (ts, tr, ss, sr) = (
+            fit(&|r| r.tensor.setup),
+            fit(&|r| r.tensor.solve),
+            fit(&|r| r.separable.setup),
+            fit(&|r| r.separable.solve),
+        );
+        let worst = rows.iter().map(|r| r.disagreement).fold(0.0, f64::max);
+        let ev = rows
+            .iter()
+            .map(|r| format!("n = {}: tensor {} multiply-adds to invert, {} per image; separable {} to invert, {} per image; reconstructions differ by {:.1e}", r.n, r.tensor.setup, r.tensor.solve, r.separable.setup, r.separable.solve, r.disagreement))
+            .collect();
+        let last = rows[rows.len() - 1];
+        let ok = (tr.slope - 4.0).abs() <= self.exponent_tolerance
+            && (sr.slope - 3.0).abs() <= self.exponent_tolerance
+            && worst <= self.agreement;
+        let o = Outcome::new(
+            if ok { Verdict::Holds } else { Verdict::Refuted },
+            format!(
+                "counted multiply-adds per reconstructed image: transfer tensor {} against separable factors {} (classical products, so omega = 3 here); {:.1}x fewer at n = {}; the one-time inversion costs {} for the tensor against {} for the factors; the two reconstructions agree to {worst:.1e}",
+                tr.describe(),
+                sr.describe(),
+                last.tensor.solve as f64 / last.separable.solve.max(1) as f64,
+                last.n,
+                ts.describe(),
+                ss.describe()
+            ),
+        );
+        Ok(o.with_evidence(ev))
+    }
+}
