@@ -97,6 +97,7 @@ pub fn checkers() -> Vec<Entry> {
         entry::<maxdet::GreedySteps>("greedy_steps"),
         entry::<info::LogSinIntegral>("log_sin_integral"),
         entry::<occluders::DmbcBestToeplitz>("dmbc_best_toeplitz"),
+        entry::<occluders::NearFieldFlippedPinhole>("near_field_flipped_pinhole"),
         entry::<occluders::ConstantRanking>("constant_ranking"),
         entry::<info::PriorResolution>("prior_resolution"),
         entry::<phase::QuadraticOptimal>("quadratic_optimal"),

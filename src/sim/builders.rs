@@ -100,6 +100,48 @@ pub fn point_sampled(occ: &Occluder, f: f64, distance: Option<f64>) -> Result<DM
     }))
 }
 
+/// How close strong near-field falloff is to a flipped pinhole (thesis 3.12, Fig 3-24): the
+/// open aperture's near-field operator at `distance` (in observation widths) against every
+/// paraxial pinhole (a centred box of `m` of the `2n - 1` occluder cells, halfway), compared by
+/// the cosine similarity `<N, P> / (||N|| ||P||)` of the matrices, with `P` as built and with its
+/// rows reversed (the vertical reflection).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct PinholeLikeness {
+    /// The box width (cells) whose flipped operator is most similar.
+    pub width: usize,
+    /// Its cosine similarity, flipped.
+    pub flipped: f64,
+    /// The largest similarity of any unflipped pinhole.
+    pub unflipped: f64,
+}
+
+/// [`PinholeLikeness`] over box widths `1, 3, 5, ..` up to `2n - 1` cells.
+pub fn near_field_as_pinhole(n: usize, distance: f64) -> Result<PinholeLikeness, SceneError> {
+    let m = 2 * n - 1;
+    let open = Occluder::line(vec![1.0; m], n, false)?;
+    let near = point_sampled(&open, 0.5, Some(distance))?;
+    let cos = |a: &DMatrix<f64>, b: &DMatrix<f64>| a.dot(b) / (a.norm() * b.norm()).max(f64::MIN_POSITIVE);
+    let mut best = PinholeLikeness {
+        width: 0,
+        flipped: f64::NEG_INFINITY,
+        unflipped: f64::NEG_INFINITY,
+    };
+    for width in (1..=m).step_by(2) {
+        let cells: Vec<f64> = (0..m)
+            .map(|c| f64::from(u8::from(c.abs_diff(n - 1) <= width / 2)))
+            .collect();
+        let p = point_sampled(&Occluder::line(cells, n, false)?, 0.5, None)?;
+        let flipped = DMatrix::from_fn(n, n, |i, j| p[(n - 1 - i, j)]);
+        let f = cos(&near, &flipped);
+        if f > best.flipped {
+            best.flipped = f;
+            best.width = width;
+        }
+        best.unflipped = best.unflipped.max(cos(&near, &p));
+    }
+    Ok(best)
+}
+
 /// The point-sampled 2D operator of a `side x side` mask at fraction `f` of the way to the
 /// scene, with the near-field falloff of a Lambertian scene seen by a flat sensor at distance
 /// `D`: `(D^2 / (D^2 + |s - x|^2))^2` (the square of flatland's factor: inverse-square spreading

@@ -207,3 +207,62 @@ impl Check for ConstantRanking {
         Ok(o.with_evidence(ev))
     }
 }
+
+/// Checker for `near-field-flipped-pinhole` (thesis 3.12, Fig 3-24): very strong near-field
+/// falloff gives the transfer matrix of a pinhole reflected vertically.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NearFieldFlippedPinhole {
+    n: u64,
+    /// The thesis' distance (in observation widths), which decides.
+    distance: f64,
+    /// Further distances, reported: where the likeness fades.
+    scan: Vec<f64>,
+}
+
+impl Check for NearFieldFlippedPinhole {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        crate::claims::params::in_range("n", self.n, 3, 400)
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        use crate::sim::builders::near_field_as_pinhole;
+        let n = self.n as usize;
+        let at = near_field_as_pinhole(n, self.distance).map_err(|e| ClaimError::Check(e.to_string()))?;
+        let mut ev = vec![];
+        for &d in std::iter::once(&self.distance).chain(&self.scan) {
+            let l = near_field_as_pinhole(n, d).map_err(|e| ClaimError::Check(e.to_string()))?;
+            ev.push(format!(
+                "D = {d}: best flipped pinhole {} of {} cells, cosine similarity {:.4}; best unflipped {:.4}",
+                l.width,
+                2 * n - 1,
+                l.flipped,
+                l.unflipped
+            ));
+        }
+        // The thesis gives no number for "look identical": the similarity is reported, and the
+        // verdict rests on the reflection (reflected pinholes fit better than any unreflected one).
+        let (v, s) = if at.flipped > at.unflipped {
+            (
+                Verdict::Supported,
+                format!(
+                    "at D = {} (n = {n}) the open aperture's near-field transfer matrix has cosine similarity {:.4} with a pinhole of {} of {} cells reflected vertically, against at most {:.4} for any pinhole unreflected",
+                    self.distance,
+                    at.flipped,
+                    at.width,
+                    2 * n - 1,
+                    at.unflipped
+                ),
+            )
+        } else {
+            (
+                Verdict::Refuted,
+                format!(
+                    "at D = {} (n = {n}) an unreflected pinhole fits the near-field matrix as well as any reflected one ({:.4} against {:.4})",
+                    self.distance, at.unflipped, at.flipped
+                ),
+            )
+        };
+        Ok(Outcome::new(v, s).with_evidence(ev))
+    }
+}
