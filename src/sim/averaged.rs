@@ -107,6 +107,134 @@ pub fn averaged_square_integer(cells: &[u8], n: usize, k: usize) -> Vec<Vec<i64>
         .collect()
 }
 
+/// The simulator's stretched operator at depth `k / (2n)` for `2n - 1` cells: `2n - k`
+/// observation by `k` scene pixels (its recipe, built as a scene at that depth would build it:
+/// thesis 3.11, the exact alternative to [`averaged_square`]).
+pub fn stretched_operator(
+    cells: &[f64],
+    n: usize,
+    k: usize,
+) -> Result<super::operator::Operator, super::scene::SceneError> {
+    let occ = super::occluder::Occluder::line(cells.to_vec(), n, false)?;
+    super::plan::Recipe::StretchedToeplitz { ns: k, no: 2 * n - k }.build(&occ)
+}
+
+/// How the square matrix averages the continuous transfer function (thesis 3.11, Fig 3-21).
+#[derive(Debug, Clone, Copy, serde::Deserialize, serde::Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum Averaging {
+    /// Over each observation pixel, the scene point-sampled (binary at halfway).
+    ObservationPixel,
+    /// Over each scene pixel, the observation point-sampled (binary at halfway).
+    ScenePixel,
+}
+
+/// `len` seeded 0/1 cells (each open with probability 1/2), stream `stream` of the ChaCha
+/// generator seeded by `seed`.
+pub fn random_cells(len: usize, seed: u64, stream: u64) -> Vec<f64> {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(stream);
+    (0..len)
+        .map(|_| f64::from(u8::from(rng.random::<f64>() < 0.5)))
+        .collect()
+}
+
+/// One depth `k / (2n)` of [`compare_depths`].
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct DepthStats {
+    /// Depth index.
+    pub k: usize,
+    /// The smallest ratio (averaged MI) / (stretched MI) over the masks.
+    pub lowest_ratio: f64,
+    /// Mean `|MI - MI_continuum|` (bits) of the stretched operator and of the observation- and
+    /// scene-pixel averages.
+    pub distance: [f64; 3],
+    /// The first mask's stretched and averaged MI (bits).
+    pub first_mask: (f64, f64),
+}
+
+/// The stretched operator and the square averages against a finely sampled continuum
+/// ([`continuum_operator`] with `r` sub-pixels) at each depth of `ks`, over `masks` seeded
+/// random masks, each evaluated by `at` (thesis 3.11, Fig 3-22).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct DepthComparison {
+    /// Per depth, in the order of `ks`.
+    pub depths: Vec<DepthStats>,
+    /// `max |stretched - averaged| / stretched` at halfway over the masks.
+    pub halfway_gap: f64,
+    /// The continuum's own relative change from `r` to `2r` sub-pixels (first mask).
+    pub refine_change: f64,
+}
+
+/// Compute [`DepthComparison`] (parallel over depths).
+pub fn compare_depths(
+    n: usize,
+    ks: &[usize],
+    masks: u64,
+    seed: u64,
+    averaging: Averaging,
+    at: &super::discretisation::Evaluation,
+    r: usize,
+) -> Result<DepthComparison, super::scene::SceneError> {
+    use super::operator::Operator;
+    use rayon::prelude::*;
+    let mut depths: Vec<DepthStats> = ks
+        .iter()
+        .map(|&k| DepthStats {
+            k,
+            lowest_ratio: f64::INFINITY,
+            distance: [0.0; 3],
+            first_mask: (0.0, 0.0),
+        })
+        .collect();
+    let (mut halfway_gap, mut refine_change) = (0.0f64, 0.0f64);
+    for m in 0..masks {
+        let cells = random_cells(2 * n - 1, seed, m);
+        let p = cells.iter().sum::<f64>() / cells.len() as f64;
+        let rows = ks
+            .par_iter()
+            .map(|&k| {
+                let f = k as f64 / (2 * n) as f64;
+                let s = at.mi(&stretched_operator(&cells, n, k)?, p)?;
+                let obs = at.mi(&Operator::Dense(averaged_square(&cells, n, false, f)), p)?;
+                let scn = at.mi(&Operator::Dense(averaged_square_scene(&cells, n, false, f)), p)?;
+                let a = match averaging {
+                    Averaging::ObservationPixel => obs,
+                    Averaging::ScenePixel => scn,
+                };
+                let cont = at.mi(&Operator::Dense(continuum_operator(&cells, n, false, f, r)), p)?;
+                // The continuum's own convergence, on the first mask: r against 2r.
+                let change = if m == 0 {
+                    let c2 = at.mi(&Operator::Dense(continuum_operator(&cells, n, false, f, 2 * r)), p)?;
+                    (c2 - cont).abs() / c2
+                } else {
+                    0.0
+                };
+                Ok((s, a, [(s - cont).abs(), (obs - cont).abs(), (scn - cont).abs()], change))
+            })
+            .collect::<Result<Vec<_>, super::scene::SceneError>>()?;
+        for (d, &(s, a, dist, change)) in depths.iter_mut().zip(&rows) {
+            if d.k == n {
+                halfway_gap = halfway_gap.max((s - a).abs() / s);
+            }
+            d.lowest_ratio = d.lowest_ratio.min(a / s);
+            for (acc, x) in d.distance.iter_mut().zip(dist) {
+                *acc += x / masks as f64;
+            }
+            refine_change = refine_change.max(change);
+            if m == 0 {
+                d.first_mask = (s, a);
+            }
+        }
+    }
+    Ok(DepthComparison {
+        depths,
+        halfway_gap,
+        refine_change,
+    })
+}
+
 /// The rank of an off-halfway occluder's transfer matrix at depth `f = k / (2n)` (thesis 3.11,
 /// lines 2931-2935: "skewing those diagonals decreases the rank"), in both discretisations.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]

@@ -6,7 +6,9 @@
 //! grid, `u_j = 2j / n` on every grid. The simulator's run, the claims that simulate and the
 //! Python package all take these numbers from here.
 
+use super::operator::Operator;
 use super::prior::ScenePrior;
+use super::reconstruct::Reconstructor;
 use super::scene::{PriorKind, SceneError};
 use crate::info::model::Noise;
 use serde::Serialize;
@@ -95,5 +97,67 @@ impl Discretisation {
     /// The image side of a 2D scene plane (`None` in 1D), as the reconstruction needs it.
     pub fn side(&self) -> Option<usize> {
         (self.grids.dimension == 2).then_some(self.grids.n_scene)
+    }
+}
+
+/// The scene and noise an operator is evaluated under, through the simulator's discretisation
+/// ([`Discretisation`]): nominal resolution `n`, scene variance `theta`, an IID prior or an
+/// exponential decay referred to the nominal grid (one continuous scene at every resolution),
+/// and the noise `W`, `J`.
+#[derive(Debug, Clone, Copy)]
+pub struct Evaluation {
+    /// Nominal resolution.
+    pub n: usize,
+    /// Scene variance.
+    pub theta: f64,
+    /// Exponential-decay parameter (`None`: IID).
+    pub beta: Option<f64>,
+    /// Ambient and shot noise.
+    pub noise: Noise,
+}
+
+impl Evaluation {
+    /// The discretisation of `op` (one plane of `op.cols()` scene and `op.rows()` observation
+    /// pixels) for an occluder of mean transmissivity `p`.
+    pub fn discretisation(&self, op: &Operator, p: f64) -> Discretisation {
+        Discretisation::new(
+            Grids {
+                dimension: 1,
+                n: self.n,
+                n_scene: op.cols(),
+                n_obs: op.rows(),
+            },
+            self.theta,
+            self.noise,
+            p,
+            PriorSetting {
+                kind: if self.beta.is_some() {
+                    PriorKind::ExpDecay
+                } else {
+                    PriorKind::Iid
+                },
+                beta: self.beta,
+                mean: 0.0,
+            },
+        )
+    }
+
+    /// Thesis-convention MI (bits) of `op` by the dense route.
+    pub fn mi(&self, op: &Operator, p: f64) -> Result<f64, SceneError> {
+        let d = self.discretisation(op, p);
+        let dense = Operator::Dense(op.to_dense()?);
+        Reconstructor::new(&dense, &d.scene_prior()?, d.sigma2, None)?
+            .figures()
+            .mi_bits
+            .ok_or_else(|| SceneError::Internal("the dense route gave no MI".into()))
+    }
+
+    /// Modes of `op` resolved above the noise (eigenvalues of `A Q A^T / sigma^2 >= 1`).
+    pub fn modes(&self, op: &Operator, p: f64) -> Result<usize, SceneError> {
+        let d = self.discretisation(op, p);
+        let a = op.to_dense()?;
+        let prior = d.scene_prior()?;
+        let q = crate::info::dense::circulant_from_spectrum(&prior.spectrum(op.cols()));
+        Ok(crate::info::dense::resolved_modes_dense(&a, &q, d.sigma2, 1.0))
     }
 }

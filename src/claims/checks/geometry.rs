@@ -6,12 +6,7 @@ use crate::claims::params::{out_of_range, Check};
 use crate::claims::{ClaimError, Outcome, Verdict};
 use crate::design::menu::singer_menu_to;
 use crate::info::model::Noise;
-use crate::sim::averaged::{averaged_square, averaged_square_scene, continuum_operator};
-use crate::sim::discretisation::{Discretisation, Grids, PriorSetting};
-use crate::sim::operator::Operator;
 use crate::sim::plan::{Occluder, Recipe};
-use crate::sim::reconstruct::Reconstructor;
-use crate::sim::scene::PriorKind;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -21,105 +16,22 @@ fn ce(e: impl std::fmt::Display) -> ClaimError {
     ClaimError::Check(e.to_string())
 }
 
-/// The scene and noise an operator is evaluated under, through the simulator's discretisation
-/// ([`Discretisation`]): nominal resolution `n`, scene variance `theta`, an IID prior or an
-/// exponential decay referred to the nominal grid (one continuous scene at every resolution),
-/// and the noise `W`, `J`.
-#[derive(Debug, Clone, Copy)]
-struct Setting {
-    n: usize,
-    theta: f64,
-    beta: Option<f64>,
-    noise: Noise,
-}
-
 /// The declared noise `W`, `J` of a claim file (thesis 3.11, 3.12, 3.16 and 3.21 use one SNR,
 /// `W = 1`, `J = 0` in their claim files), refused when it is not a noise.
 fn declared_noise(w: f64, j: f64) -> Result<Noise, ClaimError> {
     Noise::new(w, j).map_err(|e| out_of_range("w, j", e.to_string()))
 }
 
-impl Setting {
-    /// The discretisation of `op` (one plane of `op.cols()` scene and `op.rows()` observation
-    /// pixels) for an occluder of mean transmissivity `p`.
-    fn discretisation(&self, op: &Operator, p: f64) -> Discretisation {
-        Discretisation::new(
-            Grids {
-                dimension: 1,
-                n: self.n,
-                n_scene: op.cols(),
-                n_obs: op.rows(),
-            },
-            self.theta,
-            self.noise,
-            p,
-            PriorSetting {
-                kind: if self.beta.is_some() {
-                    PriorKind::ExpDecay
-                } else {
-                    PriorKind::Iid
-                },
-                beta: self.beta,
-                mean: 0.0,
-            },
-        )
-    }
-
-    /// Thesis-convention MI (bits) of `op` by the dense route.
-    fn mi(&self, op: &Operator, p: f64) -> Result<f64, ClaimError> {
-        let d = self.discretisation(op, p);
-        let dense = Operator::Dense(op.to_dense().map_err(ce)?);
-        Reconstructor::new(&dense, &d.scene_prior().map_err(ce)?, d.sigma2, None)
-            .map_err(ce)?
-            .figures()
-            .mi_bits
-            .ok_or_else(|| ce("no MI on this route"))
-    }
-
-    /// Modes of `op` resolved above the noise (eigenvalues of `A Q A^T / sigma^2 >= 1`).
-    fn modes(&self, op: &Operator, p: f64) -> Result<usize, ClaimError> {
-        let d = self.discretisation(op, p);
-        let a = op.to_dense().map_err(ce)?;
-        let prior = d.scene_prior().map_err(ce)?;
-        let q = crate::info::dense::circulant_from_spectrum(&prior.spectrum(op.cols()));
-        Ok(crate::info::dense::resolved_modes_dense(&a, &q, d.sigma2, 1.0))
-    }
-}
+use crate::sim::discretisation::Evaluation as Setting;
 
 /// Mean transmissivity of cells.
 fn mean(cells: &[f64]) -> f64 {
     cells.iter().sum::<f64>() / cells.len() as f64
 }
 
-/// The simulator's stretched operator at depth `k / (2n)` for `2n - 1` cells: `2n - k`
-/// observation by `k` scene pixels (its recipe, built as a scene at that depth would build it).
-fn stretched(cells: &[f64], n: usize, k: usize) -> Result<Operator, ClaimError> {
-    let occ = Occluder::line(cells.to_vec(), n, false).map_err(ce)?;
-    Recipe::StretchedToeplitz { ns: k, no: 2 * n - k }
-        .build(&occ)
-        .map_err(ce)
-}
+use crate::sim::averaged::stretched_operator as stretched;
 
-fn random_cells(len: usize, seed: u64, stream: u64) -> Vec<f64> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    rng.set_stream(stream);
-    (0..len).map(|_| (rng.random::<f64>() < 0.5) as u8 as f64).collect()
-}
-
-/// How the square matrix averages the continuous transfer function.
-#[derive(Debug, Clone, Copy, Deserialize, serde::Serialize, PartialEq, Eq)]
-#[serde(rename_all = "kebab-case")]
-pub enum Averaging {
-    /// Over each observation pixel, the scene point-sampled (binary at halfway).
-    ObservationPixel,
-    /// Over each scene pixel, the observation point-sampled (binary at halfway).
-    ScenePixel,
-}
-
-/// One depth of `stretched-vs-averaged`: depth index `k`, stretched MI, the reading's averaged
-/// MI, the distances of (stretched, observation-pixel, scene-pixel) to the continuum, and the
-/// continuum's own change from `r` to `2r` sub-pixels.
-type DepthRow = (usize, f64, f64, [f64; 3], f64);
+pub use crate::sim::averaged::Averaging;
 
 /// Checker for `stretched-vs-averaged` (Fig 3-22).
 #[derive(Deserialize)]
@@ -153,72 +65,27 @@ impl Check for StretchedVsAveraged {
             self.averaging
         )];
         let noise = declared_noise(self.w, self.j)?;
-        // Per depth: the smallest ratio averaged / stretched over masks; and, against the
-        // finely sampled continuum, the mean |MI - MI_continuum| of the stretched operator and
-        // of both square averages.
-        let mut worst: Vec<(usize, f64)> = ks.iter().map(|&k| (k, f64::INFINITY)).collect();
-        let mut dist: Vec<[f64; 3]> = vec![[0.0; 3]; ks.len()];
-        let mut halfway_gap = 0.0f64;
-        let mut refine_change = 0.0f64;
         let r = self.continuum_refinement as usize;
-        for m in 0..self.masks {
-            let cells = random_cells(2 * n - 1, self.seed, m);
-            let rows: Result<Vec<DepthRow>, ClaimError> = ks
-                .par_iter()
-                .map(|&k| {
-                    let f = k as f64 / (2 * n) as f64;
-                    let at = Setting {
-                        n,
-                        theta: self.theta,
-                        beta: None,
-                        noise,
-                    };
-                    let p = mean(&cells);
-                    let s = at.mi(&stretched(&cells, n, k)?, p)?;
-                    let obs = at.mi(&Operator::Dense(averaged_square(&cells, n, false, f)), p)?;
-                    let scn = at.mi(&Operator::Dense(averaged_square_scene(&cells, n, false, f)), p)?;
-                    let a = match self.averaging {
-                        Averaging::ObservationPixel => obs,
-                        Averaging::ScenePixel => scn,
-                    };
-                    let cont = at.mi(&Operator::Dense(continuum_operator(&cells, n, false, f, r)), p)?;
-                    // The continuum's own convergence, on the first mask: r against 2r.
-                    let change = if m == 0 {
-                        let c2 = at.mi(&Operator::Dense(continuum_operator(&cells, n, false, f, 2 * r)), p)?;
-                        (c2 - cont).abs() / c2
-                    } else {
-                        0.0
-                    };
-                    Ok((
-                        k,
-                        s,
-                        a,
-                        [(s - cont).abs(), (obs - cont).abs(), (scn - cont).abs()],
-                        change,
-                    ))
-                })
-                .collect();
-            let rows = rows?;
-            for (i, &(k, s, a, d, change)) in rows.iter().enumerate() {
-                if k == n {
-                    halfway_gap = halfway_gap.max((s - a).abs() / s);
-                }
-                worst[i].1 = worst[i].1.min(a / s);
-                for q in 0..3 {
-                    dist[i][q] += d[q] / self.masks as f64;
-                }
-                refine_change = refine_change.max(change);
-            }
-            if m == 0 {
-                ev.push(format!(
-                    "mask 1, MI in bits (stretched, {} average): {}",
-                    self.averaging,
-                    rows.iter()
-                        .map(|(k, s, a, _, _)| format!("k = {k}: {s:.2}, {a:.2}"))
-                        .collect::<Vec<_>>()
-                        .join("; ")
-                ));
-            }
+        let at = Setting {
+            n,
+            theta: self.theta,
+            beta: None,
+            noise,
+        };
+        let cmp = crate::sim::averaged::compare_depths(n, &ks, self.masks, self.seed, self.averaging, &at, r)?;
+        let (halfway_gap, refine_change) = (cmp.halfway_gap, cmp.refine_change);
+        let worst: Vec<(usize, f64)> = cmp.depths.iter().map(|d| (d.k, d.lowest_ratio)).collect();
+        let dist: Vec<[f64; 3]> = cmp.depths.iter().map(|d| d.distance).collect();
+        if self.masks > 0 {
+            ev.push(format!(
+                "mask 1, MI in bits (stretched, {} average): {}",
+                self.averaging,
+                cmp.depths
+                    .iter()
+                    .map(|d| format!("k = {}: {:.2}, {:.2}", d.k, d.first_mask.0, d.first_mask.1))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            ));
         }
         // Which discretisation is closest to the continuum at each depth.
         const NAMES: [&str; 3] = ["stretched", "observation-pixel average", "scene-pixel average"];
@@ -1160,13 +1027,13 @@ impl Check for NearFieldProduct {
             }
             .build(&occ)
             .map_err(ce)?;
-            Setting {
+            Ok(Setting {
                 n,
                 theta,
                 beta: Some(self.beta),
                 noise,
             }
-            .mi(&a, mean(cells))
+            .mi(&a, mean(cells))?)
         };
         let open = vec![1.0; m];
         let (mut checked, mut better) = (0u64, vec![]);
