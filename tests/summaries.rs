@@ -190,3 +190,49 @@ fn focal_points_count_tilted_and_parallel_edges() {
     // Rising 1 in d from height 2 meets the floor 2d away.
     assert!(o.summary.contains("distance 2, 10 for d = [1, 5]"), "{}", o.summary);
 }
+
+#[test]
+fn lens_redirect_names_the_crossover_it_computes() {
+    // n = 4, beta = 0.1 (u_k = 2k/n capped at 1: d = (1, beta^(1/2), beta, beta^(1/2))), bins of
+    // 2 against the lens. The crossover is recomputed here from the 4 x 4 determinants directly.
+    let o = run(
+        "lens_redirect",
+        "transfer = \"general\"\nn = 4\nbetas = [0.1]\ngammas = [1.0]\nsamples = 1\nseed = 1\nmax_bin = 2\nbracket = [1e-6, 1e6]\ntol_bits = 1e-9\n",
+    );
+    assert_eq!(o.verdict, Verdict::Refuted, "{}", o.summary);
+    assert!(
+        o.summary.contains("1 of 1 (prior, bin) pairs cross over"),
+        "{}",
+        o.summary
+    );
+    let n = 4usize;
+    let b: f64 = 0.1;
+    let d = [1.0, b.sqrt(), b, b.sqrt()];
+    let col: Vec<f64> = (0..n)
+        .map(|m| {
+            (0..n)
+                .map(|k| d[k] * (2.0 * std::f64::consts::PI * (k * m) as f64 / n as f64).cos())
+                .sum::<f64>()
+                / n as f64
+        })
+        .collect();
+    let q = nalgebra::DMatrix::from_fn(n, n, |i, j| col[(i + n - j) % n]);
+    let bin = nalgebra::DMatrix::from_fn(n, n, |i, j| if i == 2 * (j / 2) { 1.0 } else { 0.0 });
+    let mi = |a: &nalgebra::DMatrix<f64>, g: f64| {
+        (nalgebra::DMatrix::identity(n, n) + a * &q * a.transpose() * g)
+            .determinant()
+            .log2()
+    };
+    let lens = nalgebra::DMatrix::identity(n, n);
+    let (mut lo, mut hi) = (1e-6f64, 1e6f64);
+    for _ in 0..200 {
+        let m = (lo * hi).sqrt();
+        if mi(&bin, m) > mi(&lens, m) {
+            lo = m
+        } else {
+            hi = m
+        }
+    }
+    let expected = format!("at theta/W = {:.4}", lo);
+    assert!(o.summary.contains(&expected), "{} (expected {expected})", o.summary);
+}
