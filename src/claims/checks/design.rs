@@ -1083,12 +1083,15 @@ impl Check for SfOptimalAnySnr {
         let mut ev = vec![];
         let mut lost = vec![];
         let mut crossovers = vec![];
+        // Whether every non-flat MI-best mask lets in more light than the flat weight (n+1)/2.
+        let mut all_heavier = true;
         for &j in &self.js {
             let model = |theta: f64| Model::new(theta, Noise::new(self.w, j)?, Prior::Iid, self.normalisation);
             for &n in &self.ns {
                 let n = n as usize;
                 let rows = best_circulants(n, &self.thetas, &model, 1.0)?;
                 let not_flat: Vec<_> = rows.iter().filter(|r| !flat(r.mi_best, n)).collect();
+                all_heavier &= not_flat.iter().all(|r| 2 * r.mi_best.count_ones() as usize > n + 1);
                 if let Some(last) = not_flat.last() {
                     lost.push(format!(
                         "n = {n}, J = {j}: the MI-best circulant is not flat at theta up to {:e} (at theta = {:e} it has weight {} of {n})",
@@ -1131,7 +1134,11 @@ impl Check for SfOptimalAnySnr {
                 Verdict::Refuted,
                 format!("the signal strength matters: {}; at n = {} the open mask (all light, no pattern) beats the flat Paley mask below {}", lost.join("; "), self.large_n, if large.is_empty() { "no theta of the bracket".to_string() } else { large.clone() }),
             )
-            .with_correction(format!("with W > J flat patterns maximise the MI only above a threshold SNR ({}); below it masks that let in more light win", if large.is_empty() { lost.join("; ") } else { format!("at large n, {large}") }))
+            .with_correction(format!(
+                "with W > J flat patterns maximise the MI only above a threshold SNR ({}){}",
+                if large.is_empty() { lost.join("; ") } else { format!("at large n, {large}") },
+                if all_heavier { "; below it every MI-best mask found has more open cells than the flat weight (n+1)/2" } else { "" }
+            ))
         };
         Ok(o.with_evidence(ev))
     }

@@ -1281,7 +1281,7 @@ impl Check for GlassFrameCount {
                     rows.len(),
                     if short.iter().all(|r| r.3.occluders == r.3.frames) { "frames" } else { "not" },
                     ratio.iter().map(|r| r.to_string()).collect::<Vec<_>>().join(" or 1/"),
-                    if explained { format!("because toggling glass at elements {} (indexed from 0) changes no entry: those elements are crossed only by rays at normal incidence, which flat glass does not displace", inert.join(", ")) } else { "not all of it from inert elements".to_string() }
+                    if explained { format!("because toggling glass at elements {} (indexed from 0) changes no entry of the transfer matrix", inert.join(", ")) } else { "not all of it from inert elements".to_string() }
                 ),
             );
             let o = if explained {

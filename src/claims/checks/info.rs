@@ -1431,10 +1431,15 @@ pub struct PinholeLimitSeries {
     terms: u64,
     /// Largest relative distance from the series allowed at the largest n.
     tolerance: f64,
+    /// The formula's normalisation; the series is the limit of the total one only.
+    normalisation: Normalisation,
 }
 
 impl Check for PinholeLimitSeries {
     fn check_ranges(&self) -> Result<(), ClaimError> {
+        if self.normalisation != Normalisation::Total {
+            return Err(crate::claims::params::out_of_range("normalisation", "the series is the n -> infinity limit of the total normalisation (d_j carries theta/n); per pixel the MI grows without bound: accepted \"total\""));
+        }
         crate::claims::params::in_range("terms", self.terms, 10, 100_000_000)?;
         for &n in &self.ns {
             crate::claims::params::in_range("ns", n, 2, 10_000_000)?;
@@ -1477,7 +1482,7 @@ impl Check for PinholeLimitSeries {
                 let r = a as f64 / b as f64;
                 let mask = box_aperture(n as usize, (n * a / b) as usize)?;
                 for (g, &gamma) in self.gammas.iter().enumerate() {
-                    let m = Model::new(gamma * noise.power(r), noise, Prior::Iid, Normalisation::Total)?;
+                    let m = Model::new(gamma * noise.power(r), noise, Prior::Iid, self.normalisation)?;
                     let (s, tail) = series[&(a, b, g)];
                     worst_tail = worst_tail.max(tail / s);
                     let e = rel(mi_circulant(&mask, &m)?.mi_bits, s);
@@ -1504,7 +1509,7 @@ impl Check for PinholeLimitSeries {
             Outcome::new(
                 Verdict::HoldsCorrected,
                 format!(
-                    "the pinhole's MI has a finite n -> infinity limit, but it is a series over the integer frequencies, not an integral over a period: the exact finite-n MI of boxes of open fraction {:?} approaches S = log2(1 + gamma r^2) + 2 sum_j log2(1 + gamma sin^2(pi j r)/(pi j)^2) to {:.2e} (relative) at n = {}, the distance falling as {}; the terms at frequencies j ~ xn vanish like 1/n^2, so no integral survives",
+                    "the pinhole's MI has a finite n -> infinity limit, but it is a series over the integer frequencies, not an integral over a period: the exact finite-n MI of boxes of open fraction {:?} approaches S = log2(1 + gamma r^2) + 2 sum_j log2(1 + gamma sin^2(pi j r)/(pi j)^2) to {:.2e} (relative) at n = {}, the distance falling as {}",
                     self.rs.iter().map(|r| format!("{}/{}", r[0], r[1])).collect::<Vec<_>>(),
                     last.1,
                     last.0,

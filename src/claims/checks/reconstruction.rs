@@ -137,6 +137,9 @@ pub struct LmmsePrinted {
     /// The regression's relative excess MSE over the posterior gain must stay below this (its
     /// sampling error).
     mc_tol: f64,
+    /// The regression "resolves" a printed form's excess when that excess is this many times
+    /// the regression's own.
+    resolve_factor: f64,
 }
 
 impl Check for LmmsePrinted {
@@ -208,7 +211,7 @@ impl Check for LmmsePrinted {
             });
             let resolved = bad
                 .iter()
-                .filter(|r| r.printed_excess > 10.0 * r.regression_excess)
+                .filter(|r| r.printed_excess > self.resolve_factor * r.regression_excess)
                 .count();
             // Agreement exactly where A^T Q A = A^T A Q: then the printed form is right for
             // commuting A and Q and wrong otherwise.
