@@ -205,6 +205,46 @@ fn mi_of_masks_with_exact_spectral_zeros_is_exact_at_huge_snr() {
     }
 }
 
+/// Issue 20, the 2D half: a 2D integer mask's exact spectral zeros are decided exactly too.
+/// The 6 x 10 open aperture has one nonzero frequency, `|A(0, 0)|^2 = 3600`, exactly as the
+/// 1D open aperture of 60 cells, so at theta = 1e40 (where FFT round-off in the 59 zero
+/// frequencies would count as signal) both give the same MI and MSE; a 2D tiling of a 2 x 3
+/// pattern likewise has only the 6 frequencies of its tile.
+#[test]
+fn two_dimensional_masks_with_exact_spectral_zeros_are_exact_at_huge_snr() {
+    let dir = std::env::temp_dir().join(format!("umbra-zeros2d-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let open = dir.join("open.npy");
+    std::fs::write(&open, umbra::mask::npy::npy_bytes("|u1", false, "(6, 10)", &[1u8; 60])).unwrap();
+    let run = |args: &[&str]| -> serde_json::Value {
+        let (code, out, err) = common::umbra(args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        serde_json::from_str(&out).unwrap()
+    };
+    let two = run(&["mi", open.to_str().unwrap(), "--theta", "1e40", "--json"]);
+    let one = run(&["mi", "--aperture", "open", "--n", "60", "--theta", "1e40", "--json"]);
+    for key in ["mi_bits", "mse_total"] {
+        let (a, b) = (two[key].as_f64().unwrap(), one[key].as_f64().unwrap());
+        assert!((a - b).abs() <= 1e-12 * b.abs(), "{key}: 2D {a} against 1D {b}");
+    }
+    // Tile 1 0 1 / 1 1 0 to 4 x 6: A(2k, 2l) = 4 P(k, l), 0 elsewhere. The tile's |P|^2, by
+    // hand: 16 at (0, 0); |1 + w + w^2 ... | gives 1 at (0, 1) and (0, 2); P(1, 0) = 2 - 2 = 0
+    // exactly (one more exact zero); 3 at (1, 1) and (1, 2).
+    let tile = [1u8, 0, 1, 1, 1, 0];
+    let cells: Vec<u8> = (0..24).map(|c| tile[(c / 6 % 2) * 3 + (c % 6) % 3]).collect();
+    let tiled = dir.join("tiled.npy");
+    std::fs::write(&tiled, umbra::mask::npy::npy_bytes("|u1", false, "(4, 6)", &cells)).unwrap();
+    let v = run(&["mi", tiled.to_str().unwrap(), "--theta", "1e40", "--json"]);
+    // Per-pixel IID, W = 1, J = 0: s = theta |A|^2 / N with N = 24 and |A|^2 = 16 |P|^2.
+    let want: f64 = [16.0f64, 1.0, 1.0, 0.0, 3.0, 3.0]
+        .iter()
+        .map(|p2| (1.0 + 1e40 * 16.0 * p2 / 24.0).log2())
+        .sum();
+    let bits = v["mi_bits"].as_f64().unwrap();
+    assert!((bits - want).abs() < 1e-9 * want, "tiled: {bits} against {want}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// Issue 20: an output path's missing directories are created only when the write succeeds;
 /// a refused run leaves none behind (a `--checkpoint /nonexistent/dir/cp.json` once created a
 /// directory at the filesystem root).

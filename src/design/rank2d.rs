@@ -39,6 +39,7 @@ fn candidate_2d(
     let denom = (rows * cols) as f64 * model.noise.power(mi.p);
     let d = variance(model, rows * cols);
     let above = power_spectrum_2d(&a, rows, cols)
+        .power
         .iter()
         .filter(|&&s| d * s / denom >= 1.0)
         .count();

@@ -305,12 +305,85 @@ pub fn log_abs_det_circulant(a: &[f64]) -> Result<(f64, bool), InfoError> {
     Ok((super::accurate_sum(s.iter().map(|p| 0.5 * p.ln())), false))
 }
 
-/// `|A_hat(k, l)|^2` of a `rows x cols` mask (row-major) by a 2D FFT.
-pub fn power_spectrum_2d(a: &[f64], rows: usize, cols: usize) -> Vec<f64> {
+/// `|A_hat(k, l)|^2` of a `rows x cols` mask (row-major) by a 2D FFT, with the exact zeros of an
+/// integer mask exactly 0 ([`floor_exact_zeros_2d`]). `undecided` counts the near-zero
+/// frequencies whose exact decision was beyond the budget (left as computed, each below
+/// `bound2`); the MI and MSE refuse a model under which such a frequency could matter.
+pub fn power_spectrum_2d(a: &[f64], rows: usize, cols: usize) -> Spectrum2d {
     use rustfft::num_complex::Complex64;
     let mut buf: Vec<Complex64> = a.iter().map(|&x| Complex64::new(x, 0.0)).collect();
     crate::fft::forward_2d(&mut buf, rows, cols);
-    buf.iter().map(|z| z.norm_sqr()).collect()
+    let mut power: Vec<f64> = buf.iter().map(|z| z.norm_sqr()).collect();
+    let (undecided, bound2) = floor_exact_zeros_2d(a, rows, cols, &mut power);
+    Spectrum2d {
+        power,
+        undecided,
+        bound2,
+    }
+}
+
+/// A 2D power spectrum with the exact zeros decided ([`power_spectrum_2d`]).
+#[derive(Debug, Clone)]
+pub struct Spectrum2d {
+    /// `|A_hat(k, l)|^2`, row-major like the mask.
+    pub power: Vec<f64>,
+    /// Near-zero frequencies left undecided (the exact decision was beyond the budget).
+    pub undecided: usize,
+    /// The round-off bound `b^2` under which a frequency was a candidate for an exact zero.
+    pub bound2: f64,
+}
+
+impl Spectrum2d {
+    /// Refuse when an undecided frequency, were it round-off, could add more than `1e-16` to the
+    /// per-frequency SNR `gain |A_hat|^2` (so to the MI in nats or to the MSE relative to `1/d`).
+    fn decided_for(&self, gain: f64) -> Result<&[f64], InfoError> {
+        if self.undecided > 0 && gain * self.bound2 > 1e-16 {
+            return Err(InfoError::Size(format!(
+                "{} near-zero frequencies of this 2D integer mask could not be decided exactly within the budget \
+                 of {EXACT_ZERO_BUDGET_2D} operations, and at this SNR their round-off (up to {:.1e} in |A_hat|^2) \
+                 would count as signal; lower theta or use a smaller mask",
+                self.undecided, self.bound2
+            )));
+        }
+        Ok(&self.power)
+    }
+}
+
+/// The operations [`floor_exact_zeros_2d`] may spend on exact decisions, over all orbits.
+pub const EXACT_ZERO_BUDGET_2D: u128 = 2_000_000_000;
+
+/// Set to exactly 0 the entries of a 2D power spectrum of an integer mask whose DFT vanishes
+/// exactly: every frequency within the FFT round-off bound (`64 eps (log2 N + 1) sum |a|`,
+/// `N = rows cols`, as in 1D) is decided by cyclotomic divisibility
+/// ([`crate::exact::cyclotomic::ZeroOracle2d`]: tiles and rank-one tiles reduce to smaller or
+/// 1D decisions, the rest take one decision per Galois orbit). Returns the number of candidates left undecided
+/// because the total cost would pass [`EXACT_ZERO_BUDGET_2D`], and the squared bound.
+/// Grey masks are left as computed (`undecided = 0`: no exact zero is claimed for them).
+pub fn floor_exact_zeros_2d(a: &[f64], rows: usize, cols: usize, power: &mut [f64]) -> (usize, f64) {
+    let n = a.len();
+    if n < 2 || n != rows * cols || !a.iter().all(|x| x.fract() == 0.0 && x.abs() < 9.0e15) {
+        return (0, 0.0);
+    }
+    let bound = fft_zero_bound(a);
+    let bound2 = bound * bound;
+    if !power.iter().any(|&s| s <= bound2) {
+        return (0, bound2);
+    }
+    let ints: Vec<i64> = a.iter().map(|&x| x as i64).collect();
+    let mut oracle = crate::exact::cyclotomic::ZeroOracle2d::new(&ints, rows, cols);
+    let mut budget = EXACT_ZERO_BUDGET_2D;
+    let mut undecided = 0;
+    for (at, s) in power.iter_mut().enumerate() {
+        if *s > bound2 {
+            continue;
+        }
+        match oracle.vanishes(at / cols, at % cols, &mut budget) {
+            Some(true) => *s = 0.0,
+            Some(false) => {}
+            None => undecided += 1,
+        }
+    }
+    (undecided, bound2)
 }
 
 fn iid_variance(model: &Model, n: usize) -> Result<f64, InfoError> {
@@ -339,8 +412,10 @@ pub fn mi_circulant_2d(a: &[f64], rows: usize, cols: usize, model: &Model) -> Re
     }
     let d = iid_variance(model, n)?;
     let denom = n as f64 * noise_power(model, p)?;
+    let spectrum = power_spectrum_2d(a, rows, cols);
     let mi_bits = super::accurate_sum(
-        power_spectrum_2d(a, rows, cols)
+        spectrum
+            .decided_for(d / denom)?
             .iter()
             .map(|&s| ln1p_ratio(d, s, denom)),
     ) / std::f64::consts::LN_2;
@@ -361,8 +436,10 @@ pub fn mse_circulant_2d(a: &[f64], rows: usize, cols: usize, model: &Model, t: f
     let n = rows * cols;
     let d = iid_variance(model, n)?;
     let denom = n as f64 * noise_power(model, p)?;
+    let spectrum = power_spectrum_2d(a, rows, cols);
     Ok(super::accurate_sum(
-        power_spectrum_2d(a, rows, cols)
+        spectrum
+            .decided_for(d * t / denom)?
             .iter()
             .map(|&s| 1.0 / (1.0 / d + t * s / denom)),
     ))

@@ -307,6 +307,15 @@ impl<'a> Reconstructor<'a> {
                 let d = prior.spectrum_2d(n);
                 let mut fa = fft::complex(mask);
                 fft::forward_2d(&mut fa, n, n);
+                // As in 1D: the exact zeros of an integer 2D mask are exactly zero
+                // (info::mi::floor_exact_zeros_2d); undecided candidates are left as computed.
+                let mut power: Vec<f64> = fa.iter().map(|c| c.norm_sqr()).collect();
+                crate::info::mi::floor_exact_zeros_2d(mask, n, n, &mut power);
+                for (f, p) in fa.iter_mut().zip(&power) {
+                    if *p == 0.0 {
+                        *f = rustfft::num_complex::Complex64::new(0.0, 0.0);
+                    }
+                }
                 Ok(Self::wiener(op, &fa, &d, (n * n) as f64, sigma2, Some(n)))
             }
             (Route::Kronecker, Operator::Separable(Separable { u, v })) => {
