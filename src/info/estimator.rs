@@ -165,13 +165,13 @@ pub struct GainComparison {
 
 /// The printed estimator under `form` against the posterior mean, for the four pairings of a
 /// circulant or Toeplitz transfer matrix (`A = C / n`, as in `info::dense`) with an IID,
-/// stationary exponential-decay (`beta`, `u_k = 2k/n`, `Z = 1`) or AR(1) (`rho`) prior of unit
-/// variance, at each SNR. The circulant is the Paley mask with 0 at the prime `n = 3 mod 4`;
+/// stationary exponential-decay (`beta` with the declared `exponent` convention and normaliser
+/// `z`) or AR(1) (`rho`) prior, at each SNR. The circulant is the Paley mask with 0 at the prime `n = 3 mod 4`;
 /// the Toeplitz mask is `2n - 1` seeded random cells.
 pub fn printed_against_posterior(
     form: PrintedLmmse,
     n: usize,
-    beta: f64,
+    (beta, exponent, z): (f64, super::model::DecayExponent, super::model::DecayNormaliser),
     rho: f64,
     sigmas: &[f64],
     samples: usize,
@@ -198,11 +198,7 @@ pub fn printed_against_posterior(
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let cells: Vec<f64> = (0..2 * n - 1).map(|_| rng.random_range(0..2u8) as f64).collect();
     let toep = super::toeplitz::toeplitz_from_mask(&cells)? / n as f64;
-    let prior = super::model::Prior::exp_decay(
-        beta,
-        super::model::DecayExponent::TwoKOverN,
-        super::model::DecayNormaliser::One,
-    )?;
+    let prior = super::model::Prior::exp_decay(beta, exponent, z)?;
     let stationary = super::dense::circulant_from_spectrum(&prior.spectrum(n)?);
     let ar1 = DMatrix::from_fn(n, n, |i, j| rho.powi((i as i32 - j as i32).abs()));
     let iid = DMatrix::identity(n, n);

@@ -39,28 +39,41 @@ pub fn flat_total(p: f64, gamma_p: f64) -> f64 {
 }
 
 /// Thesis (3.25), reconstructed (the OCR of line 2497 keeps only `n/4`, `log`, `2 sum log` and
-/// `W + J/2`): the large-`n` MI of a spectrally flat mask of odd length `n` under the
-/// exponential-decay prior `d_k = beta^(2k/n)` (`Z = 1`), with `gamma = theta / (W + J/2)`:
+/// `W + J/2`): the large-`n` MI of a spectrally flat mask of odd length `n` under a stationary
+/// prior of spectrum `d_k` (for the thesis' exponential decay `d_k = beta^(2k/n) / Z`; the
+/// exponent convention and `Z` are the prior's, declared by the caller), with
+/// `gamma = theta / (W + J/2)`:
 ///
 /// - total normalisation (`d_i = theta d_k / n`):
-///   `log2(1 + gamma/4) + 2 sum_{k=1}^{(n-1)/2} log2(1 + gamma beta^(2k/n) / (4n))`;
+///   `log2(1 + gamma d_0/4) + 2 sum_{k=1}^{(n-1)/2} log2(1 + gamma d_k / (4n))`;
 /// - per pixel (`d_i = theta d_k`):
-///   `log2(1 + gamma n/4) + 2 sum_{k=1}^{(n-1)/2} log2(1 + gamma beta^(2k/n) / 4)`.
+///   `log2(1 + gamma d_0 n/4) + 2 sum_{k=1}^{(n-1)/2} log2(1 + gamma d_k / 4)`.
 ///
 /// Each is the exact flat-mask MI with the spectrum `|lambda_0|^2 = ((n+1)/2n)^2`,
 /// `|lambda_k|^2 = (n+1)/(4n^2)` and the open fraction `(n+1)/2n` replaced by their large-`n`
 /// forms, so its relative error is `O(1/n)`; summing over `k` recovers (3.20) as `n -> infinity`
-/// in the total normalisation.
-pub fn flat_correlated_large_n(n: usize, gamma: f64, beta: f64, normalisation: super::model::Normalisation) -> f64 {
+/// in the total normalisation. An even `n` is refused: no 0/1 mask of even length is flat in
+/// this sense (the pairing `k <-> n - k` leaves `k = n/2` unpaired).
+pub fn flat_correlated_large_n(
+    n: usize,
+    gamma: f64,
+    prior: &super::model::Prior,
+    normalisation: super::model::Normalisation,
+) -> Result<f64, super::InfoError> {
+    if n < 3 || n % 2 == 0 {
+        return Err(super::InfoError::Size(format!(
+            "n = {n}: the large-n flat form (3.25) is for an odd n >= 3 (a spectrally flat 0/1 mask)"
+        )));
+    }
+    super::positive("gamma", gamma)?;
+    let d = prior.spectrum(n)?;
     let nf = n as f64;
     let (dc, ac) = match normalisation {
         super::model::Normalisation::Total => (gamma / 4.0, gamma / (4.0 * nf)),
         super::model::Normalisation::PerPixel => (gamma * nf / 4.0, gamma / 4.0),
     };
-    let sum: f64 = (1..=(n - 1) / 2)
-        .map(|k| (ac * beta.powf(2.0 * k as f64 / nf)).ln_1p())
-        .sum();
-    (dc.ln_1p() + 2.0 * sum) / LN_2
+    let sum: f64 = (1..=(n - 1) / 2).map(|k| (ac * d[k]).ln_1p()).sum();
+    Ok(((dc * d[0]).ln_1p() + 2.0 * sum) / LN_2)
 }
 
 /// Random on-off mask, Bernoulli(`p`), IID scene, per pixel: `E log2(1 + c E)`,
@@ -319,11 +332,20 @@ mod tests {
         // (4 ln 2 ln(1/beta)), the AC part of (3.20).
         let (gamma, beta) = (10.0, 0.1);
         let limit = (gamma / 4.0f64).ln_1p() / LN_2 + gamma * (1.0 - beta) / (4.0 * LN_2 * -beta.ln());
-        let v = flat_correlated_large_n(200_001, gamma, beta, Normalisation::Total);
+        let prior = crate::info::model::Prior::exp_decay(
+            beta,
+            crate::info::model::DecayExponent::TwoKOverN,
+            crate::info::model::DecayNormaliser::One,
+        )
+        .unwrap();
+        let v = flat_correlated_large_n(200_001, gamma, &prior, Normalisation::Total).unwrap();
         assert!((v - limit).abs() < 1e-4 * limit, "{v} against {limit}");
         // Per pixel the DC term carries gamma n / 4.
-        let pp = flat_correlated_large_n(3, gamma, beta, Normalisation::PerPixel);
+        let pp = flat_correlated_large_n(3, gamma, &prior, Normalisation::PerPixel).unwrap();
         let by_hand = ((1.0 + gamma * 3.0 / 4.0).log2()) + 2.0 * (1.0 + gamma * beta.powf(2.0 / 3.0) / 4.0).log2();
         assert!((pp - by_hand).abs() < 1e-12);
+        // Even lengths have no flat 0/1 mask: refused, naming n.
+        let e = flat_correlated_large_n(4, gamma, &prior, Normalisation::PerPixel).unwrap_err();
+        assert!(e.to_string().contains("n = 4"), "{e}");
     }
 }

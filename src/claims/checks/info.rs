@@ -1233,8 +1233,11 @@ pub enum Redirections {
 pub struct LensRedirect {
     transfer: Redirections,
     n: u64,
-    /// Exponential-decay priors (`u_k = 2k/n`, `Z = 1`); the IID prior is always included.
+    /// Exponential-decay priors (convention `exponent`, normaliser `z`); the IID prior is always
+    /// included.
     betas: Vec<f64>,
+    exponent: DecayExponent,
+    z: DecayNormaliser,
     /// `gamma = theta / W` values for the circulant search.
     gammas: Vec<f64>,
     samples: u64,
@@ -1258,7 +1261,7 @@ impl Check for LensRedirect {
         let n = self.n as usize;
         let mut priors = vec![("IID".to_string(), nalgebra::DMatrix::identity(n, n))];
         for &b in &self.betas {
-            let p = Prior::exp_decay(b, DecayExponent::TwoKOverN, DecayNormaliser::One)?;
+            let p = Prior::exp_decay(b, self.exponent, self.z)?;
             priors.push((
                 format!("beta = {b}"),
                 crate::info::dense::circulant_from_spectrum(&p.spectrum(n)?),
@@ -1346,6 +1349,9 @@ impl Check for LensRedirect {
 pub struct FlatCorrelatedFinite {
     n: Vec<u64>,
     betas: Vec<f64>,
+    /// The exponential-decay prior's exponent convention and normaliser.
+    exponent: DecayExponent,
+    z: DecayNormaliser,
     gammas: Vec<f64>,
     normalisation: Normalisation,
     w: f64,
@@ -1368,12 +1374,12 @@ impl Check for FlatCorrelatedFinite {
             let a = paley(n)?;
             let mut worst = (0.0f64, String::new());
             for &beta in &self.betas {
-                let prior = Prior::exp_decay(beta, DecayExponent::TwoKOverN, DecayNormaliser::One)?;
+                let prior = Prior::exp_decay(beta, self.exponent, self.z)?;
                 for &gamma in &self.gammas {
                     let m = Model::new(gamma * noise.power(0.5), noise, prior, self.normalisation)?;
                     let exact = mi_circulant(&a, &m)?.mi_bits;
                     let e = rel(
-                        flat_correlated_large_n(n as usize, gamma, beta, self.normalisation),
+                        flat_correlated_large_n(n as usize, gamma, &prior, self.normalisation)?,
                         exact,
                     );
                     if e > worst.0 {

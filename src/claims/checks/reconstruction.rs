@@ -128,6 +128,9 @@ pub struct LmmsePrinted {
     form: crate::info::estimator::PrintedLmmse,
     n: u64,
     beta: f64,
+    /// The stationary prior's exponent convention and normaliser.
+    exponent: crate::info::model::DecayExponent,
+    z: crate::info::model::DecayNormaliser,
     rho: f64,
     sigmas: Vec<f64>,
     samples: u64,
@@ -152,7 +155,7 @@ impl Check for LmmsePrinted {
         let rows = crate::info::estimator::printed_against_posterior(
             self.form,
             self.n as usize,
-            self.beta,
+            (self.beta, self.exponent, self.z),
             self.rho,
             &self.sigmas,
             self.samples as usize,
