@@ -12,6 +12,7 @@
 //! - [`info`]: MI and LMMSE error, closed-form limits, quadrature, Monte Carlo, Toeplitz (3.1-3.14).
 //! - [`design`]: candidate apertures and their ranking (3.4, 3.5, 3.13, 4.1.2).
 //! - [`fft`]: cached complex FFTs (1D and 2D) shared by the spectra and the simulator.
+//! - [`nlos`]: the corner and doorway cameras of chapter 4 (4.1, 4.2).
 //! - [`sim`]: scene files, effect-driven transfer operators, end-to-end reconstruction (1.3, 3.11-3.21).
 //! - [`claims`]: the catalog runner and one checker per claim of the thesis.
 //! - [`accuracy`], [`plot`], [`stats`], [`io`], [`display`]: error against time, charts, fits,
@@ -31,6 +32,7 @@ pub mod info;
 pub mod io;
 pub mod mask;
 pub mod maxdet;
+pub mod nlos;
 pub mod numtheory;
 pub mod plot;
 pub mod sim;

@@ -14,6 +14,7 @@ pub mod hadamard;
 pub mod info;
 pub mod lightfield;
 pub mod maxdet;
+pub mod nlos;
 pub mod occluders;
 pub mod paraxial;
 pub mod phase;

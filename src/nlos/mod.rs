@@ -1,0 +1,12 @@
+//! Occluder-based non-line-of-sight cameras (thesis chapter 4): the corner camera (4.1), the
+//! effect of corner-location errors on it (4.2.1) and the doorway (stereo) camera (4.2.2).
+//!
+//! - [`corner`]: the floor's forward model around a wall edge, the wedge-averaged MAP
+//!   reconstruction and its estimation gain.
+//! - [`corner_error`]: the estimated angle of a misplaced corner, in closed form and by ray
+//!   geometry, its domain and its error law.
+//! - [`stereo`]: triangulation from the two edges of a doorway and its depth errors.
+
+pub mod corner;
+pub mod corner_error;
+pub mod stereo;
