@@ -197,7 +197,7 @@ fn lens_redirect_names_the_crossover_it_computes() {
     // 2 against the lens. The crossover is recomputed here from the 4 x 4 determinants directly.
     let o = run(
         "lens_redirect",
-        "transfer = \"general\"\nn = 4\nbetas = [0.1]\ngammas = [1.0]\nsamples = 1\nseed = 1\nmax_bin = 2\nbracket = [1e-6, 1e6]\ntol_bits = 1e-9\n",
+        "transfer = \"general\"\nn = 4\nbetas = [0.1]\nexponent = \"two-k-over-n\"\nz = \"one\"\ngammas = [1.0]\nsamples = 1\nseed = 1\nmax_bin = 2\nbracket = [1e-6, 1e6]\ntol_bits = 1e-9\n",
     );
     assert_eq!(o.verdict, Verdict::Refuted, "{}", o.summary);
     assert!(
@@ -235,4 +235,40 @@ fn lens_redirect_names_the_crossover_it_computes() {
     }
     let expected = format!("at theta/W = {:.4}", lo);
     assert!(o.summary.contains(&expected), "{} (expected {expected})", o.summary);
+}
+
+/// `stereo-single-error-bias` names the depth bias at each point: at depth 1, x = 0.5, with
+/// dy = 0.02 at both edges, recomputed here from the authors' printed form (adamyedidia/lux
+/// `computePhi`: beta = atan2(dx, dy), maxLight = r - dy tan(theta) + dx, f = r - maxLight / 2,
+/// phi = theta + asin(|d| sin(theta - beta) / f); the placed corner is on the dark side here)
+/// and triangulated by hand.
+#[test]
+fn stereo_single_error_names_the_bias_the_printed_form_gives() {
+    let o = run(
+        "stereo_single_error",
+        "baseline = 1.0\nr = 1.0\ndepths = [1.0]\nerrors = [[0.0, 0.02, 0.0, 0.02]]\nlateral = [0.5]\nsystematic = 0.001\nsymmetry_tol = 1e-9\n",
+    );
+    let (dx, dy, r) = (0.0f64, 0.02f64, 1.0f64);
+    let theta = 0.5f64.atan2(1.0); // both edges see the middle of the door at the same angle
+    let beta = dx.atan2(dy);
+    let max_light = r - dy * theta.tan() + dx;
+    let f = r - max_light / 2.0;
+    let phi = theta + ((dx * dx + dy * dy).sqrt() * (theta - beta).sin() / f).asin();
+    let z = 1.0 / (2.0 * phi.tan());
+    let want = format!("{:+.4} at (x 0.5, z 1)", z - 1.0);
+    assert!(o.summary.contains(&want), "{want} not in {}", o.summary);
+    assert_eq!(o.verdict, Verdict::Holds, "{}", o.summary);
+}
+
+/// `corner-error-mean` counts the angles it keeps: of theta = 5, 50 and 99 pi / 200 at
+/// sigma = 0.01 (first-order standard deviation 2 sigma = 0.02), a clip margin of 3 standard
+/// deviations (0.06 rad) keeps 5 pi / 200 = 0.0785 and 50 pi / 200 and drops 99 pi / 200, which
+/// is 0.0157 from pi/2.
+#[test]
+fn corner_error_mean_counts_the_unclipped_angles() {
+    let o = run(
+        "corner_error_mean",
+        "estimate = \"geometric\"\nr = 1.0\nsigmas = [[0.01, 0.01]]\ntheta_k = [5, 50, 99]\ntheta_steps = 200\nsamples = 2000\nseed = 1\nz = 4.0\nclip_margin = 3.0\nlaw_tol = 0.25\n",
+    );
+    assert!(o.summary.contains(" of 2 angles"), "{}", o.summary);
 }

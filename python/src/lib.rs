@@ -434,6 +434,136 @@ fn condition_words(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     Ok(out)
 }
 
+#[allow(clippy::too_many_arguments)]
+/// Reconstruct a corner camera's floor video: see `umbra.corner_reconstruct`.
+#[pyfunction]
+#[pyo3(signature = (video, corner, radius, axis, bins, wedges, noise_variance, prior_variance))]
+fn corner_reconstruct<'py>(
+    py: Python<'py>,
+    video: &Bound<'py, PyAny>,
+    corner: (f64, f64),
+    radius: f64,
+    axis: f64,
+    bins: usize,
+    wedges: Option<usize>,
+    noise_variance: f64,
+    prior_variance: f64,
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    let (shape, values) = values_of(video)?;
+    let (frames, rows, cols, channels) = match shape.as_slice() {
+        [t, h, w] => (*t, *h, *w, 1),
+        [t, h, w, 3] => (*t, *h, *w, 3),
+        s => {
+            return Err(value_error(format!(
+                "the video has shape {s:?}: give (T, H, W) or (T, H, W, 3)"
+            )))
+        }
+    };
+    if values.len() > umbra::nlos::video::MAX_VIDEO_VALUES {
+        return Err(value_error(format!(
+            "the video has {} values, above the {} accepted",
+            values.len(),
+            umbra::nlos::video::MAX_VIDEO_VALUES
+        )));
+    }
+    let settings = umbra::nlos::corner::Settings {
+        wedges: wedges.unwrap_or(bins),
+        bins,
+        noise_variance,
+        prior_variance: Some(prior_variance),
+    };
+    let r = interruptible(py, move || {
+        let v = umbra::nlos::video::Video::new(frames, rows, cols, channels, values)?;
+        api::nlos::corner_reconstruct(&v, corner, radius, axis, settings, |_, _| {})
+    })?;
+    let out: Vec<usize> = if channels == 1 {
+        r.shape[..2].to_vec()
+    } else {
+        r.shape.to_vec()
+    };
+    let a = numpy::PyArray1::from_vec(py, r.values.clone()).reshape(out)?;
+    Ok((a.into_any(), to_py(py, &r)?))
+}
+
+/// The estimated angle of a misplaced corner, elementwise: see `umbra.corner_error`.
+#[pyfunction]
+#[pyo3(signature = (theta, dx, dy, r))]
+fn corner_error<'py>(
+    py: Python<'py>,
+    theta: Vec<f64>,
+    dx: Vec<f64>,
+    dy: Vec<f64>,
+    r: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    if theta.len() != dx.len() || theta.len() != dy.len() {
+        return Err(value_error("theta, dx and dy must have the same number of values"));
+    }
+    let rows = interruptible(py, move || {
+        theta
+            .iter()
+            .zip(&dx)
+            .zip(&dy)
+            .map(|((&t, &x), &y)| api::nlos::corner_error(t, x, y, r))
+            .collect::<Result<Vec<_>, _>>()
+    })?;
+    let d = PyDict::new(py);
+    let col = |f: &dyn Fn(&api::nlos::CornerErrorResult) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
+    d.set_item(
+        "phi_hat",
+        numpy::PyArray1::from_vec(py, col(&|r| r.phi_hat.unwrap_or(f64::NAN))),
+    )?;
+    d.set_item(
+        "error",
+        numpy::PyArray1::from_vec(py, col(&|r| r.error.unwrap_or(f64::NAN))),
+    )?;
+    d.set_item(
+        "defined",
+        numpy::PyArray1::from_vec(py, rows.iter().map(|r| r.phi_hat.is_some()).collect::<Vec<bool>>()),
+    )?;
+    d.set_item("i_max", numpy::PyArray1::from_vec(py, col(&|r| r.i_max)))?;
+    d.set_item(
+        "i_max_printed",
+        numpy::PyArray1::from_vec(py, col(&|r| r.i_max_printed)),
+    )?;
+    let sides: Vec<String> = rows
+        .iter()
+        .map(|r| api::to_json(&r.side).map(|v| v.as_str().unwrap_or_default().to_string()))
+        .collect::<Result<_, _>>()
+        .map_err(api_error)?;
+    d.set_item("side", sides)?;
+    Ok(d)
+}
+
+/// Doorway triangulation, elementwise: see `umbra.stereo_depth`.
+#[pyfunction]
+#[pyo3(signature = (baseline, theta_1, theta_2))]
+fn stereo_depth<'py>(
+    py: Python<'py>,
+    baseline: f64,
+    theta_1: Vec<f64>,
+    theta_2: Vec<f64>,
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    if theta_1.len() != theta_2.len() {
+        return Err(value_error("theta_1 and theta_2 must have the same number of values"));
+    }
+    let mut xs = Vec::with_capacity(theta_1.len());
+    let mut zs = Vec::with_capacity(theta_1.len());
+    for (i, (&a, &b)) in theta_1.iter().zip(&theta_2).enumerate() {
+        let (x, z) = api::nlos::stereo_depth(baseline, a, b).map_err(|e| {
+            api_error(ApiError {
+                message: format!("element {i}: {}", e.message),
+                ..e
+            })
+        })?;
+        xs.push(x);
+        zs.push(z);
+    }
+    Ok((
+        numpy::PyArray1::from_vec(py, xs).into_any(),
+        numpy::PyArray1::from_vec(py, zs).into_any(),
+    ))
+}
+
 #[pymodule]
 fn _umbra(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(mi, m)?)?;
@@ -449,6 +579,9 @@ fn _umbra(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(verify, m)?)?;
     m.add_function(wrap_pyfunction!(claim_ids, m)?)?;
     m.add_function(wrap_pyfunction!(condition_words, m)?)?;
+    m.add_function(wrap_pyfunction!(corner_reconstruct, m)?)?;
+    m.add_function(wrap_pyfunction!(corner_error, m)?)?;
+    m.add_function(wrap_pyfunction!(stereo_depth, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -654,3 +654,96 @@ def test_the_condition_defaults_and_words_are_the_library_s():
             assert r["mi_bits"] == base
     with pytest.raises(ValueError, match="normalisation"):
         umbra.mi(mask, theta=10.0, normalisation="per pixel")
+
+
+# --- Chapter 4: the corner camera, corner errors, the doorway camera --------------------------
+
+
+def _floor_video(scene, rows=48, cols=48, corner=(2.0, 45.0), radius=44.0):
+    """A floor video built here from the geometry alone: pixel (row, col) at angle
+    phi = atan2(corner_row - row, col - corner_col) from the +column axis sees the hidden bins
+    below phi, bin j weighted by clamp((phi - j delta) / delta, 0, 1)."""
+    t, m = scene.shape
+    delta = (np.pi / 2) / m
+    rr, cc = np.mgrid[0:rows, 0:cols]
+    u, v = cc - corner[0], corner[1] - rr
+    d = np.hypot(u, v)
+    phi = np.arctan2(v, u)
+    inside = (d > 0) & (d <= radius) & (phi >= 0) & (phi <= np.pi / 2)
+    w = np.clip((phi[..., None] - np.arange(m) * delta) / delta, 0.0, 1.0) * inside[..., None]
+    return np.einsum("hwm,tm->thw", w, scene) + 5.0
+
+
+def _subject(t=10, m=24):
+    centres = np.linspace(0.2, 0.8, t) * m
+    j = np.arange(m) + 0.5
+    return 0.3 + np.exp(-0.5 * ((j[None, :] - centres[:, None]) / 1.2) ** 2)
+
+
+def test_corner_reconstruct_tracks_a_subject_in_every_layout():
+    scene = _subject()
+    video = _floor_video(scene)
+    x, info = umbra.corner_reconstruct(
+        video, corner=(2, 45), radius=44, bins=24, noise_variance=1e-4, prior_variance=1.0
+    )
+    assert x.shape == (10, 24) and info["shape"] == [10, 24, 1]
+    truth = scene - scene.mean(axis=0)
+    assert np.all(np.abs(x.argmax(axis=1) - truth.argmax(axis=1)) <= 1)
+    # Fortran order, a transposed-back view and a negatively strided copy give the same numbers.
+    for v in (np.asfortranarray(video), video.transpose(0, 2, 1).copy().transpose(0, 2, 1), video[::-1][::-1]):
+        y, _ = umbra.corner_reconstruct(v, corner=(2, 45), radius=44, bins=24, noise_variance=1e-4, prior_variance=1.0)
+        np.testing.assert_array_equal(y, x)
+    # Colour: each channel reconstructed on its own.
+    rgb = np.stack([video, 2 * video, video + 1], axis=-1)
+    y, info = umbra.corner_reconstruct(rgb, corner=(2, 45), radius=44, bins=24, noise_variance=1e-4, prior_variance=1.0)
+    assert y.shape == (10, 24, 3)
+    np.testing.assert_allclose(y[..., 0], x, atol=1e-9)
+    np.testing.assert_allclose(y[..., 1], 2 * x, atol=1e-9)
+    np.testing.assert_allclose(y[..., 2], x, atol=1e-9)
+
+
+def test_corner_reconstruct_refuses_bad_videos_by_name():
+    video = _floor_video(_subject())
+    bad = video.copy()
+    bad[3, 7, 9] = np.nan
+    with pytest.raises(ValueError, match=r"frame 3, pixel \(row 7, column 9\)"):
+        umbra.corner_reconstruct(bad, corner=(2, 45), radius=44, bins=24)
+    with pytest.raises(ValueError, match=r"\(T, H, W\)"):
+        umbra.corner_reconstruct(video[0], corner=(2, 45), radius=44, bins=24)
+    with pytest.raises(ValueError, match="corner column"):
+        umbra.corner_reconstruct(video, corner=(99, 45), radius=44, bins=24)
+    with pytest.raises(ValueError, match="corner"):
+        umbra.corner_reconstruct(video, corner=5, radius=44, bins=24)
+
+
+def test_corner_error_matches_the_dark_side_closed_form_elementwise():
+    theta = np.array([0.3, 0.7, 1.2])
+    dx, dy = -0.01, 0.02
+    out = umbra.corner_error(theta[:, None], dx, np.array([dy, 2 * dy]))
+    assert out["phi_hat"].shape == (3, 2) and out["defined"].all()
+    # Dark side of the shadow line: phi = theta + asin(2 s c / (s - c)), s = dx cos - dy sin.
+    for k, yy in enumerate([dy, 2 * dy]):
+        s = dx * np.cos(theta) - yy * np.sin(theta)
+        c = np.cos(theta)
+        want = theta + np.arcsin(2 * s * c / (s - c))
+        np.testing.assert_allclose(out["phi_hat"][:, k], want, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(out["i_max"][:, k], 1 + dx - yy * np.tan(theta), atol=1e-12)
+    assert set(out["side"]) == {"dark"}
+    # Lit side: I_max is 1, not the printed form.
+    lit = umbra.corner_error(0.7, 0.02, 0.0)
+    assert lit["side"] == ["lit"] and float(lit["i_max"]) == 1.0 and float(lit["i_max_printed"]) > 1.0
+    with pytest.raises(ValueError, match="theta"):
+        umbra.corner_error(2.0, 0.0, 0.0)
+
+
+def test_stereo_depth_is_exact_on_noiseless_angles():
+    b = 1.5
+    x = np.array([-1.0, 0.3, 0.75, 2.4])
+    z = np.array([[1.0], [4.0]])
+    t1, t2 = np.arctan2(x, z), np.arctan2(b - x, z)
+    xh, zh = umbra.stereo_depth(b, t1, t2)
+    assert xh.shape == (2, 4)
+    np.testing.assert_allclose(xh, np.broadcast_to(x, (2, 4)), atol=1e-12)
+    np.testing.assert_allclose(zh, np.broadcast_to(z, (2, 4)), rtol=1e-12)
+    with pytest.raises(ValueError, match="element 1"):
+        umbra.stereo_depth(1.0, [0.2, -0.5], [0.1, 0.2])

@@ -7,13 +7,17 @@ use super::ApiError;
 type Files = Vec<(String, Vec<u8>)>;
 
 /// Every file [`figures`] returns.
-pub const FIGURE_FILES: [&str; 6] = [
+pub const FIGURE_FILES: [&str; 10] = [
     "figures.md",
     "fig3-12.svg",
     "fig3-13.svg",
     "fig3-6.svg",
     "fig3-14.png",
     "fig3-15.png",
+    "fig4-9.svg",
+    "fig4-11.svg",
+    "fig4-13.svg",
+    "fig4-14.svg",
 ];
 
 /// Compute every figure; `progress(done, groups, what)` is called as each group starts.
@@ -29,7 +33,7 @@ pub fn figures(progress: &dyn Fn(u64, u64, &str)) -> Result<Files, ApiError> {
         .into_iter()
         .enumerate()
     {
-        progress(k as u64, 4, &format!("Fig {fig}"));
+        progress(k as u64, 5, &format!("Fig {fig}"));
         let pts = onoff_correlated_figure(n, masks, &betas, &ps, 1)?;
         let mut series = Vec::new();
         for (bi, &b) in betas.iter().enumerate() {
@@ -67,10 +71,12 @@ pub fn figures(progress: &dyn Fn(u64, u64, &str)) -> Result<Files, ApiError> {
             );
         }
     }
-    progress(2, 4, "Fig 3-6");
+    progress(2, 5, "Fig 3-6");
     effective_pixel_figure(&mut files, &mut md)?;
-    progress(3, 4, "Figs 3-14, 3-15");
+    progress(3, 5, "Figs 3-14, 3-15");
     reconstruction_figures(&mut files, &mut md)?;
+    progress(4, 5, "Figs 4-9, 4-11, 4-13, 4-14");
+    corner_figures(&mut files, &mut md)?;
     files.insert(0, ("figures.md".into(), md.into_bytes()));
     Ok(files)
 }
@@ -152,6 +158,121 @@ fn reconstruction_figures(files: &mut Files, md: &mut String) -> Result<(), ApiE
                 c.name, c.mse, c.half_width, c.mi_bits
             );
         }
+    }
+    Ok(())
+}
+
+/// Figs 4-9, 4-11, 4-13 and 4-14 (thesis 4.2): the wedge intensity with and without a corner
+/// error, the angle error's spread against theta, and the doorway camera's depths under one
+/// fixed pair of corner errors, with tables.
+fn corner_figures(files: &mut Files, md: &mut String) -> Result<(), ApiError> {
+    use crate::nlos::corner_error::{error_table, intensity, Estimate};
+    use crate::plot::{log_line_chart, Series};
+    use std::f64::consts::FRAC_PI_2;
+    use std::fmt::Write;
+    // Fig 4-9: r = 1, corner error (0.1, 0.2), theta = pi/4 (the thesis does not print theta).
+    let theta = FRAC_PI_2 / 2.0;
+    let phis: Vec<f64> = (0..=180).map(|i| FRAC_PI_2 * i as f64 / 180.0).collect();
+    let curve = |c: (f64, f64)| {
+        phis.iter()
+            .map(|&p| (p.to_degrees(), intensity(theta, c, 1.0, p).max(1e-3)))
+            .collect::<Vec<_>>()
+    };
+    let svg = log_line_chart(
+        "Fig 4-9: wedge intensity against the sweep angle, theta = 45 degrees, r = 1",
+        "sweep angle phi (degrees)",
+        "intensity (floored at 1e-3)",
+        &[
+            Series::new("true corner", curve((0.0, 0.0))),
+            Series::new("corner placed at (dx, dy) = (0.1, 0.2)", curve((0.1, 0.2))),
+        ],
+    )?;
+    files.push(("fig4-9.svg".into(), svg.into_bytes()));
+    let ce = crate::api::nlos::corner_error(theta, 0.1, 0.2, 1.0)?;
+    let _ = write!(
+        md,
+        "\n## Fig 4-9: wedge intensity with a misplaced corner\n\n`fig4-9.svg`: the lit fraction of the floor segment (r = 1) hinged at the true corner and at a corner placed at (0.1, 0.2), theta = 45 degrees (zero intensity drawn at 1e-3 on the log axis). With the error, I_max = {:.6} (printed form {:.6}, {} side) and the I_max/2 crossing is at {:.4} degrees against the true 45.\n",
+        ce.i_max,
+        ce.i_max_printed,
+        super::to_json(&ce.side)?.as_str().unwrap_or_default(),
+        ce.phi_hat.map_or(f64::NAN, f64::to_degrees)
+    );
+    // Fig 4-11: sigma_x = 1e-4, sigma_y = 1e-3, r = 1, the authors' theta grid.
+    let thetas: Vec<f64> = (2..=97)
+        .step_by(5)
+        .map(|k| k as f64 * std::f64::consts::PI / 200.0)
+        .collect();
+    let rows = error_table(&thetas, (1e-4, 1e-3), 1.0, 20_000, 11, Estimate::Geometric);
+    let svg = log_line_chart(
+        "Fig 4-11: standard deviation of the angle error, sigma_x = 1e-4, sigma_y = 1e-3, r = 1",
+        "theta (degrees)",
+        "standard deviation of phi_hat - theta (rad)",
+        &[
+            Series::new(
+                "Monte Carlo (20000 corners per angle)",
+                rows.iter().map(|r| (r.theta.to_degrees(), r.moments.std)).collect(),
+            ),
+            Series {
+                dashed: true,
+                ..Series::new(
+                    "2 sqrt(sigma_x^2 cos^2 + sigma_y^2 sin^2)",
+                    rows.iter().map(|r| (r.theta.to_degrees(), r.std_law)).collect(),
+                )
+            },
+        ],
+    )?;
+    files.push(("fig4-11.svg".into(), svg.into_bytes()));
+    let _ = write!(md, "\n## Fig 4-11: the angle error against theta\n\n`fig4-11.svg`: standard deviation (Monte Carlo and the first-order law). Mean and standard deviation, 20000 corners per angle:\n\n| theta (deg) | mean | +- SE | second-order mean law | std | 2 sqrt(v) |\n|---|---|---|---|---|---|\n");
+    for r in &rows {
+        let _ = writeln!(
+            md,
+            "| {:.1} | {:.3e} | {:.1e} | {:.3e} | {:.4e} | {:.4e} |",
+            r.theta.to_degrees(),
+            r.moments.mean,
+            r.moments.se_mean,
+            r.mean_law,
+            r.moments.std,
+            r.std_law
+        );
+    }
+    // Figs 4-13, 4-14: B = 1, r = 1, depths 1-4, one fixed pair of corner errors.
+    let xs: Vec<f64> = (0..=120).map(|i| -3.0 + 0.05 * i as f64).collect();
+    for (fig, e1, e2) in [("4-13", (0.0, 0.02), (0.0, 0.02)), ("4-14", (0.0, -0.02), (0.0, 0.02))] {
+        let mut series = vec![];
+        let mut table = String::new();
+        for (k, z) in [1.0, 2.0, 3.0, 4.0].into_iter().enumerate() {
+            let pts: Vec<(f64, f64)> = xs
+                .iter()
+                .filter_map(|&x| {
+                    crate::nlos::stereo::estimated_position(1.0, (x, z), e1, e2, 1.0).map(|(_, zh)| (x, zh))
+                })
+                .collect();
+            series.push(Series {
+                colour: Some(k),
+                ..Series::new(format!("reconstructed, true depth {z}"), pts.clone())
+            });
+            series.push(Series {
+                colour: Some(k),
+                dashed: true,
+                ..Series::new(format!("true depth {z}"), vec![(xs[0], z), (xs[xs.len() - 1], z)])
+            });
+            for x in [-1.0, 0.2, 0.5, 2.0] {
+                if let Some((_, zh)) = crate::nlos::stereo::estimated_position(1.0, (x, z), e1, e2, 1.0) {
+                    let _ = writeln!(table, "| {z} | {x} | {zh:.4} | {:+.4} |", zh - z);
+                }
+            }
+        }
+        let title = format!(
+            "Fig {fig}: doorway depths with corner errors dy1 = {}, dy2 = {} (B = 1, r = 1)",
+            e1.1, e2.1
+        );
+        let svg = log_line_chart(&title, "lateral position x (door from 0 to 1)", "depth", &series)?;
+        files.push((format!("fig{fig}.svg"), svg.into_bytes()));
+        let _ = write!(
+            md,
+            "\n## Fig {fig}: doorway depths under one pair of corner errors\n\n`fig{fig}.svg`: corner errors (dx, dy) = ({}, {}) at the left edge and ({}, {}) at the right, each in its edge's own frame.\n\n| true depth | x | reconstructed | bias |\n|---|---|---|---|\n{table}",
+            e1.0, e1.1, e2.0, e2.1
+        );
     }
     Ok(())
 }

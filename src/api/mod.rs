@@ -11,6 +11,7 @@
 //! - [`design`]: ranked candidates for a resolution or the user's mask, 1D or 2D.
 //! - [`figures`]: Figs 3-6, 3-12, 3-13, 3-14 and 3-15 as files.
 //! - [`maxdet`]: the max-det table and its figures (thesis 3.3).
+//! - [`nlos`]: the corner camera's video and reconstruction, corner errors, doorway depth (4.1-4.2).
 //! - [`sim`]: a scene's plan without running it, and a whole run (thesis 1.3, 3.7.5).
 
 pub mod accuracy;
@@ -21,6 +22,7 @@ pub mod figures;
 pub mod info;
 pub mod mask;
 pub mod maxdet;
+pub mod nlos;
 pub mod sim;
 
 pub use conditions::{condition_words, ConditionWords, Conditions};

@@ -2,6 +2,7 @@
 //! exit code (0 success, 1 a failed check or regression) or a [`CliError`] (exit code 2, bad
 //! input or a file that cannot be written), printed once by [`run`].
 
+mod corner;
 mod design;
 mod det;
 mod families;
@@ -67,6 +68,11 @@ enum Command {
     Maxdet {
         #[command(subcommand)]
         command: maxdet::MaxdetCommand,
+    },
+    /// The corner camera (thesis 4.1, 4.2.1): simulate a floor video, reconstruct one, corner errors.
+    Corner {
+        #[command(subcommand)]
+        command: corner::CornerCommand,
     },
 }
 
@@ -262,6 +268,7 @@ pub fn run() -> ExitCode {
         Command::Det(a) => det::run(a),
         Command::Design(a) => design::run(a),
         Command::Maxdet { command } => maxdet::run(command),
+        Command::Corner { command } => corner::run(command),
         Command::Mi(a) => info::mi(a),
         Command::Limit(a) => info::limit(a),
         Command::Pstar(a) => info::pstar(a),

@@ -38,6 +38,32 @@ pub fn parse_npy(bytes: &[u8]) -> Result<Mask, MaskError> {
 
 /// Parse the bytes of a `.npy` file into raw values, row-major.
 pub fn parse_npy_raw(bytes: &[u8]) -> Result<RawArray, MaskError> {
+    let (shape, values) = parse_npy_nd(bytes, MAX_CELLS, |s| match s {
+        [_] | [_, _] => Ok(()),
+        [] => Err(err("the array is a scalar (shape ()); a 1D or 2D array is required")),
+        s => Err(err(format!(
+            "the array has {} dimensions; a 1D or 2D array is required",
+            s.len()
+        ))),
+    })?;
+    let one_dimensional = shape.len() == 1;
+    let (rows, cols) = match shape.as_slice() {
+        [n] => (1usize, *n),
+        [r, c] => (*r, *c),
+        _ => unreachable!("shape checked above"),
+    };
+    RawArray::new(rows, cols, one_dimensional, values)
+}
+
+/// Read a `.npy` array of any number of dimensions into its shape and its values in C
+/// (row-major) order, whatever the file's order. `accept_shape` refuses a shape before the
+/// data is read; more than `max_cells` values are refused from the header alone. Integer values
+/// beyond `2^53` are refused exactly (an `f64` would round them).
+pub fn parse_npy_nd(
+    bytes: &[u8],
+    max_cells: usize,
+    accept_shape: impl Fn(&[usize]) -> Result<(), MaskError>,
+) -> Result<(Vec<usize>, Vec<f64>), MaskError> {
     if bytes.len() < 10 || &bytes[..6] != MAGIC {
         return Err(err("missing the \\x93NUMPY magic string at the start of the file"));
     }
@@ -80,20 +106,12 @@ pub fn parse_npy_raw(bytes: &[u8]) -> Result<RawArray, MaskError> {
         v => return Err(err(format!("fortran_order is {v:?}; expected True or False"))),
     };
     let shape = parse_shape(shape_src)?;
-    let one_dimensional = shape.len() == 1;
-    let (rows, cols) = match shape.as_slice() {
-        [n] => (1usize, *n),
-        [r, c] => (*r, *c),
-        [] => return Err(err("the array is a scalar (shape ()); a 1D or 2D array is required")),
-        s => {
-            return Err(err(format!(
-                "the array has {} dimensions; a 1D or 2D array is required",
-                s.len()
-            )))
-        }
-    };
-    let cells = rows.checked_mul(cols).ok_or_else(|| err("shape product overflows"))?;
-    if cells > MAX_CELLS {
+    accept_shape(&shape)?;
+    let cells = shape
+        .iter()
+        .try_fold(1usize, |a, &d| a.checked_mul(d))
+        .ok_or_else(|| err("shape product overflows"))?;
+    if cells > max_cells {
         return Err(MaskError::TooLarge { cells });
     }
     let need = cells
@@ -106,29 +124,41 @@ pub fn parse_npy_raw(bytes: &[u8]) -> Result<RawArray, MaskError> {
             data.len()
         )));
     }
+    // C-order strides of the shape; a Fortran-order file stores the first axis fastest.
+    let mut c_strides = vec![1usize; shape.len()];
+    for d in (0..shape.len().saturating_sub(1)).rev() {
+        c_strides[d] = c_strides[d + 1] * shape[d + 1];
+    }
     let mut out = vec![0f64; cells];
+    let mut index = vec![0usize; shape.len()];
     for idx in 0..cells {
         let chunk = &data[idx * dtype.size..(idx + 1) * dtype.size];
-        // Map storage order to row-major.
-        let (i, j) = if fortran {
-            (idx % rows.max(1), idx / rows.max(1))
+        let at = if fortran {
+            // idx -> multi-index with axis 0 fastest.
+            let mut rest = idx;
+            for (d, &n) in shape.iter().enumerate() {
+                index[d] = rest % n.max(1);
+                rest /= n.max(1);
+            }
+            index.iter().zip(&c_strides).map(|(i, s)| i * s).sum()
         } else {
-            (idx / cols.max(1), idx % cols.max(1))
+            idx
         };
         let v = read_value(chunk, dtype);
         // An integer cell beyond 2^53 would be rounded by the f64 it is read into (and then
-        // reported rounded): it is not a mask value anyway, so refuse it exactly here.
+        // reported rounded): refuse it exactly here.
         if v.abs() > 9_007_199_254_740_992.0 && matches!(dtype.kind, Kind::Int | Kind::Uint) {
             let exact = exact_int(chunk, dtype);
+            let last = *shape.last().unwrap_or(&1);
             return Err(MaskError::BadValue {
-                row: i,
-                col: j,
+                row: at / last.max(1),
+                col: at % last.max(1),
                 value: exact,
             });
         }
-        out[i * cols + j] = v;
+        out[at] = v;
     }
-    RawArray::new(rows, cols, one_dimensional, out)
+    Ok((shape, out))
 }
 
 /// The text of `'key': value` in the header dict (up to the next top-level comma or brace).

@@ -6,7 +6,9 @@
 //! - [`corner_error`]: the estimated angle of a misplaced corner, in closed form and by ray
 //!   geometry, its domain and its error law.
 //! - [`stereo`]: triangulation from the two edges of a doorway and its depth errors.
+//! - [`video`]: floor videos as files (`.npy`, PNG folders) and space-time pictures.
 
 pub mod corner;
 pub mod corner_error;
 pub mod stereo;
+pub mod video;

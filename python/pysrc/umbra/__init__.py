@@ -43,6 +43,9 @@ __all__ = [
     "explain",
     "verify",
     "claim_ids",
+    "corner_reconstruct",
+    "corner_error",
+    "stereo_depth",
 ]
 
 __version__: str = _umbra.__version__
@@ -457,3 +460,93 @@ def claim_ids() -> List[str]:
     """The ids of the claims catalogue compiled into this package (one per checkable claim of
     the thesis, ``theorems/<id>.toml`` in the repository), sorted; pass them to ``verify``."""
     return _umbra.claim_ids()
+
+
+def _corner_pair(corner: Any) -> "tuple[float, float]":
+    try:
+        c, r = corner
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"corner = {corner!r}: give the corner as (column, row) pixel coordinates"
+        ) from None
+    return (_real("corner column", c), _real("corner row", r))
+
+
+def corner_reconstruct(
+    video: ArrayLike,
+    corner: Sequence[float],
+    radius: float,
+    axis: float = 0.0,
+    bins: int = 90,
+    wedges: Optional[int] = None,
+    noise_variance: float = 60.0,
+    prior_variance: float = 0.16,
+) -> "tuple[np.ndarray, Dict[str, Any]]":
+    """Reconstruct the hidden scene's 1D video from a corner camera's floor video (thesis 4.1;
+    Bouman et al. 2017): per channel, subtract the mean frame, average the floor over ``wedges``
+    wedges around ``corner`` (``(column, row)`` in pixels, pixel centres at integers) within
+    ``radius`` pixels, and take the MAP estimate with an L2 prior of variance
+    ``prior_variance`` on the angular gradient and pixel noise variance ``noise_variance``
+    (defaults: the authors' code, for 8-bit frames). ``axis`` is the image direction (degrees
+    counterclockwise from the +column axis, rows growing downwards) of the ray that sees none of
+    the hidden scene; the floor is the quarter disc from it counterclockwise.
+
+    ``video`` is an array of shape (T, H, W) or (T, H, W, 3), any layout. Returns the
+    reconstruction, shape (T, bins) or (T, bins, 3) with angle increasing along axis 1, and a
+    dict with ``shape``, ``wedge_pixels``, ``settings`` and ``angles_degrees`` (bin centres), as
+    ``umbra corner reconstruct --json``."""
+    v = _native(video, "the video")
+    x, info = _umbra.corner_reconstruct(
+        v,
+        _corner_pair(corner),
+        _real("radius", radius),
+        _real("axis", axis),
+        _whole("bins", bins, 2, 4096),
+        None if wedges is None else _whole("wedges", wedges, 2, 100000),
+        _real("noise_variance", noise_variance),
+        _real("prior_variance", prior_variance),
+    )
+    return x, info
+
+
+def corner_error(
+    theta: ArrayLike, dx: ArrayLike, dy: ArrayLike, r: float = 1.0
+) -> Dict[str, np.ndarray]:
+    """The edge camera's estimated angle when the corner is placed at ``(dx, dy)`` from the true
+    one (thesis 4.2.1, in the thesis' frame: ``dx`` along the wall's plane, ``dy`` perpendicular
+    to it), for a source at ``theta`` (radians, in (0, pi/2)) and floor radius ``r``:
+    elementwise over the broadcast of ``theta``, ``dx`` and ``dy``.
+
+    Returns arrays of the broadcast shape: ``phi_hat`` and ``error`` (``phi_hat - theta``; NaN
+    exactly where ``defined`` is False, a false corner whose floor segment is never lit),
+    ``defined``, ``i_max`` (the wedge intensity's maximum) and ``i_max_printed`` (the thesis'
+    printed 1 + (dx - dy tan theta) / r, which holds only on the dark side of the shadow line),
+    and ``side`` (a list of the closed form's case per element: dark, lit, lit-clipped,
+    unreachable, hidden-quadrant)."""
+    t, x, y = np.broadcast_arrays(
+        np.asarray(theta, dtype=np.float64),
+        np.asarray(dx, dtype=np.float64),
+        np.asarray(dy, dtype=np.float64),
+    )
+    out = _umbra.corner_error(
+        t.ravel().tolist(), x.ravel().tolist(), y.ravel().tolist(), _real("r", r)
+    )
+    for k in ("phi_hat", "error", "defined", "i_max", "i_max_printed"):
+        out[k] = out[k].reshape(t.shape)
+    return out
+
+
+def stereo_depth(
+    baseline: float, theta_1: ArrayLike, theta_2: ArrayLike
+) -> "tuple[np.ndarray, np.ndarray]":
+    """Triangulate hidden objects from a doorway's two edge cameras (thesis 4.2.2; the setting
+    of Bouman et al. 2017): edges at lateral positions 0 and ``baseline``, each angle measured
+    from the depth axis towards the other edge (radians). Returns ``(x, z)``, the lateral
+    position and depth, ``z = baseline / (tan theta_1 + tan theta_2)``, ``x = z tan theta_1``,
+    elementwise over the broadcast of the two angle arrays; rays that do not meet in front of
+    the door raise ValueError naming the element."""
+    a, b = np.broadcast_arrays(
+        np.asarray(theta_1, dtype=np.float64), np.asarray(theta_2, dtype=np.float64)
+    )
+    x, z = _umbra.stereo_depth(_real("baseline", baseline), a.ravel().tolist(), b.ravel().tolist())
+    return x.reshape(a.shape), z.reshape(a.shape)

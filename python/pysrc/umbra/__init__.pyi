@@ -1,6 +1,6 @@
 # Type stubs of the umbra package, for editors; the docstrings are in __init__.py (help()).
 import os
-from typing import Any, Dict, List, Optional, Sequence, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -72,3 +72,19 @@ def verify(
     catalog: Optional[Union[str, os.PathLike[str]]] = ...,
 ) -> List[Dict[str, Any]]: ...
 def claim_ids() -> List[str]: ...
+def corner_reconstruct(
+    video: npt.ArrayLike,
+    corner: Sequence[float],
+    radius: float,
+    axis: float = ...,
+    bins: int = ...,
+    wedges: Optional[int] = ...,
+    noise_variance: float = ...,
+    prior_variance: float = ...,
+) -> Tuple[npt.NDArray[np.float64], Dict[str, Any]]: ...
+def corner_error(
+    theta: npt.ArrayLike, dx: npt.ArrayLike, dy: npt.ArrayLike, r: float = ...
+) -> Dict[str, Any]: ...
+def stereo_depth(
+    baseline: float, theta_1: npt.ArrayLike, theta_2: npt.ArrayLike
+) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...

@@ -43,3 +43,12 @@ def claim_ids() -> List[str]:
 
 def condition_words() -> Dict[str, Any]:
     """Every modelling word the conditions take: ``{key: {"default": word, "accepted": [words]}}``, from the library's enums (what the package's defaults are tested against)."""
+
+def corner_reconstruct(video: Any, corner: Tuple[float, float], radius: float, axis: float, bins: int, wedges: Optional[int], noise_variance: float, prior_variance: float) -> Tuple[Any, Any]:
+    """Reconstruct a corner camera's floor video: see `umbra.corner_reconstruct`."""
+
+def corner_error(theta: List[float], dx: List[float], dy: List[float], r: float) -> Dict[str, Any]:
+    """The estimated angle of a misplaced corner, elementwise: see `umbra.corner_error`."""
+
+def stereo_depth(baseline: float, theta_1: List[float], theta_2: List[float]) -> Tuple[Any, Any]:
+    """Doorway triangulation, elementwise: see `umbra.stereo_depth`."""
