@@ -198,3 +198,71 @@ fn the_documented_example_scene_simulates() {
     assert_eq!(shape, vec![60, 96, 96]);
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Found by a hostile pass: overflowing values, a bins count that would take minutes, two
+/// outputs on one path and offsets far outside the floor are refused with exit code 2.
+#[test]
+fn hostile_inputs_are_refused_not_computed() {
+    let d = dir("hostile");
+    let s = |p: &Path| p.to_str().unwrap().to_string();
+    let huge = d.join("huge.npy");
+    let values: Vec<f64> = (0..2 * 16 * 16).map(|v| 2.5e307 * (v % 7) as f64).collect();
+    std::fs::write(&huge, umbra::mask::npy::f64_npy(&[2, 16, 16], &values)).unwrap();
+    let out = d.join("r.npy");
+    let (code, _, err) = umbra(&[
+        "corner",
+        "reconstruct",
+        &s(&huge),
+        "--corner",
+        "2,13",
+        "--radius",
+        "12",
+        "--bins",
+        "8",
+        "--out",
+        &s(&out),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("overflows") && !out.exists(), "{err}");
+    let (code, _, err) = umbra(&[
+        "corner",
+        "reconstruct",
+        &s(&huge),
+        "--corner",
+        "2,13",
+        "--radius",
+        "12",
+        "--bins",
+        "4096",
+        "--out",
+        &s(&out),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("bins = 4096"), "{err}");
+    let (code, _, err) = umbra(&[
+        "corner",
+        "reconstruct",
+        &s(&huge),
+        "--corner",
+        "2,13",
+        "--radius",
+        "12",
+        "--out",
+        &s(&out),
+        "--png",
+        &s(&out),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("two different paths"), "{err}");
+    let scene = d.join("s.toml");
+    std::fs::write(&scene, SCENE.replace("noise = 0.01", "noise = 1e308")).unwrap();
+    let (code, _, err) = umbra(&["corner", "simulate", &s(&scene), "--out", &s(&out)]);
+    assert_eq!(code, 2);
+    assert!(err.contains("overflows") && !out.exists(), "{err}");
+    let (code, _, err) = umbra(&[
+        "corner", "error", "--theta", "0.5", "--dx", "0.1", "--dy", "0.1", "--r", "1e-320",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("1e6 floor radii"), "{err}");
+    let _ = std::fs::remove_dir_all(&d);
+}

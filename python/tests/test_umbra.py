@@ -686,7 +686,7 @@ def test_corner_reconstruct_tracks_a_subject_in_every_layout():
     x, info = umbra.corner_reconstruct(
         video, corner=(2, 45), radius=44, bins=24, noise_variance=1e-4, prior_variance=1.0
     )
-    assert x.shape == (10, 24) and info["shape"] == [10, 24, 1]
+    assert x.shape == (10, 24) and info["shape"] == [10, 24]
     truth = scene - scene.mean(axis=0)
     assert np.all(np.abs(x.argmax(axis=1) - truth.argmax(axis=1)) <= 1)
     # Fortran order, a transposed-back view and a negatively strided copy give the same numbers.

@@ -7,7 +7,7 @@ use super::ApiError;
 type Files = Vec<(String, Vec<u8>)>;
 
 /// Every file [`figures`] returns.
-pub const FIGURE_FILES: [&str; 10] = [
+pub const FIGURE_FILES: [&str; 11] = [
     "figures.md",
     "fig3-12.svg",
     "fig3-13.svg",
@@ -18,6 +18,7 @@ pub const FIGURE_FILES: [&str; 10] = [
     "fig4-11.svg",
     "fig4-13.svg",
     "fig4-14.svg",
+    "fig4-17.svg",
 ];
 
 /// Compute every figure; `progress(done, groups, what)` is called as each group starts.
@@ -75,7 +76,7 @@ pub fn figures(progress: &dyn Fn(u64, u64, &str)) -> Result<Files, ApiError> {
     effective_pixel_figure(&mut files, &mut md)?;
     progress(3, 5, "Figs 3-14, 3-15");
     reconstruction_figures(&mut files, &mut md)?;
-    progress(4, 5, "Figs 4-9, 4-11, 4-13, 4-14");
+    progress(4, 5, "Figs 4-9, 4-11, 4-13, 4-14, 4-17");
     corner_figures(&mut files, &mut md)?;
     files.insert(0, ("figures.md".into(), md.into_bytes()));
     Ok(files)
@@ -274,5 +275,55 @@ fn corner_figures(files: &mut Files, md: &mut String) -> Result<(), ApiError> {
             e1.0, e1.1, e2.0, e2.1
         );
     }
+    // Fig 4-17's claim: singular values of the diffuse-scene operator with and without a
+    // random occluder: of the claim's eight occluders (lightfield-occluder-conditioning, seeds 1
+    // to 8), the one of median condition number, so the picture shows a typical occluder.
+    use rand::{RngExt, SeedableRng};
+    let base = crate::nlos::lightfield::LightFieldSetting {
+        nx: 32,
+        nu: 33,
+        u_max: 0.5,
+        np: 64,
+        depth: 1.0,
+        occluder: None,
+    };
+    let sv = |s: &crate::nlos::lightfield::LightFieldSetting| crate::nlos::lightfield::singular_values(&s.diffuse());
+    let cond = |v: &[f64]| v[0] / v[v.len() - 1];
+    let mut runs: Vec<(f64, u64, Vec<f64>)> = (1..=8u64)
+        .map(|seed| {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let cells: Vec<u8> = (0..64).map(|_| rng.random_bool(0.5) as u8).collect();
+            let v = sv(&crate::nlos::lightfield::LightFieldSetting {
+                occluder: Some((0.5, cells)),
+                ..base.clone()
+            });
+            (cond(&v), seed, v)
+        })
+        .collect();
+    runs.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let (_, seed, b) = runs.swap_remove(runs.len() / 2);
+    let a = sv(&base);
+    let pts = |v: &[f64]| {
+        v.iter()
+            .enumerate()
+            .map(|(k, &x)| ((k + 1) as f64, x))
+            .collect::<Vec<_>>()
+    };
+    let svg = log_line_chart(
+        "Fig 4-17: singular values of the diffuse scene's transfer, 32 positions, 64 pixels",
+        "index",
+        "singular value",
+        &[
+            Series::new("no occluder", pts(&a)),
+            Series::new(format!("random occluder (half open, halfway; seed {seed})"), pts(&b)),
+        ],
+    )?;
+    files.push(("fig4-17.svg".into(), svg.into_bytes()));
+    let _ = write!(
+        md,
+        "\n## Fig 4-17: an occluder and the conditioning of the diffuse scene\n\n`fig4-17.svg`: the singular values of B = A P (32 scene positions, 33 slopes up to 0.5, 64 pixels at depth 1) without an occluder and with the random occluder (64 cells halfway, seed {seed}) of median condition number among the claim's eight. Condition numbers {:.3} and {:.3}.\n",
+        cond(&a),
+        cond(&b)
+    );
     Ok(())
 }

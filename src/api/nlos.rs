@@ -152,8 +152,8 @@ pub fn corner_simulate(s: &CornerScene) -> Result<SimulatedVideo, ApiError> {
 /// A reconstructed 1D video of the hidden scene.
 #[derive(Debug, Clone, Serialize)]
 pub struct CornerReconstruction {
-    /// Frames, bins, channels.
-    pub shape: [usize; 3],
+    /// The saved array's shape: frames, bins and, for a colour video, 3 channels.
+    pub shape: Vec<usize>,
     /// Pixels per wedge (`K` values).
     pub wedge_pixels: Vec<usize>,
     /// The settings used.
@@ -196,7 +196,11 @@ pub fn corner_reconstruct(
         }
     }
     Ok(CornerReconstruction {
-        shape: [video.frames, m, video.channels],
+        shape: if video.channels == 1 {
+            vec![video.frames, m]
+        } else {
+            vec![video.frames, m, video.channels]
+        },
         wedge_pixels: est.counts.clone(),
         settings,
         angles_degrees: (0..m).map(|j| (j as f64 + 0.5) * 90.0 / m as f64).collect(),
@@ -248,6 +252,19 @@ pub fn corner_error(theta: f64, dx: f64, dy: f64, r: f64) -> Result<CornerErrorR
                 format!("{k} = {}: accepted a finite offset", crate::display::num(v)),
             ));
         }
+    }
+    // Offsets beyond 1e6 floor radii (or a radius so small that they are) leave the toy
+    // problem's range: the printed form overflows and the segment geometry loses all precision.
+    if dx.abs() > 1e6 * r || dy.abs() > 1e6 * r || r < 1e-150 {
+        return Err(ApiError::value(
+            "r",
+            format!(
+                "dx = {}, dy = {}, r = {}: the offsets must be within 1e6 floor radii, and r at least 1e-150",
+                crate::display::num(dx),
+                crate::display::num(dy),
+                crate::display::num(r)
+            ),
+        ));
     }
     let side = ce::domain(theta, dx, dy, r);
     let phi = ce::phi_hat(theta, dx, dy, r);

@@ -94,6 +94,8 @@ pub fn checkers() -> Vec<Entry> {
         entry::<nlos::CornerGain>("corner_gain"),
         entry::<nlos::CornerWedgeVariance>("corner_wedge_variance"),
         entry::<nlos::CornerMeanFrame>("corner_mean_frame"),
+        entry::<nlos::LightFieldRowDeficient>("lightfield_row_deficient"),
+        entry::<nlos::LightFieldConditioning>("lightfield_conditioning"),
         entry::<separable::EquivalentOccluders>("equivalent_occluders"),
         entry::<hadamard::PmOneDetDivisible>("pm1_det_divisible"),
         entry::<hadamard::HadamardSharp>("hadamard_sharp"),

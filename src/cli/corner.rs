@@ -111,7 +111,23 @@ pub fn run(c: CornerCommand) -> Outcome {
     }
 }
 
+/// Refuse two outputs naming the same file (the second would silently replace the first).
+fn distinct(a: (&'static str, &std::path::Path), b: (&'static str, Option<&std::path::Path>)) -> Result<(), CliError> {
+    if let Some(p) = b.1 {
+        let same = p == a.1
+            || (p.exists() && a.1.exists() && std::fs::canonicalize(p).ok() == std::fs::canonicalize(a.1).ok());
+        if same {
+            return Err(CliError::arg(
+                b.0,
+                format!("{} is also the {} file: give two different paths", p.display(), a.0),
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn simulate(a: SimulateArgs) -> Outcome {
+    distinct(("--out", &a.out), ("--truth", a.truth.as_deref()))?;
     check_writable("--out", &a.out)?;
     if let Some(t) = &a.truth {
         check_writable("--truth", t)?;
@@ -144,6 +160,7 @@ fn simulate(a: SimulateArgs) -> Outcome {
 }
 
 fn reconstruct(a: ReconstructArgs) -> Outcome {
+    distinct(("--out", &a.out), ("--png", a.png.as_deref()))?;
     check_writable("--out", &a.out)?;
     if let Some(p) = &a.png {
         check_writable("--png", p)?;
@@ -189,7 +206,7 @@ fn reconstruct(a: ReconstructArgs) -> Outcome {
         "{} frames x {} bins x {} channel(s); {} floor pixels in {} wedges ({} empty)",
         r.shape[0],
         r.shape[1],
-        r.shape[2],
+        video.channels,
         r.wedge_pixels.iter().sum::<usize>(),
         r.wedge_pixels.len(),
         empty

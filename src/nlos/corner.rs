@@ -106,11 +106,11 @@ impl Floor {
                 "a positive, finite number of pixels",
             ));
         }
-        if !self.axis_degrees.is_finite() {
+        if self.axis_degrees.is_nan() || self.axis_degrees.abs() > 3600.0 {
             return Err(bad(
                 "axis",
                 crate::display::num(self.axis_degrees),
-                "a finite angle in degrees",
+                "an angle in degrees within -3600 to 3600",
             ));
         }
         Ok(())
@@ -266,12 +266,20 @@ pub fn simulate(floor: &Floor, scene: &[Vec<f64>], effects: &Effects, seed: u64)
         }
     }
     let px = floor.pixels();
-    let rows_a: Vec<Vec<f64>> = px.iter().map(|&(_, phi)| visibility_row(phi, m)).collect();
+    let delta = FRAC_PI_2 / m as f64;
     let mut video = Vec::with_capacity(scene.len() * rows * cols);
+    let mut prefix = vec![0.0; m + 1];
     for frame in scene {
+        // sum_j A_pj x_j = (x_0 + ... + x_(b-1)) + f x_b with b = floor(phi / delta), f the
+        // fractional part: one prefix sum per frame instead of a visibility row per pixel.
+        for j in 0..m {
+            prefix[j + 1] = prefix[j] + frame[j];
+        }
         let mut img = base.clone();
-        for ((at, _), a) in px.iter().zip(&rows_a) {
-            img[*at] += a.iter().zip(frame).map(|(w, x)| w * x).sum::<f64>();
+        for &(at, phi) in &px {
+            let b = ((phi / delta) as usize).min(m);
+            let f = if b < m { (phi - b as f64 * delta) / delta } else { 0.0 };
+            img[at] += prefix[b] + if b < m { f * frame[b] } else { 0.0 };
         }
         for (v, r) in img.iter_mut().zip(&albedo) {
             *v *= r;
@@ -280,6 +288,13 @@ pub fn simulate(floor: &Floor, scene: &[Vec<f64>], effects: &Effects, seed: u64)
             }
         }
         video.extend(img);
+    }
+    if let Some(at) = video.iter().position(|v| !v.is_finite()) {
+        return Err(CornerError::Video(format!(
+            "the simulated frame {} overflows (pixel value {}): scene values, nuisance light and noise must stay well inside the floating-point range",
+            at / (rows * cols),
+            crate::display::num(video[at])
+        )));
     }
     Ok(video)
 }
@@ -300,6 +315,10 @@ pub struct Settings {
     /// Prior variance `sigma_p^2` of the angular gradient; `None` for no prior.
     pub prior_variance: Option<f64>,
 }
+
+/// The most bins (and wedges) a reconstruction takes: the gain costs about `M^2 K` operations
+/// and `M K` values (1024: about 1e9 operations, a second or two).
+pub const MAX_BINS: usize = 1024;
 
 /// The wedge-averaged MAP estimator of a floor geometry (module docs).
 #[derive(Debug, Clone)]
@@ -322,11 +341,11 @@ impl Estimator {
     pub fn new(floor: &Floor, settings: Settings) -> Result<Estimator, CornerError> {
         floor.validate()?;
         let (k, m) = (settings.wedges, settings.bins);
-        if !(2..=100_000).contains(&k) {
-            return Err(bad("wedges", k, "2 to 100000"));
+        if !(2..=MAX_BINS).contains(&m) {
+            return Err(bad("bins", m, format!("2 to {MAX_BINS}")));
         }
-        if !(2..=4096).contains(&m) {
-            return Err(bad("bins", m, "2 to 4096"));
+        if !(2..=MAX_BINS).contains(&k) {
+            return Err(bad("wedges", k, format!("2 to {MAX_BINS}")));
         }
         if !(settings.noise_variance > 0.0 && settings.noise_variance.is_finite()) {
             return Err(bad(
@@ -391,7 +410,12 @@ impl Estimator {
                     h[(b, a)] -= 1.0 / pv;
                 }
                 let chol = nalgebra::Cholesky::new(h).ok_or_else(|| {
-                    CornerError::Video("the MAP normal matrix is singular: too few populated wedges".into())
+                    CornerError::Video(format!(
+                        "the MAP normal matrix is not positive definite: with {} of {k} wedges populated, a noise variance of {} and a prior variance of {}, the data and the prior are too far apart in scale (or too few wedges hold pixels)",
+                        counts.iter().filter(|&&c| c > 0).count(),
+                        crate::display::num(settings.noise_variance),
+                        crate::display::num(pv)
+                    ))
                 })?;
                 chol.solve(&wa.transpose())
             }
@@ -474,6 +498,12 @@ impl Estimator {
                 *d = v - m;
             }
             let x = &self.gain * self.wedge_means(&frame);
+            if x.iter().any(|v| !v.is_finite()) {
+                return Err(CornerError::Video(format!(
+                    "frame {t}'s reconstruction overflows: the video's values (up to {}) are too large to average; rescale the video",
+                    crate::display::num(video.iter().fold(0.0f64, |a, v| a.max(v.abs())))
+                )));
+            }
             out.push(x.iter().skip(1).cloned().collect());
             progress(t + 1);
         }

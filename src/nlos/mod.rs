@@ -5,10 +5,12 @@
 //!   reconstruction and its estimation gain.
 //! - [`corner_error`]: the estimated angle of a misplaced corner, in closed form and by ray
 //!   geometry, its domain and its error law.
+//! - [`lightfield`]: the flatland light-field transfer with and without an occluder (4.3-4.4).
 //! - [`stereo`]: triangulation from the two edges of a doorway and its depth errors.
 //! - [`video`]: floor videos as files (`.npy`, PNG folders) and space-time pictures.
 
 pub mod corner;
 pub mod corner_error;
+pub mod lightfield;
 pub mod stereo;
 pub mod video;

@@ -7,8 +7,9 @@
 
 use std::path::Path;
 
-/// The most values a video may hold (`T H W C`): 2^27, 1 GiB as `f64`.
-pub const MAX_VIDEO_VALUES: usize = 1 << 27;
+/// The most values a video may hold (`T H W C`): 2^26 (for example 256 frames of 512 x 512),
+/// 512 MiB as `f64`; reading, simulating or reconstructing one peaks near three times that.
+pub const MAX_VIDEO_VALUES: usize = 1 << 26;
 
 /// A video, frame after frame, each frame row-major with the channels innermost.
 #[derive(Debug, Clone, PartialEq)]
@@ -94,7 +95,13 @@ pub fn read_video(path: &Path) -> Result<Video, VideoError> {
             "the array has shape {s:?}; a video is (T, H, W) or (T, H, W, 3)"
         ))),
     })
-    .map_err(|e| VideoError(format!("{}: {e}", path.display())))?;
+    .map_err(|e| match e {
+        crate::mask::MaskError::TooLarge { cells } => VideoError(format!(
+            "{}: the video holds {cells} values, above the {MAX_VIDEO_VALUES} a video may hold",
+            path.display()
+        )),
+        e => VideoError(format!("{}: {e}", path.display())),
+    })?;
     let channels = if shape.len() == 4 { 3 } else { 1 };
     Video::new(shape[0], shape[1], shape[2], channels, values)
         .map_err(|e| VideoError(format!("{}: {e}", path.display())))
@@ -135,6 +142,14 @@ fn read_png_folder(dir: &Path) -> Result<Video, VideoError> {
             None => {
                 size = Some((h, w));
                 channels = if colour { 3 } else { 1 };
+            }
+            Some(_) if (channels == 3) != colour => {
+                return Err(VideoError(format!(
+                    "frame {t} ({}) is {} but frame 0 is {}: every frame must be grey, or every frame colour",
+                    name.display(),
+                    if colour { "colour" } else { "grey" },
+                    if channels == 3 { "colour" } else { "grey" }
+                )))
             }
             Some((h0, w0)) if (h0, w0) != (h, w) => {
                 return Err(VideoError(format!(

@@ -844,3 +844,193 @@ impl Check for CornerMeanFrame {
         ))
     }
 }
+
+/// The light-field settings of the 4.3-4.4 claims.
+#[derive(Deserialize, Clone)]
+#[serde(deny_unknown_fields)]
+struct LightFieldParams {
+    nx: u64,
+    nu: u64,
+    u_max: f64,
+    np: u64,
+    depth: f64,
+    /// Occluder distance from the scene, cells, open fraction.
+    occluder: (f64, u64, f64),
+}
+
+impl LightFieldParams {
+    fn check(&self) -> Result<(), ClaimError> {
+        in_range("nx", self.nx, 2, 512)?;
+        in_range("nu", self.nu, 1, 512)?;
+        in_range("np", self.np, 2, 4096)?;
+        in_range("occluder cells", self.occluder.1, 1, 4096)?;
+        let (d, _, p) = self.occluder;
+        if !(d > 0.0 && d < self.depth && p > 0.0 && p < 1.0 && self.u_max > 0.0) {
+            return Err(out_of_range(
+                "occluder",
+                "distance in (0, depth), open fraction in (0, 1), u_max > 0",
+            ));
+        }
+        Ok(())
+    }
+
+    fn setting(&self, seed: Option<u64>) -> crate::nlos::lightfield::LightFieldSetting {
+        use rand::{RngExt, SeedableRng};
+        let occluder = seed.map(|s| {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(s);
+            let cells = (0..self.occluder.1)
+                .map(|_| rng.random_bool(self.occluder.2) as u8)
+                .collect();
+            (self.occluder.0, cells)
+        });
+        crate::nlos::lightfield::LightFieldSetting {
+            nx: self.nx as usize,
+            nu: self.nu as usize,
+            u_max: self.u_max,
+            np: self.np as usize,
+            depth: self.depth,
+            occluder,
+        }
+    }
+}
+
+/// Checker for `lightfield-row-deficient` (thesis 4.3.1, Fig 4-16): the light-field transfer
+/// matrix is sparse and row-deficient.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LightFieldRowDeficient {
+    settings: Vec<LightFieldParams>,
+    seed: u64,
+}
+
+impl Check for LightFieldRowDeficient {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        if self.settings.is_empty() {
+            return Err(out_of_range("settings", "give at least one setting"));
+        }
+        self.settings.iter().try_for_each(LightFieldParams::check)
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        let mut lines = vec![];
+        let mut ok = true;
+        for (k, p) in self.settings.iter().enumerate() {
+            for (name, seed) in [("no occluder", None), ("random occluder", Some(self.seed + k as u64))] {
+                let s = p.setting(seed);
+                let a = s.transfer();
+                let nnz = a.iter().filter(|&&v| v != 0.0).count();
+                let cols = a.ncols();
+                let rank = s.rank();
+                let one_per_column = (0..cols).all(|c| a.column(c).iter().filter(|&&v| v != 0.0).count() <= 1);
+                ok &= rank < cols && one_per_column;
+                lines.push(format!(
+                    "{} x {} ({name}): rank {rank} (exact: the pixels some ray reaches), nullity {}, {nnz} nonzeros ({:.3}% dense)",
+                    a.nrows(),
+                    cols,
+                    cols - rank,
+                    100.0 * nnz as f64 / (a.nrows() * cols) as f64
+                ));
+            }
+        }
+        let v = if ok { Verdict::Holds } else { Verdict::Refuted };
+        Ok(Outcome::new(
+            v,
+            format!("every column holds at most one nonzero; {}", lines.join("; ")),
+        ))
+    }
+}
+
+/// Checker for `lightfield-occluder-conditioning` (thesis 4.3, Fig 4-17): the occluder makes the
+/// problem better conditioned.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LightFieldConditioning {
+    problem: LightFieldProblem,
+    setting: LightFieldParams,
+    seeds: Vec<u64>,
+    /// SNRs (scene variance over noise) at which the MI is compared.
+    snrs: Vec<f64>,
+}
+
+/// Which operator `lightfield-occluder-conditioning` conditions.
+#[derive(Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+enum LightFieldProblem {
+    /// The diffuse scene `s` to the observation: `B = A P`.
+    DiffuseScene,
+    /// The whole light field to the observation: `A`, over its nonzero singular values.
+    LightField,
+}
+
+impl Check for LightFieldConditioning {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        self.setting.check()?;
+        if self.seeds.is_empty() || self.snrs.is_empty() {
+            return Err(out_of_range("seeds, snrs", "give at least one of each"));
+        }
+        Ok(())
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        use crate::nlos::lightfield::{mi_bits, singular_values};
+        let op = |s: &crate::nlos::lightfield::LightFieldSetting| match self.problem {
+            LightFieldProblem::DiffuseScene => s.diffuse(),
+            LightFieldProblem::LightField => s.transfer(),
+        };
+        // Condition over the nonzero spectrum (relative 1e-12 of the largest: the operators
+        // are small integer matrices, whose round-off is near 1e-15 of the largest).
+        let cond = |sv: &[f64]| {
+            let top = sv.first().copied().unwrap_or(0.0);
+            let nz: Vec<f64> = sv.iter().copied().filter(|&v| v > 1e-12 * top).collect();
+            (top / nz.last().copied().unwrap_or(f64::NAN), nz.len())
+        };
+        let open = singular_values(&op(&self.setting.setting(None)));
+        let (c_open, r_open) = cond(&open);
+        let mut conds = vec![];
+        let mut ev = vec![format!(
+            "no occluder: singular values {}",
+            crate::claims::checks::fmt_vals(&open, 4)
+        )];
+        let mut mi_wins = vec![0usize; self.snrs.len()];
+        for &seed in &self.seeds {
+            let sv = singular_values(&op(&self.setting.setting(Some(seed))));
+            let (c, r) = cond(&sv);
+            conds.push((c, r));
+            for (k, &g) in self.snrs.iter().enumerate() {
+                mi_wins[k] += (mi_bits(&sv, g) > mi_bits(&open, g)) as usize;
+            }
+            ev.push(format!(
+                "seed {seed}: condition {c:.4e} over {r} nonzero singular values; {}",
+                crate::claims::checks::fmt_vals(&sv, 4)
+            ));
+        }
+        let better = conds.iter().filter(|(c, _)| *c < c_open).count();
+        let mut sorted: Vec<f64> = conds.iter().map(|c| c.0).collect();
+        sorted.sort_by(f64::total_cmp);
+        let median = if sorted.len() % 2 == 1 {
+            sorted[sorted.len() / 2]
+        } else {
+            0.5 * (sorted[sorted.len() / 2 - 1] + sorted[sorted.len() / 2])
+        };
+        let (lo, hi) = conds
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(a, b), (c, _)| (a.min(*c), b.max(*c)));
+        let summary = format!(
+            "{}: without an occluder the condition number is {c_open:.4e} over {r_open} nonzero singular values; with a random occluder (open fraction {}) it is {lo:.4e} to {hi:.4e} (median {median:.4e}), smaller for {better} of {} occluders; the occluded MI is larger for {} of the occluders at SNR {:?}",
+            match self.problem {
+                LightFieldProblem::DiffuseScene => "diffuse scene to observation (B = A P)",
+                LightFieldProblem::LightField => "light field to observation (A)",
+            },
+            self.setting.occluder.2,
+            self.seeds.len(),
+            mi_wins.iter().map(|w| w.to_string()).collect::<Vec<_>>().join(", "),
+            self.snrs
+        );
+        let v = if median < c_open {
+            Verdict::Holds
+        } else {
+            Verdict::Refuted
+        };
+        Ok(Outcome::new(v, summary).with_evidence(ev))
+    }
+}
