@@ -205,6 +205,75 @@ pub fn log_line_chart(title: &str, x_label: &str, y_label: &str, series: &[Serie
     Ok(svg)
 }
 
+/// Render a geometry sketch to SVG text: line series on linear axes of any sign over the
+/// square `[lo, hi]^2` (equal scales, so angles look as they are), legend beside it; dashed
+/// series as in [`log_line_chart`], no point markers.
+pub fn geometry_chart(title: &str, (lo, hi): (f64, f64), series: &[Series]) -> Result<String, PlotError> {
+    ensure_font();
+    if !(lo < hi && lo.is_finite() && hi.is_finite()) {
+        return Err(PlotError::Data("a geometry chart needs a finite range lo < hi".into()));
+    }
+    let legend_width = 16 + 7 * series.iter().map(|s| s.name.len()).max().unwrap_or(0).min(60) as u32 + 40;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (600 + legend_width, 600)).into_drawing_area();
+        root.fill(&WHITE).map_err(PlotError::draw)?;
+        let (plot_area, legend_area) = root.split_horizontally(600);
+        let mut chart = ChartBuilder::on(&plot_area)
+            .caption(title, ("sans-serif", 16))
+            .margin(15)
+            .x_label_area_size(40)
+            .y_label_area_size(50)
+            .build_cartesian_2d(lo..hi, lo..hi)
+            .map_err(PlotError::draw)?;
+        chart
+            .configure_mesh()
+            .x_desc("x (along the wall's plane)")
+            .y_desc("y")
+            .x_label_formatter(&|x| format!("{x:.2}"))
+            .y_label_formatter(&|y| format!("{y:.2}"))
+            .draw()
+            .map_err(PlotError::draw)?;
+        for (i, s) in series.iter().enumerate() {
+            let c = PALETTE[s.colour.unwrap_or(i) % PALETTE.len()];
+            let p: Vec<(f64, f64)> = s
+                .points
+                .iter()
+                .copied()
+                .filter(|q| q.0.is_finite() && q.1.is_finite())
+                .collect();
+            if s.dashed {
+                chart
+                    .draw_series(DashedLineSeries::new(p, 8, 5, c.stroke_width(2)))
+                    .map_err(PlotError::draw)?;
+            } else {
+                chart
+                    .draw_series(LineSeries::new(p, c.stroke_width(2)))
+                    .map_err(PlotError::draw)?;
+            }
+        }
+        for (i, s) in series.iter().enumerate() {
+            let c = PALETTE[s.colour.unwrap_or(i) % PALETTE.len()];
+            let y = 60 + 22 * i as i32;
+            let line: Vec<(i32, i32)> = vec![(8, y), (36, y)];
+            if s.dashed {
+                legend_area
+                    .draw(&DashedPathElement::new(line, 6, 4, c.stroke_width(2)))
+                    .map_err(PlotError::draw)?;
+            } else {
+                legend_area
+                    .draw(&PathElement::new(line, c.stroke_width(2)))
+                    .map_err(PlotError::draw)?;
+            }
+            legend_area
+                .draw(&Text::new(s.name.clone(), (44, y - 7), ("sans-serif", 13)))
+                .map_err(PlotError::draw)?;
+        }
+        root.present().map_err(PlotError::draw)?;
+    }
+    Ok(svg)
+}
+
 /// Render a horizontal bar chart to SVG text: one bar per `(label, value)`, top to bottom in
 /// the order given, each labelled with its name and value; bar `highlight` (if any) is drawn in a
 /// strong colour with a heavy outline. Values must be finite and `>= 0`.

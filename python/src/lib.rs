@@ -536,10 +536,11 @@ fn corner_error<'py>(
 
 /// Doorway triangulation, elementwise: see `umbra.stereo_depth`.
 #[pyfunction]
-#[pyo3(signature = (baseline, theta_1, theta_2))]
+#[pyo3(signature = (baseline, thickness, theta_1, theta_2))]
 fn stereo_depth<'py>(
     py: Python<'py>,
     baseline: f64,
+    thickness: f64,
     theta_1: Vec<f64>,
     theta_2: Vec<f64>,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
@@ -549,7 +550,7 @@ fn stereo_depth<'py>(
     let mut xs = Vec::with_capacity(theta_1.len());
     let mut zs = Vec::with_capacity(theta_1.len());
     for (i, (&a, &b)) in theta_1.iter().zip(&theta_2).enumerate() {
-        let (x, z) = api::nlos::stereo_depth(baseline, a, b).map_err(|e| {
+        let (x, z) = api::nlos::stereo_depth(baseline, thickness, a, b).map_err(|e| {
             api_error(ApiError {
                 message: format!("element {i}: {}", e.message),
                 ..e

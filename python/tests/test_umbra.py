@@ -747,3 +747,11 @@ def test_stereo_depth_is_exact_on_noiseless_angles():
     np.testing.assert_allclose(zh, np.broadcast_to(z, (2, 4)), rtol=1e-12)
     with pytest.raises(ValueError, match="element 1"):
         umbra.stereo_depth(1.0, [0.2, -0.5], [0.1, 0.2])
+    # A thick wall: an object behind the left wall (x < 0) is seen past the jamb's far corner at
+    # depth T, so theta_1 = atan2(x, z - T); triangulation inverts it exactly.
+    t, xs, zs = 0.4, np.array([-1.5, 0.5, 2.0]), np.array([2.0, 3.0, 2.5])
+    t1 = np.arctan2(xs, zs - np.where(xs < 0, t, 0.0))
+    t2 = np.arctan2(b - xs, zs - np.where(xs > b, t, 0.0))
+    xh, zh = umbra.stereo_depth(b, t1, t2, thickness=t)
+    np.testing.assert_allclose(xh, xs, atol=1e-12)
+    np.testing.assert_allclose(zh, zs, atol=1e-12)

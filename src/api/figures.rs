@@ -7,13 +7,14 @@ use super::ApiError;
 type Files = Vec<(String, Vec<u8>)>;
 
 /// Every file [`figures`] returns.
-pub const FIGURE_FILES: [&str; 11] = [
+pub const FIGURE_FILES: [&str; 12] = [
     "figures.md",
     "fig3-12.svg",
     "fig3-13.svg",
     "fig3-6.svg",
     "fig3-14.png",
     "fig3-15.png",
+    "fig4-10.svg",
     "fig4-9.svg",
     "fig4-11.svg",
     "fig4-13.svg",
@@ -192,12 +193,52 @@ fn corner_figures(files: &mut Files, md: &mut String) -> Result<(), ApiError> {
     let ce = crate::api::nlos::corner_error(theta, 0.1, 0.2, 1.0)?;
     let _ = write!(
         md,
-        "\n## Fig 4-9: wedge intensity with a misplaced corner\n\n`fig4-9.svg`: the lit fraction of the floor segment (r = 1) hinged at the true corner and at a corner placed at (0.1, 0.2), theta = 45 degrees (zero intensity drawn at 1e-3 on the log axis). With the error, I_max = {:.6} (printed form {:.6}, {} side) and the I_max/2 crossing is at {:.4} degrees against the true 45.\n",
+        "\n## Fig 4-9: wedge intensity with a misplaced corner\n\n`fig4-10.svg` draws the geometry (Figs 4-7, 4-8, 4-10): the wall, the shadow line of the source through the true corner, and the floor segments hinged at the true and the placed corner. `fig4-9.svg`: the lit fraction of the floor segment (r = 1) hinged at the true corner and at a corner placed at (0.1, 0.2), theta = 45 degrees (zero intensity drawn at 1e-3 on the log axis). With the error, I_max = {:.6} (printed form {:.6}, {} side) and the I_max/2 crossing is at {:.4} degrees against the true 45.\n",
         ce.i_max,
         ce.i_max_printed,
         super::to_json(&ce.side)?.as_str().unwrap_or_default(),
         ce.phi_hat.map_or(f64::NAN, f64::to_degrees)
     );
+    // Figs 4-7, 4-8, 4-10: the geometry of the same case, drawn from the model's own lines.
+    let (dx, dy) = (0.1, 0.2);
+    let phi_hat = ce.phi_hat.unwrap_or(theta);
+    let seg = |c: (f64, f64), p: f64| vec![c, (c.0 + p.sin(), c.1 + p.cos())];
+    let svg = crate::plot::geometry_chart(
+        "Figs 4-7, 4-8, 4-10: true corner, placed corner (0.1, 0.2), theta = 45 degrees, r = 1",
+        (-1.2, 1.4),
+        &[
+            Series::new("wall (y = 0, x <= 0)", vec![(-1.2, 0.0), (0.0, 0.0)]),
+            Series {
+                dashed: true,
+                ..Series::new(
+                    "shadow line through the true corner",
+                    vec![
+                        (0.0, 0.0),
+                        (
+                            1.4 * theta.sin() / theta.cos().max(theta.sin()),
+                            1.4 * theta.cos() / theta.cos().max(theta.sin()),
+                        ),
+                    ],
+                )
+            },
+            Series::new("floor segment at the true angle", seg((0.0, 0.0), theta)),
+            Series::new(
+                format!(
+                    "floor segment from the placed corner at phi_hat = {:.2} degrees",
+                    phi_hat.to_degrees()
+                ),
+                seg((dx, dy), phi_hat),
+            ),
+            Series {
+                dashed: true,
+                ..Series::new(
+                    "sweep ends from the placed corner (phi = 0, pi/2)",
+                    vec![(dx, dy + 1.0), (dx, dy), (dx + 1.0, dy)],
+                )
+            },
+        ],
+    )?;
+    files.push(("fig4-10.svg".into(), svg.into_bytes()));
     // Fig 4-11: sigma_x = 1e-4, sigma_y = 1e-3, r = 1, the authors' theta grid.
     let thetas: Vec<f64> = (2..=97)
         .step_by(5)

@@ -279,8 +279,18 @@ pub fn corner_error(theta: f64, dx: f64, dy: f64, r: f64) -> Result<CornerErrorR
 }
 
 /// Triangulate `(x, z)` from a doorway's two edge angles (radians from the depth axis, each
-/// towards the other edge), baseline `b` ([`crate::nlos::stereo::triangulate`]).
-pub fn stereo_depth(b: f64, theta_1: f64, theta_2: f64) -> Result<(f64, f64), ApiError> {
+/// towards the other edge), door width `b` and wall thickness `thickness`
+/// ([`crate::nlos::stereo::triangulate_thick`]).
+pub fn stereo_depth(b: f64, thickness: f64, theta_1: f64, theta_2: f64) -> Result<(f64, f64), ApiError> {
+    if thickness.is_nan() || thickness < 0.0 || !thickness.is_finite() {
+        return Err(ApiError::value(
+            "thickness",
+            format!(
+                "thickness = {}: accepted a finite wall thickness >= 0",
+                crate::display::num(thickness)
+            ),
+        ));
+    }
     if !(b > 0.0 && b.is_finite()) {
         return Err(ApiError::value(
             "baseline",
@@ -301,10 +311,11 @@ pub fn stereo_depth(b: f64, theta_1: f64, theta_2: f64) -> Result<(f64, f64), Ap
             ));
         }
     }
-    crate::nlos::stereo::triangulate(b, theta_1, theta_2).ok_or_else(|| {
+    crate::nlos::stereo::triangulate_thick(b, thickness, theta_1, theta_2).ok_or_else(|| {
         ApiError::new(format!(
-            "the two rays do not meet in front of the door: tan(theta_1) + tan(theta_2) = {} must be positive",
-            crate::display::num(theta_1.tan() + theta_2.tan())
+            "the two rays do not meet beyond the wall: tan(theta_1) + tan(theta_2) = {} must be nonzero and the depth they give beyond the thickness {}",
+            crate::display::num(theta_1.tan() + theta_2.tan()),
+            crate::display::num(thickness)
         ))
     })
 }

@@ -22,7 +22,53 @@
 //! `phi_hat(-theta, dx, dy) = -phi_hat(theta, -dx, dy)` (the sign handling of the authors'
 //! simulation, adamyedidia/lux `src/corner_error.py`).
 
+//! **Wall thickness** `T` (the door's jambs are the rectangles `x <= 0` and `x >= B` over
+//! `0 <= y <= T`, the floor on the side `y < 0`, the hidden scene at depths `z > T`). The shadow
+//! line an edge casts grazes the jamb corner that the object's rays pass last: for an object on
+//! the door's side of the left jamb (`x >= 0`) the ray through `(0, T)` would continue into the
+//! jamb's floor-side face, so the grazing corner is `(0, 0)`; for an object behind the left wall
+//! (`x < 0`) the ray through `(0, 0)` would cross the jamb, so it is `(0, T)`. Likewise on the
+//! right. With the effective corners at depths `t_1, t_2 in {0, T}`, chosen by the signs of the
+//! angles (observable), `tan(theta_1) = x / (z - t_1)` and `tan(theta_2) = (B - x) / (z - t_2)`, so
+//!
+//! `z = (B + t_1 tan(theta_1) + t_2 tan(theta_2)) / (tan(theta_1) + tan(theta_2))`,
+//!
+//! `x = (z - t_1) tan(theta_1)`; `T = 0` is the formula above. The authors' real-data code makes
+//! the same correction (adamyedidia/lux `edge-imaging/stereo_cam/matchTracks.m`: the baseline
+//! reduced by the door's width times the cotangent of the other angle, the depth shifted by it).
+
 use super::corner_error::phi_hat;
+
+/// The effective corner depths `(t_1, t_2)` for angles of the given signs (module docs).
+fn corner_depths(thickness: f64, theta_1: f64, theta_2: f64) -> (f64, f64) {
+    (
+        if theta_1 >= 0.0 { 0.0 } else { thickness },
+        if theta_2 >= 0.0 { 0.0 } else { thickness },
+    )
+}
+
+/// The two edges' angles of an object at `(x, z)`, `z > thickness`, through a door of width `b`
+/// in a wall of the given thickness (module docs, "Wall thickness").
+pub fn angles_thick(b: f64, thickness: f64, x: f64, z: f64) -> (f64, f64) {
+    let t1 = if x >= 0.0 { 0.0 } else { thickness };
+    let t2 = if x <= b { 0.0 } else { thickness };
+    (x.atan2(z - t1), (b - x).atan2(z - t2))
+}
+
+/// Triangulate `(x, z)` through a wall of the given thickness; `None` when the rays do not meet
+/// beyond the wall. With a thick wall the disparity `tan(theta_1) + tan(theta_2)` may be
+/// negative (an object far behind one wall), and it is zero when the object lies on the line
+/// through the two effective corners, where the two angles cannot place it.
+pub fn triangulate_thick(b: f64, thickness: f64, theta_1: f64, theta_2: f64) -> Option<(f64, f64)> {
+    let (t1, t2) = corner_depths(thickness, theta_1, theta_2);
+    let (a1, a2) = (theta_1.tan(), theta_2.tan());
+    let disparity = a1 + a2;
+    if disparity.is_nan() || disparity == 0.0 || !disparity.is_finite() {
+        return None;
+    }
+    let z = (b + t1 * a1 + t2 * a2) / disparity;
+    (z > thickness).then_some(((z - t1) * a1, z))
+}
 
 /// The two edges' angles of an object at lateral position `x`, depth `z > 0`, baseline `b`.
 pub fn angles(b: f64, x: f64, z: f64) -> (f64, f64) {
@@ -135,6 +181,45 @@ mod tests {
             assert!((xh - x).abs() < 1e-12 * (1.0 + x.abs()) && (zh - z).abs() < 1e-12 * z);
         }
         assert!(triangulate(1.0, -0.5, 0.2).is_none());
+    }
+
+    #[test]
+    fn thick_walls_triangulate_exactly_on_every_side() {
+        for &t in &[0.0, 0.3, 1.0] {
+            for &(b, x, z) in &[
+                (1.0, 0.3, 2.0),
+                (1.0, -2.0, 3.0),
+                (1.0, 2.5, 4.0),
+                (2.0, 1.0, 1.5),
+                (1.0, 0.0, 2.0),
+                (1.0, 1.0, 2.0),
+                (1.0, -5.0, 3.0),
+                (1.0, 7.0, 2.5),
+            ] {
+                if t == 1.0 && (x, z) == (-2.0, 3.0) {
+                    // (0, T), (B, 0) and the object are collinear: no triangulation.
+                    let (t1, t2) = angles_thick(b, t, x, z);
+                    assert!(triangulate_thick(b, t, t1, t2).is_none());
+                    continue;
+                }
+                let (t1, t2) = angles_thick(b, t, x, z);
+                let (xh, zh) = triangulate_thick(b, t, t1, t2).unwrap();
+                assert!(
+                    (xh - x).abs() < 1e-12 && (zh - z).abs() < 1e-12,
+                    "T {t}, ({x}, {z}): ({xh}, {zh})"
+                );
+            }
+        }
+        // T = 0 is the thin-wall triangulation.
+        let (t1, t2) = angles(1.0, -0.7, 2.0);
+        assert_eq!(triangulate_thick(1.0, 0.0, t1, t2), triangulate(1.0, t1, t2));
+        // The grazing corner, by ray geometry: an object behind the left wall (x < 0) seen past
+        // the left jamb (x <= 0, 0 <= y <= T) along the line through (0, T) clears the jamb's
+        // floor-side corner (0, 0) (the line is at x > 0 there), while the line through (0, 0)
+        // would cross the jamb at y = T (at x < 0).
+        let (t, x, z) = (0.3f64, -2.0f64, 3.0f64);
+        let at_y = |cx: f64, cy: f64, y: f64| cx + (x - cx) * (y - cy) / (z - cy);
+        assert!(at_y(0.0, t, 0.0) > 0.0 && at_y(0.0, 0.0, t) < 0.0);
     }
 
     #[test]

@@ -537,16 +537,21 @@ def corner_error(
 
 
 def stereo_depth(
-    baseline: float, theta_1: ArrayLike, theta_2: ArrayLike
+    baseline: float, theta_1: ArrayLike, theta_2: ArrayLike, thickness: float = 0.0
 ) -> "tuple[np.ndarray, np.ndarray]":
     """Triangulate hidden objects from a doorway's two edge cameras (thesis 4.2.2; the setting
     of Bouman et al. 2017): edges at lateral positions 0 and ``baseline``, each angle measured
     from the depth axis towards the other edge (radians). Returns ``(x, z)``, the lateral
     position and depth, ``z = baseline / (tan theta_1 + tan theta_2)``, ``x = z tan theta_1``,
-    elementwise over the broadcast of the two angle arrays; rays that do not meet in front of
-    the door raise ValueError naming the element."""
+    elementwise over the broadcast of the two angle arrays. Through a wall of ``thickness`` T,
+    the edge whose angle is negative casts its shadow from the jamb's far corner at depth T:
+    ``z = (baseline + t1 tan theta_1 + t2 tan theta_2) / (tan theta_1 + tan theta_2)`` with
+    ``t_i = T`` for a negative ``theta_i`` and 0 otherwise (docs/nlos.md). Rays that do not meet
+    beyond the wall raise ValueError naming the element."""
     a, b = np.broadcast_arrays(
         np.asarray(theta_1, dtype=np.float64), np.asarray(theta_2, dtype=np.float64)
     )
-    x, z = _umbra.stereo_depth(_real("baseline", baseline), a.ravel().tolist(), b.ravel().tolist())
+    x, z = _umbra.stereo_depth(
+        _real("baseline", baseline), _real("thickness", thickness), a.ravel().tolist(), b.ravel().tolist()
+    )
     return x.reshape(a.shape), z.reshape(a.shape)

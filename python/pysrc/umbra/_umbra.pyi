@@ -50,5 +50,5 @@ def corner_reconstruct(video: Any, corner: Tuple[float, float], radius: float, a
 def corner_error(theta: List[float], dx: List[float], dy: List[float], r: float) -> Dict[str, Any]:
     """The estimated angle of a misplaced corner, elementwise: see `umbra.corner_error`."""
 
-def stereo_depth(baseline: float, theta_1: List[float], theta_2: List[float]) -> Tuple[Any, Any]:
+def stereo_depth(baseline: float, thickness: float, theta_1: List[float], theta_2: List[float]) -> Tuple[Any, Any]:
     """Doorway triangulation, elementwise: see `umbra.stereo_depth`."""
