@@ -183,26 +183,36 @@ pub fn log_line_chart(title: &str, x_label: &str, y_label: &str, series: &[Serie
             }
         }
         // The legend, in its own column.
-        for (i, s) in series.iter().enumerate() {
-            let c = PALETTE[s.colour.unwrap_or(i) % PALETTE.len()];
-            let y = 60 + 22 * i as i32;
-            let line: Vec<(i32, i32)> = vec![(8, y), (36, y)];
-            if s.dashed {
-                legend_area
-                    .draw(&DashedPathElement::new(line, 6, 4, c.stroke_width(2)))
-                    .map_err(PlotError::draw)?;
-            } else {
-                legend_area
-                    .draw(&PathElement::new(line, c.stroke_width(2)))
-                    .map_err(PlotError::draw)?;
-            }
-            legend_area
-                .draw(&Text::new(s.name.clone(), (44, y - 7), ("sans-serif", 13)))
-                .map_err(PlotError::draw)?;
-        }
+        draw_legend(&legend_area, series)?;
         root.present().map_err(PlotError::draw)?;
     }
     Ok(svg)
+}
+
+/// The legend column of a line chart: one sample line (dashed where the series is) and the
+/// series' name per row.
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    series: &[Series],
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    for (i, s) in series.iter().enumerate() {
+        let c = PALETTE[s.colour.unwrap_or(i) % PALETTE.len()];
+        let y = 60 + 22 * i as i32;
+        let line: Vec<(i32, i32)> = vec![(8, y), (36, y)];
+        if s.dashed {
+            area.draw(&DashedPathElement::new(line, 6, 4, c.stroke_width(2)))
+                .map_err(PlotError::draw)?;
+        } else {
+            area.draw(&PathElement::new(line, c.stroke_width(2)))
+                .map_err(PlotError::draw)?;
+        }
+        area.draw(&Text::new(s.name.clone(), (44, y - 7), ("sans-serif", 13)))
+            .map_err(PlotError::draw)?;
+    }
+    Ok(())
 }
 
 /// Render a geometry sketch to SVG text: line series on linear axes of any sign over the
@@ -252,23 +262,7 @@ pub fn geometry_chart(title: &str, (lo, hi): (f64, f64), series: &[Series]) -> R
                     .map_err(PlotError::draw)?;
             }
         }
-        for (i, s) in series.iter().enumerate() {
-            let c = PALETTE[s.colour.unwrap_or(i) % PALETTE.len()];
-            let y = 60 + 22 * i as i32;
-            let line: Vec<(i32, i32)> = vec![(8, y), (36, y)];
-            if s.dashed {
-                legend_area
-                    .draw(&DashedPathElement::new(line, 6, 4, c.stroke_width(2)))
-                    .map_err(PlotError::draw)?;
-            } else {
-                legend_area
-                    .draw(&PathElement::new(line, c.stroke_width(2)))
-                    .map_err(PlotError::draw)?;
-            }
-            legend_area
-                .draw(&Text::new(s.name.clone(), (44, y - 7), ("sans-serif", 13)))
-                .map_err(PlotError::draw)?;
-        }
+        draw_legend(&legend_area, series)?;
         root.present().map_err(PlotError::draw)?;
     }
     Ok(svg)

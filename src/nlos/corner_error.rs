@@ -190,23 +190,7 @@ pub fn phi_hat_numeric(theta: f64, corner: (f64, f64), r: f64) -> (Option<f64>, 
     if top <= 0.0 {
         return (None, 0.0);
     }
-    let half = top / 2.0;
-    let Some(first) = values.iter().position(|&v| v >= half) else {
-        return (None, top);
-    };
-    if first == 0 {
-        return (Some(0.0), top);
-    }
-    let (mut a, mut b) = (grid[first - 1], grid[first]);
-    for _ in 0..48 {
-        let mid = 0.5 * (a + b);
-        if f(mid) >= half {
-            b = mid;
-        } else {
-            a = mid;
-        }
-    }
-    (Some(0.5 * (a + b)), top)
+    (first_crossing(&grid, &values, top / 2.0, 48, f), top)
 }
 
 /// The printed estimate applied on every side (the dark-side form; lux `computePhi`), clipped
@@ -266,23 +250,28 @@ pub fn phi_hat_by_rays(theta: f64, corner: (f64, f64), r: f64, sweep: usize, sam
     if top <= 0.0 {
         return (None, 0.0);
     }
-    let half = top / 2.0;
-    let Some(first) = values.iter().position(|&v| v >= half) else {
-        return (None, top);
-    };
+    let f = |p: f64| wedge_intensity(theta, corner, r, p, samples);
+    (first_crossing(&grid, &values, top / 2.0, 40, f), top)
+}
+
+/// The first angle where a sweep's intensity reaches `half`: the first grid point with
+/// `values >= half` (0 when it is the first), refined by `steps` bisections of `f` between it and
+/// its predecessor; `None` when no grid point reaches it.
+fn first_crossing(grid: &[f64], values: &[f64], half: f64, steps: usize, f: impl Fn(f64) -> f64) -> Option<f64> {
+    let first = values.iter().position(|&v| v >= half)?;
     if first == 0 {
-        return (Some(0.0), top);
+        return Some(0.0);
     }
     let (mut lo, mut hi) = (grid[first - 1], grid[first]);
-    for _ in 0..40 {
+    for _ in 0..steps {
         let mid = 0.5 * (lo + hi);
-        if wedge_intensity(theta, corner, r, mid, samples) >= half {
+        if f(mid) >= half {
             hi = mid;
         } else {
             lo = mid;
         }
     }
-    (Some(0.5 * (lo + hi)), top)
+    Some(0.5 * (lo + hi))
 }
 
 /// Monte Carlo of the error `phi_hat - theta` for corners drawn from `N(0, diag(sx^2, sy^2))`:

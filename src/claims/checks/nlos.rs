@@ -28,6 +28,15 @@ fn unclipped(rows: &[ErrorRow], margin: f64) -> Vec<ErrorRow> {
         .collect()
 }
 
+/// Refuse an empty list of `(sigma_x, sigma_y)` pairs or a sigma outside `(0, r/5)` (the
+/// error laws are expansions in `sigma / r`).
+fn check_sigmas(key: &str, pairs: &[[f64; 2]], r: f64, allow_empty: bool) -> Result<(), ClaimError> {
+    if (pairs.is_empty() && !allow_empty) || pairs.iter().flatten().any(|s| !(*s > 0.0 && *s < 0.2 * r)) {
+        return Err(out_of_range(key, "give at least one pair, each sigma in (0, r/5)"));
+    }
+    Ok(())
+}
+
 fn check_angles(ks: &[u64], steps: u64, samples: u64) -> Result<(), ClaimError> {
     if ks.is_empty() {
         return Err(out_of_range("theta_k", "is empty: give at least one angle"));
@@ -66,10 +75,7 @@ pub struct CornerErrorMean {
 impl Check for CornerErrorMean {
     fn check_ranges(&self) -> Result<(), ClaimError> {
         check_angles(&self.theta_k, self.theta_steps, self.samples)?;
-        if self.sigmas.is_empty() || self.sigmas.iter().flatten().any(|s| !(*s > 0.0 && *s < 0.2 * self.r)) {
-            return Err(out_of_range("sigmas", "give at least one pair, each sigma in (0, r/5)"));
-        }
-        Ok(())
+        check_sigmas("sigmas", &self.sigmas, self.r, false)
     }
 
     fn run(&self) -> Result<Outcome, ClaimError> {
@@ -188,16 +194,9 @@ impl Check for CornerErrorStd {
         if self.radii.is_empty() || self.radii.iter().any(|r| !(*r > 0.0 && r.is_finite())) {
             return Err(out_of_range("radii", "give at least one positive radius"));
         }
-        if self.sigmas.is_empty()
-            || self
-                .sigmas
-                .iter()
-                .flatten()
-                .any(|s| !(*s > 0.0 && *s < 0.2 * self.radii[0]))
-        {
-            return Err(out_of_range("sigmas", "give at least one pair, each sigma in (0, r/5)"));
-        }
-        Ok(())
+        let smallest = self.radii.iter().copied().fold(f64::INFINITY, f64::min);
+        check_sigmas("sigmas", &self.sigmas, smallest, false)?;
+        check_sigmas("larger", &self.larger, self.radii[0], true)
     }
 
     fn run(&self) -> Result<Outcome, ClaimError> {
