@@ -485,6 +485,120 @@ fn corner_reconstruct<'py>(
     Ok((a.into_any(), to_py(py, &r)?))
 }
 
+fn video_of(video: &Bound<'_, PyAny>) -> PyResult<(usize, usize, usize, usize, Vec<f64>)> {
+    if let Ok(a) = video.cast::<numpy::PyUntypedArray>() {
+        let cells: usize = a.shape().iter().product();
+        if cells > umbra::nlos::video::MAX_VIDEO_VALUES {
+            return Err(value_error(format!(
+                "the video has {cells} values, above the {} accepted",
+                umbra::nlos::video::MAX_VIDEO_VALUES
+            )));
+        }
+    }
+    let (shape, values) = values_of(video)?;
+    match shape.as_slice() {
+        [t, h, w] => Ok((*t, *h, *w, 1, values)),
+        [t, h, w, 3] => Ok((*t, *h, *w, 3, values)),
+        s => Err(value_error(format!(
+            "the video has shape {s:?}: give (T, H, W) or (T, H, W, 3)"
+        ))),
+    }
+}
+
+fn word<T: serde::de::DeserializeOwned>(name: &str, value: &str, accepted: &str) -> PyResult<T> {
+    serde_json::from_value(serde_json::Value::String(value.to_string()))
+        .map_err(|_| value_error(format!("{name} = {value:?}: accepted {accepted}")))
+}
+
+#[allow(clippy::too_many_arguments)]
+/// Estimate an occluder from a video by Algorithm 1: see `umbra.blind_estimate`.
+#[pyfunction]
+#[pyo3(signature = (video, iterations, seed, frames, draws, start, correlation, zeros, occluder_size))]
+fn blind_estimate<'py>(
+    py: Python<'py>,
+    video: &Bound<'py, PyAny>,
+    iterations: usize,
+    seed: u64,
+    frames: &str,
+    draws: &str,
+    start: usize,
+    correlation: &str,
+    zeros: &str,
+    occluder_size: Option<(usize, usize)>,
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    use umbra::nlos::blind::estimate::{Readings, Sampling};
+    let readings = Readings {
+        frames: word("frames", frames, "'difference' or 'mean-subtracted'")?,
+        sampling: match draws {
+            "with-replacement" => Sampling::WithReplacement,
+            "without-replacement" => Sampling::WithoutReplacement,
+            "sequential" => Sampling::Sequential { start },
+            d => {
+                return Err(value_error(format!(
+                    "draws = {d:?}: accepted 'with-replacement', 'without-replacement' or 'sequential'"
+                )))
+            }
+        },
+        correlation: word("correlation", correlation, "'full' or 'same'")?,
+        zeros: word("zeros", zeros, "'absorbing' or 'offset-one'")?,
+    };
+    let (t, h, w, c, values) = video_of(video)?;
+    let opts = api::blind::EstimateOptions {
+        iterations,
+        seed,
+        readings,
+        occluder: occluder_size,
+    };
+    let e = interruptible(py, move || {
+        let v = umbra::nlos::video::Video::new(t, h, w, c, values)?;
+        api::blind::estimate_occluder(&v, opts, |_, _| {})
+    })?;
+    let est = numpy::PyArray1::from_vec(py, e.estimate.data.clone()).reshape(vec![e.estimate.rows, e.estimate.cols])?;
+    let occ = match &e.occluder {
+        Some(o) => numpy::PyArray1::from_vec(py, o.data.clone())
+            .reshape(vec![o.rows, o.cols])?
+            .into_any(),
+        None => py.None().into_bound(py),
+    };
+    Ok((est.into_any(), occ, to_py(py, &e)?))
+}
+
+/// Reconstruct the hidden scene with a given occluder (eq. 4.3): see `umbra.blind_reconstruct`.
+#[pyfunction]
+#[pyo3(signature = (video, occluder, scene_size, lam))]
+fn blind_reconstruct<'py>(
+    py: Python<'py>,
+    video: &Bound<'py, PyAny>,
+    occluder: &Bound<'py, PyAny>,
+    scene_size: usize,
+    lam: f64,
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    let (t, h, w, c, values) = video_of(video)?;
+    let (oshape, ovalues) = values_of(occluder)?;
+    let (or, oc) = match oshape.as_slice() {
+        [r, c] => (*r, *c),
+        s => {
+            return Err(value_error(format!(
+                "the occluder has shape {s:?}: give a 2D array (rows, columns)"
+            )))
+        }
+    };
+    if let Some(at) = ovalues.iter().position(|v| !v.is_finite()) {
+        return Err(value_error(format!(
+            "occluder cell (row {}, column {}) is not finite",
+            at / oc,
+            at % oc
+        )));
+    }
+    let r = interruptible(py, move || {
+        let v = umbra::nlos::video::Video::new(t, h, w, c, values)?;
+        let o = umbra::nlos::blind::Image::new(or, oc, ovalues)?;
+        api::blind::reconstruct(&v, &o, scene_size, lam, |_, _| {})
+    })?;
+    let a = numpy::PyArray1::from_vec(py, r.values.clone()).reshape(r.shape.clone())?;
+    Ok((a.into_any(), to_py(py, &r)?))
+}
+
 /// The estimated angle of a misplaced corner, elementwise: see `umbra.corner_error`.
 #[pyfunction]
 #[pyo3(signature = (theta, dx, dy, r))]
@@ -583,6 +697,8 @@ fn _umbra(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(corner_reconstruct, m)?)?;
     m.add_function(wrap_pyfunction!(corner_error, m)?)?;
     m.add_function(wrap_pyfunction!(stereo_depth, m)?)?;
+    m.add_function(wrap_pyfunction!(blind_estimate, m)?)?;
+    m.add_function(wrap_pyfunction!(blind_reconstruct, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

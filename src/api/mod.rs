@@ -15,6 +15,7 @@
 //! - [`sim`]: a scene's plan without running it, and a whole run (thesis 1.3, 3.7.5).
 
 pub mod accuracy;
+pub mod blind;
 pub mod claims;
 pub mod conditions;
 pub mod design;

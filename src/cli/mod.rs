@@ -2,6 +2,7 @@
 //! exit code (0 success, 1 a failed check or regression) or a [`CliError`] (exit code 2, bad
 //! input or a file that cannot be written), printed once by [`run`].
 
+mod blind;
 mod corner;
 mod design;
 mod det;
@@ -73,6 +74,11 @@ enum Command {
     Corner {
         #[command(subcommand)]
         command: corner::CornerCommand,
+    },
+    /// Blind occluder estimation (thesis 4.5): simulate a video, estimate the occluder, reconstruct the scene.
+    Blind {
+        #[command(subcommand)]
+        command: blind::BlindCommand,
     },
 }
 
@@ -269,6 +275,7 @@ pub fn run() -> ExitCode {
         Command::Design(a) => design::run(a),
         Command::Maxdet { command } => maxdet::run(command),
         Command::Corner { command } => corner::run(command),
+        Command::Blind { command } => blind::run(command),
         Command::Mi(a) => info::mi(a),
         Command::Limit(a) => info::limit(a),
         Command::Pstar(a) => info::pstar(a),

@@ -46,6 +46,8 @@ __all__ = [
     "corner_reconstruct",
     "corner_error",
     "stereo_depth",
+    "blind_estimate",
+    "blind_reconstruct",
 ]
 
 __version__: str = _umbra.__version__
@@ -555,3 +557,77 @@ def stereo_depth(
         _real("baseline", baseline), _real("thickness", thickness), a.ravel().tolist(), b.ravel().tolist()
     )
     return x.reshape(a.shape), z.reshape(a.shape)
+
+
+def _size_pair(name: str, v: Any) -> "Optional[tuple[int, int]]":
+    if v is None:
+        return None
+    if isinstance(v, (int, np.integer)) and not isinstance(v, bool):
+        side = _whole(name, v, 1, 1 << 20)
+        return (side, side)
+    try:
+        r, c = v
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {v!r}: give (rows, columns) or one side") from None
+    return (_whole(f"{name} rows", r, 1, 1 << 20), _whole(f"{name} columns", c, 1, 1 << 20))
+
+
+def blind_estimate(
+    video: ArrayLike,
+    iterations: int = 100,
+    seed: int = 0,
+    frames: str = "difference",
+    draws: str = "with-replacement",
+    start: int = 0,
+    correlation: str = "full",
+    zeros: str = "absorbing",
+    occluder_size: Optional[Any] = None,
+) -> "tuple[np.ndarray, Optional[np.ndarray], Dict[str, Any]]":
+    """Estimate an unknown occluder from a video by the thesis' Algorithm 1 (4.5.5): the running
+    geometric mean of randomly drawn absolute difference frames, each aligned with the estimate
+    by the argmax of their cross-correlation. Each colour channel of a frame is a frame of its
+    own.
+
+    ``video`` has shape (T, H, W) or (T, H, W, 3), any layout. The readings of the printed
+    pseudocode: ``frames`` ('difference' or 'mean-subtracted'), ``draws`` ('with-replacement',
+    'without-replacement' or 'sequential' from frame ``start``), ``correlation`` ('full' or
+    'same' shifts) and ``zeros`` ('absorbing', the printed geometric mean, or 'offset-one', the
+    mean of ln(1 + x)); see docs/conventions.md section 8d. With ``occluder_size`` ((rows,
+    columns) or one side) the window of that size with the largest sum is cut and thresholded
+    at its mean.
+
+    Returns the frame-sized estimate (H, W), the thresholded occluder (or None) and a dict as
+    ``umbra blind estimate --json``. The estimate is defined up to a shift and a scale."""
+    v = _native(video, "the video")
+    return _umbra.blind_estimate(
+        v,
+        _whole("iterations", iterations, 1, 1000000),
+        _whole("seed", seed, 0, (1 << 64) - 1),
+        _word("frames", frames),
+        _word("draws", draws),
+        _whole("start", start, 0, 1 << 40),
+        _word("correlation", correlation),
+        _word("zeros", zeros),
+        _size_pair("occluder_size", occluder_size),
+    )
+
+
+def blind_reconstruct(
+    video: ArrayLike, occluder: ArrayLike, scene_size: int, lam: float
+) -> "tuple[np.ndarray, Dict[str, Any]]":
+    """Reconstruct the hidden scene from a video with a given occluder by the regularised
+    inversion of the thesis' eq. 4.3, X = (A^T A + lam I)^-1 A^T Y_mu, per colour channel on the
+    mean-subtracted frames, assuming a ``scene_size`` x ``scene_size`` scene whose full
+    convolution with the occluder is centred on the frame (at most 4096 scene pixels).
+
+    With the occluder's cells 0 and 1 and frames in the scene's units, ``lam`` is the noise
+    variance over the scene's pixel variance (the posterior-mean value); scaling the occluder by
+    c scales the best ``lam`` by c^2. ``video`` has shape (T, H, W) or (T, H, W, 3), the
+    occluder is 2D, any layout. Returns the reconstruction, shape (T, s, s) or (T, s, s, 3), and
+    a dict with ``shape``, ``lambda`` and ``residual`` (the largest relative residual of the
+    solves)."""
+    v = _native(video, "the video")
+    o = _native(occluder, "the occluder")
+    return _umbra.blind_reconstruct(
+        v, o, _whole("scene_size", scene_size, 1, 4096), _real("lam", lam)
+    )

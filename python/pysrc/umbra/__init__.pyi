@@ -88,3 +88,17 @@ def corner_error(
 def stereo_depth(
     baseline: float, theta_1: npt.ArrayLike, theta_2: npt.ArrayLike, thickness: float = ...
 ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+def blind_estimate(
+    video: npt.ArrayLike,
+    iterations: int = ...,
+    seed: int = ...,
+    frames: str = ...,
+    draws: str = ...,
+    start: int = ...,
+    correlation: str = ...,
+    zeros: str = ...,
+    occluder_size: Optional[Union[int, Sequence[int]]] = ...,
+) -> Tuple[npt.NDArray[np.float64], Optional[npt.NDArray[np.float64]], Dict[str, Any]]: ...
+def blind_reconstruct(
+    video: npt.ArrayLike, occluder: npt.ArrayLike, scene_size: int, lam: float
+) -> Tuple[npt.NDArray[np.float64], Dict[str, Any]]: ...

@@ -52,3 +52,9 @@ def corner_error(theta: List[float], dx: List[float], dy: List[float], r: float)
 
 def stereo_depth(baseline: float, thickness: float, theta_1: List[float], theta_2: List[float]) -> Tuple[Any, Any]:
     """Doorway triangulation, elementwise: see `umbra.stereo_depth`."""
+
+def blind_estimate(video: Any, iterations: int, seed: int, frames: str, draws: str, start: int, correlation: str, zeros: str, occluder_size: Optional[Tuple[int, int]]) -> Tuple[Any, Any, Any]:
+    """Estimate an occluder from a video by Algorithm 1: see `umbra.blind_estimate`."""
+
+def blind_reconstruct(video: Any, occluder: Any, scene_size: int, lam: float) -> Tuple[Any, Any]:
+    """Reconstruct the hidden scene with a given occluder (eq. 4.3): see `umbra.blind_reconstruct`."""

@@ -4,6 +4,7 @@
 //! result from the computed values.
 
 pub mod attained;
+pub mod blind;
 pub mod circulant;
 pub mod design;
 pub mod discretisation;
