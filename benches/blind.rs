@@ -21,6 +21,7 @@ fn video(scene: usize, occluder: usize, frames: usize) -> umbra::nlos::blind::mo
         motion: Motion::Lights { per_frame: 2 },
         snr_db: Some(25.0),
         snr_on: SnrOn::Difference,
+        effects: Default::default(),
         seed: 1,
     }
     .run()

@@ -141,6 +141,7 @@ fn recovery_is_invariant_to_the_ambiguities() {
         motion: Motion::Lights { per_frame: 1 },
         snr_db: None,
         snr_on: SnrOn::Raw,
+        effects: Default::default(),
         seed: 11,
     }
     .run()
@@ -186,6 +187,7 @@ fn the_numbers_blind_summaries_report_match_independent_computations() {
         motion: Motion::Lights { per_frame: 2 },
         snr_db: Some(10.0),
         snr_on: SnrOn::Raw,
+        effects: Default::default(),
         seed: 2,
     }
     .run()
@@ -318,4 +320,111 @@ fn bad_inputs_are_refused_by_name() {
     let (code, _, err) = umbra(&["blind", "simulate", s(&d.join("bad.toml")), "--out", s(&out)]);
     assert_eq!(code, 2);
     assert!(err.contains("frames = 1"), "{err}");
+}
+
+/// Found by a hostile pass: values near 1e155 or 1e-200 overflowed or underflowed the
+/// correlation and the normal equations (finite but wrong estimates, a residual of 0); an
+/// all-zero video gave an all-zero occluder; outputs could replace the input or each other under
+/// a different spelling of one path.
+#[test]
+fn extreme_scales_are_exact_and_degenerate_videos_and_paths_are_refused() {
+    let d = dir("hostile");
+    std::fs::write(d.join("s.toml"), IDEAL).unwrap();
+    let v = d.join("v.npy");
+    let o = d.join("o.npy");
+    assert_eq!(
+        umbra(&[
+            "blind",
+            "simulate",
+            s(&d.join("s.toml")),
+            "--out",
+            s(&v),
+            "--occluder",
+            s(&o)
+        ])
+        .0,
+        0
+    );
+    let (shape, values) = npy(&v);
+    let est = |path: &Path, out: &Path| {
+        let (code, _, err) = umbra(&[
+            "blind",
+            "estimate",
+            s(path),
+            "--iterations",
+            "20",
+            "--draws",
+            "sequential",
+            "--out",
+            s(out),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        npy(out).1
+    };
+    let base = est(&v, &d.join("e.npy"));
+    let rec = |path: &Path, out: &Path| {
+        let (code, _, err) = umbra(&[
+            "blind",
+            "reconstruct",
+            s(path),
+            "--occluder",
+            s(&o),
+            "--scene-size",
+            "10",
+            "--lambda",
+            "0.01",
+            "--out",
+            s(out),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        npy(out).1
+    };
+    let rbase = rec(&v, &d.join("r.npy"));
+    for k in [1e155, 1e300, 1e-200, 1e-300] {
+        let p = d.join("scaled.npy");
+        let scaled: Vec<f64> = values.iter().map(|x| x * k).collect();
+        std::fs::write(&p, umbra::mask::npy::f64_npy(&shape, &scaled)).unwrap();
+        let e = est(&p, &d.join("es.npy"));
+        let top = base.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let err = e.iter().zip(&base).map(|(a, b)| (a / k - b).abs()).fold(0.0, f64::max) / top;
+        assert!(err < 1e-10, "scale {k}: {err}");
+        if k < 1e200 && k > 1e-250 {
+            let r = rec(&p, &d.join("rs.npy"));
+            let top = rbase.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let err = r.iter().zip(&rbase).map(|(a, b)| (a / k - b).abs()).fold(0.0, f64::max) / top;
+            assert!(err < 1e-10, "reconstruction at scale {k}: {err}");
+        }
+    }
+    let z = d.join("zero.npy");
+    std::fs::write(&z, umbra::mask::npy::f64_npy(&[5, 4, 4], &[2.0; 80])).unwrap();
+    let (code, _, err) = umbra(&["blind", "estimate", s(&z), "--out", s(&d.join("x.npy"))]);
+    assert_eq!(code, 2);
+    assert!(err.contains("is zero"), "{err}");
+    let (code, _, err) = umbra(&["blind", "estimate", s(&v), "--out", s(&v)]);
+    assert!(code == 2 && err.contains("being read"), "{err}");
+    let fresh = d.join("fresh.npy");
+    let dotted = d.join(".").join("fresh.npy");
+    let (code, _, err) = umbra(&[
+        "blind",
+        "estimate",
+        s(&v),
+        "--out",
+        s(&fresh),
+        "--occluder",
+        s(&dotted),
+        "--occluder-size",
+        "7",
+    ]);
+    assert!(code == 2 && err.contains("two different paths"), "{err}");
+    assert!(!fresh.exists());
+    let (code, _, err) = umbra(&[
+        "blind",
+        "estimate",
+        s(&v),
+        "--out",
+        s(&d.join("x.npy")),
+        "--iterations",
+        "1000000",
+    ]);
+    assert!(code == 2 && err.contains("at most"), "{err}");
 }

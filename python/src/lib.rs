@@ -590,6 +590,11 @@ fn blind_reconstruct<'py>(
             at % oc
         )));
     }
+    if ovalues.is_empty() {
+        return Err(value_error(format!(
+            "the occluder has shape ({or}, {oc}): it needs at least one cell"
+        )));
+    }
     let r = interruptible(py, move || {
         let v = umbra::nlos::video::Video::new(t, h, w, c, values)?;
         let o = umbra::nlos::blind::Image::new(or, oc, ovalues)?;

@@ -100,3 +100,16 @@ def test_bad_arguments_are_refused_by_name(call, word):
     occ, video = ideal_video()
     with pytest.raises(ValueError, match=word):
         call(video, occ)
+
+
+def test_sizes_and_degenerate_videos_are_refused_by_name():
+    occ, video = ideal_video()
+    for bad in ("24", b"\x18\x18", {24: 1, 23: 2}, (3, 4, 5)):
+        with pytest.raises(ValueError, match="occluder_size"):
+            umbra.blind_estimate(video, occluder_size=bad)
+    with pytest.raises(ValueError, match="is zero"):
+        umbra.blind_estimate(np.ones((6, 5, 5)))
+    # Scale does not change the estimate beyond the scale itself, even near the float range.
+    e1, _, _ = umbra.blind_estimate(video, iterations=10, seed=2)
+    e2, _, _ = umbra.blind_estimate(video * 1e-200, iterations=10, seed=2)
+    assert np.allclose(e2 * 1e200, e1, rtol=1e-10)

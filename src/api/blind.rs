@@ -257,5 +257,14 @@ pub fn read_occluder(path: &std::path::Path) -> Result<Image, ApiError> {
             ),
         ));
     }
+    if values.is_empty() {
+        return Err(ApiError::value(
+            "occluder",
+            format!(
+                "{}: the occluder has shape {shape:?}: it needs at least one cell",
+                path.display()
+            ),
+        ));
+    }
     Image::new(shape[0], shape[1], values).map_err(ApiError::from)
 }

@@ -35,7 +35,7 @@ pub fn figures(progress: &dyn Fn(u64, u64, &str)) -> Result<Files, ApiError> {
         .into_iter()
         .enumerate()
     {
-        progress(k as u64, 5, &format!("Fig {fig}"));
+        progress(k as u64, 6, &format!("Fig {fig}"));
         let pts = onoff_correlated_figure(n, masks, &betas, &ps, 1)?;
         let mut series = Vec::new();
         for (bi, &b) in betas.iter().enumerate() {
@@ -73,12 +73,14 @@ pub fn figures(progress: &dyn Fn(u64, u64, &str)) -> Result<Files, ApiError> {
             );
         }
     }
-    progress(2, 5, "Fig 3-6");
+    progress(2, 6, "Fig 3-6");
     effective_pixel_figure(&mut files, &mut md)?;
-    progress(3, 5, "Figs 3-14, 3-15");
+    progress(3, 6, "Figs 3-14, 3-15");
     reconstruction_figures(&mut files, &mut md)?;
-    progress(4, 5, "Figs 4-9, 4-11, 4-13, 4-14, 4-17");
+    progress(4, 6, "Figs 4-9, 4-11, 4-13, 4-14, 4-17");
     corner_figures(&mut files, &mut md)?;
+    progress(5, 6, "Fig 4-23");
+    blind_deviation_figures(&mut files, &mut md)?;
     files.insert(0, ("figures.md".into(), md.into_bytes()));
     Ok(files)
 }
@@ -365,6 +367,81 @@ fn corner_figures(files: &mut Files, md: &mut String) -> Result<(), ApiError> {
         "\n## Fig 4-17: an occluder and the conditioning of the diffuse scene\n\n`fig4-17.svg`: the singular values of B = A P (32 scene positions, 33 slopes up to 0.5, 64 pixels at depth 1) without an occluder and with the random occluder (64 cells halfway, seed {seed}) of median condition number among the claim's eight. Condition numbers {:.3} and {:.3}.\n",
         cond(&a),
         cond(&b)
+    );
+    Ok(())
+}
+
+/// Fig 4-23's question as curves: a wall that is not white (4.5.11) and a nearby scene (4.5.10)
+/// against Algorithm 1's recovery of the occluder and the reconstruction error under the
+/// convolution model (`nlos::blind::study::deviation`), on the example scene's video.
+fn blind_deviation_figures(files: &mut Files, md: &mut String) -> Result<(), ApiError> {
+    use crate::nlos::blind::model::{Effects, Motion, Simulation, SnrOn};
+    use crate::nlos::blind::study::deviation;
+    use crate::plot::{log_line_chart, Series};
+    use std::fmt::Write;
+    let base = Simulation {
+        scene: 24,
+        occluder: 24,
+        open: 0.5,
+        correlation_rounds: 10,
+        frames: 150,
+        channels: 1,
+        motion: Motion::Lights { per_frame: 2 },
+        snr_db: Some(25.0),
+        snr_on: SnrOn::Difference,
+        effects: Effects::default(),
+        seed: 1,
+    };
+    let side = base.frame_side() as f64;
+    let contrasts = [0.02, 0.05, 0.1, 0.2, 0.4, 0.8];
+    let ratios = [0.05, 0.1, 0.2, 0.5, 1.0, 2.0];
+    let mut rows = vec![];
+    let mut charts = vec![];
+    for (name, xs, label) in [
+        ("albedo", &contrasts, "albedo contrast c (tiles 1 +- c, 4 pixels)"),
+        ("nearby", &ratios, "frame width / distance to the scene"),
+    ] {
+        let mut rec = vec![];
+        let mut err = vec![];
+        for &x in xs.iter() {
+            let e = if name == "albedo" {
+                Effects {
+                    albedo_contrast: x,
+                    ..Effects::default()
+                }
+            } else {
+                Effects {
+                    distance: Some(side / x),
+                    ..Effects::default()
+                }
+            };
+            let d = deviation(&base, e, 100, 3)?;
+            rec.push((x, d.recovery));
+            err.push((x, d.reconstruction));
+            rows.push(format!(
+                "| {name} | {x} | {:.3} | {:.3} |",
+                d.recovery, d.reconstruction
+            ));
+        }
+        let svg = log_line_chart(
+            &format!("Fig 4-23 ({name}): departures from the convolution model"),
+            label,
+            "recovery correlation / reconstruction error",
+            &[
+                Series::new("occluder recovery (Algorithm 1, 100 iterations)", rec),
+                Series::new("relative reconstruction error, true occluder", err),
+            ],
+        )?;
+        charts.push((format!("fig4-23-{name}.svg"), svg.into_bytes()));
+    }
+    files.extend(charts);
+    let base_d = deviation(&base, Effects::default(), 100, 3)?;
+    let _ = write!(
+        md,
+        "\n## Fig 4-23: departures from the convolution model (4.5.8-4.5.11)\n\n`fig4-23-albedo.svg` and `fig4-23-nearby.svg`: the example video (a 24 x 24 scene of switching lights behind a 24 x 24 correlated occluder, 150 frames, 25 dB on the difference frames) with a wall of random 4-pixel tiles 1 +- c, or with the scene at a distance (the falloff of eq. 4.5); Algorithm 1's occluder recovery and the error of the reconstruction with the true occluder under the convolution model (lambda = sigma^2/sigma_x^2). Without either effect: recovery {:.3}, error {:.3}. A sphere in place of a flat occluder (4.5.9) is not simulated.\n\n| effect | strength | recovery | reconstruction error |\n|---|---|---|---|\n{}\n",
+        base_d.recovery,
+        base_d.reconstruction,
+        rows.join("\n")
     );
     Ok(())
 }

@@ -158,17 +158,41 @@ pub fn run(c: BlindCommand) -> Outcome {
     }
 }
 
-/// Refuse two outputs on one path (the second would silently replace the first).
-fn distinct(paths: &[(&'static str, Option<&std::path::Path>)]) -> Result<(), CliError> {
-    let given: Vec<(&'static str, &std::path::Path)> = paths.iter().filter_map(|(f, p)| p.map(|p| (*f, p))).collect();
+/// Where a path really points: the end of its symlink chain, with its directory made absolute
+/// and canonical (so `a.npy`, `./a.npy` and `$PWD/a.npy` agree before the file exists).
+fn identity(p: &std::path::Path) -> std::path::PathBuf {
+    let t = umbra::io::output_target(p).unwrap_or_else(|_| p.to_path_buf());
+    let dir = match t.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    match (std::fs::canonicalize(&dir), t.file_name()) {
+        (Ok(d), Some(name)) => d.join(name),
+        _ => t,
+    }
+}
+
+/// Refuse two outputs on one path, and an output on an input (the second write would silently
+/// replace the first, or destroy the input); then check each output can be written.
+fn distinct(
+    inputs: &[(&'static str, &std::path::Path)],
+    outputs: &[(&'static str, Option<&std::path::Path>)],
+) -> Result<(), CliError> {
+    let given: Vec<(&'static str, &std::path::Path)> = outputs.iter().filter_map(|(f, p)| p.map(|p| (*f, p))).collect();
     for (i, (fa, a)) in given.iter().enumerate() {
         for (fb, b) in &given[i + 1..] {
-            let same =
-                a == b || (a.exists() && b.exists() && std::fs::canonicalize(a).ok() == std::fs::canonicalize(b).ok());
-            if same {
+            if identity(a) == identity(b) {
                 return Err(CliError::arg(
                     fb,
                     format!("{} is also the {fa} file: give two different paths", b.display()),
+                ));
+            }
+        }
+        for (fi, inp) in inputs {
+            if identity(a) == identity(inp) {
+                return Err(CliError::arg(
+                    fa,
+                    format!("{} is the {fi} being read: write the output elsewhere", a.display()),
                 ));
             }
         }
@@ -184,18 +208,35 @@ fn npy_image(x: &Image) -> Vec<u8> {
 }
 
 fn simulate(a: SimulateArgs) -> Outcome {
-    distinct(&[
-        ("--out", Some(&a.out)),
+    let outputs = [
+        ("--out", Some(a.out.as_path())),
         ("--occluder", a.occluder.as_deref()),
         ("--truth", a.truth.as_deref()),
         ("--montage", a.montage.as_deref()),
-    ])?;
+    ];
+    distinct(&[("scene file", &a.scene)], &outputs)?;
     if let Some(d) = &a.png_frames {
         if d.exists() && !d.is_dir() {
             return Err(CliError::arg(
                 "--png-frames",
                 format!("{} exists and is not a folder", d.display()),
             ));
+        }
+        // The frame files would replace any other output in that folder named like a frame.
+        let folder = identity(&d.join("x"));
+        for (f, p) in outputs.iter().filter_map(|(f, p)| p.map(|p| (*f, p))) {
+            let id = identity(p);
+            let name = id.file_name().and_then(|n| n.to_str()).unwrap_or("");
+            if id.parent() == folder.parent() && name.starts_with("frame-") && name.ends_with(".png") {
+                return Err(CliError::arg(
+                    f,
+                    format!(
+                        "{} is where --png-frames writes a frame: give a path outside {} or another name",
+                        p.display(),
+                        d.display()
+                    ),
+                ));
+            }
         }
     }
     let s = umbra::api::blind::load_scene(&a.scene)?;
@@ -252,11 +293,20 @@ fn simulate(a: SimulateArgs) -> Outcome {
 }
 
 fn estimate(a: EstimateArgs) -> Outcome {
-    distinct(&[
-        ("--out", Some(&a.out)),
-        ("--occluder", a.occluder.as_deref()),
-        ("--png", a.png.as_deref()),
-    ])?;
+    distinct(
+        &[("video", &a.video)],
+        &[
+            ("--out", Some(&a.out)),
+            ("--occluder", a.occluder.as_deref()),
+            ("--png", a.png.as_deref()),
+        ],
+    )?;
+    if a.start != 0 && !matches!(a.draws, DrawsArg::Sequential) {
+        return Err(CliError::arg(
+            "--start",
+            "--start is the first frame of --draws sequential: give both, or neither",
+        ));
+    }
     if a.occluder.is_some() && a.occluder_size.is_none() {
         return Err(CliError::arg(
             "--occluder",
@@ -325,7 +375,10 @@ fn estimate(a: EstimateArgs) -> Outcome {
 }
 
 fn reconstruct(a: ReconstructArgs) -> Outcome {
-    distinct(&[("--out", Some(&a.out)), ("--png", a.png.as_deref())])?;
+    distinct(
+        &[("video", &a.video), ("--occluder file", &a.occluder)],
+        &[("--out", Some(&a.out)), ("--png", a.png.as_deref())],
+    )?;
     let video = umbra::nlos::video::read_video(&a.video).map_err(umbra::api::ApiError::from)?;
     let occ = umbra::api::blind::read_occluder(&a.occluder)?;
     let bar = super::progress::Progress::new(Some(video.channels as u64), "channels");

@@ -153,7 +153,7 @@ fn read_png_folder(dir: &Path) -> Result<Video, VideoError> {
             }
             Some((h0, w0)) if (h0, w0) != (h, w) => {
                 return Err(VideoError(format!(
-                    "frame {t} ({}) is {w} x {h} but frame 0 is {w0} x {h0}: every frame must be the same size",
+                    "frame {t} ({}) is {h} x {w} (rows x columns) but frame 0 is {h0} x {w0}: every frame must be the same size",
                     name.display()
                 )))
             }

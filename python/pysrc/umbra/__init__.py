@@ -565,10 +565,9 @@ def _size_pair(name: str, v: Any) -> "Optional[tuple[int, int]]":
     if isinstance(v, (int, np.integer)) and not isinstance(v, bool):
         side = _whole(name, v, 1, 1 << 20)
         return (side, side)
-    try:
-        r, c = v
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} = {v!r}: give (rows, columns) or one side") from None
+    if not isinstance(v, (tuple, list, np.ndarray)) or len(v) != 2:
+        raise ValueError(f"{name} = {v!r}: give (rows, columns) or one side, whole numbers")
+    r, c = v
     return (_whole(f"{name} rows", r, 1, 1 << 20), _whole(f"{name} columns", c, 1, 1 << 20))
 
 

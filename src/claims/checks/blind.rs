@@ -45,6 +45,7 @@ impl Video {
             },
             snr_db: self.snr_db,
             snr_on: self.snr_on,
+            effects: Default::default(),
             seed,
         }
     }

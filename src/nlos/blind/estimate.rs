@@ -214,11 +214,20 @@ impl Correlator {
         }
     }
 
+    /// The padded spectrum of `a / max(a)`: the argmax does not depend on either input's scale,
+    /// and dividing first keeps products of values near 1e155 or 1e-200 inside the range.
     fn spectrum(&self, a: &Image) -> Vec<rustfft::num_complex::Complex64> {
         let (p0, p1) = self.pad;
+        let top = a.data.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let k = if top > 0.0 { 1.0 / top } else { 1.0 };
         let mut buf = vec![0.0; p0 * p1];
         for r in 0..self.rows {
-            buf[r * p1..r * p1 + self.cols].copy_from_slice(&a.data[r * self.cols..(r + 1) * self.cols]);
+            for (b, v) in buf[r * p1..r * p1 + self.cols]
+                .iter_mut()
+                .zip(&a.data[r * self.cols..(r + 1) * self.cols])
+            {
+                *b = v * k;
+            }
         }
         fft::forward_2d_real(&buf, p0, p1, 0..self.rows)
     }
@@ -297,31 +306,67 @@ pub fn estimate(
             "colour-frame {t} holds a value that is not finite"
         )));
     }
-    let order = draws(frames.len(), iterations, readings.sampling, seed)?;
     let corr = Correlator::new(first.rows, first.cols);
+    // Each iteration costs its grid points plus a fixed overhead worth about 4096 of them.
+    let work = iterations as f64 * (corr.pad.0 * corr.pad.1 + 4096) as f64;
+    if work > MAX_WORK {
+        return Err(bad(
+            "iterations",
+            iterations,
+            format!(
+                "at most {} iterations on {} x {} frames (each correlates on a {} x {} grid; the limit is {MAX_WORK:e} grid points in all, 4096 added per iteration)",
+                (MAX_WORK / (corr.pad.0 * corr.pad.1 + 4096) as f64) as usize,
+                first.rows,
+                first.cols,
+                corr.pad.0,
+                corr.pad.1
+            ),
+        ));
+    }
+    if frames.iter().all(|f| f.data.iter().all(|&v| v == 0.0)) {
+        return Err(BlindError::Video(
+            "every frame Algorithm 1 would use is zero (a static or empty video has no difference frames): the occluder cannot be estimated".into(),
+        ));
+    }
+    let order = draws(frames.len(), iterations, readings.sampling, seed)?;
     let mut a = frames[order[0]].abs();
     observe(1, &a);
+    // The running mean is kept in the log domain, L = ln A (ln(1 + A) for offset-one zeros; a
+    // zero is -inf, which stays -inf: absorbing), so each pixel costs one ln and one exp.
+    type Map = fn(f64) -> f64;
+    let (to_log, from_log): (Map, Map) = match readings.zeros {
+        Zeros::Absorbing => (f64::ln, f64::exp),
+        Zeros::OffsetOne => (f64::ln_1p, f64::exp_m1),
+    };
+    let mut lg: Vec<f64> = a.data.iter().map(|&v| to_log(v)).collect();
     let mut shifts = Vec::with_capacity(iterations.saturating_sub(1));
     for (i, &t) in order.iter().enumerate().skip(1) {
+        use rayon::prelude::*;
         let k = (i + 1) as f64;
         let b = frames[t].abs();
         let d = corr.best_shift(&a, &b, readings.correlation);
         let s = shifted(&b, d);
         let (wa, ws) = ((k - 1.0) / k, 1.0 / k);
-        for (x, y) in a.data.iter_mut().zip(&s.data) {
-            *x = match readings.zeros {
-                Zeros::Absorbing => {
-                    if *x == 0.0 || *y == 0.0 {
-                        0.0
-                    } else {
-                        (wa * x.ln() + ws * y.ln()).exp()
-                    }
+        lg.par_chunks_mut(4096)
+            .zip(s.data.par_chunks(4096))
+            .zip(a.data.par_chunks_mut(4096))
+            .for_each(|((l, y), x)| {
+                for ((l, &y), x) in l.iter_mut().zip(y).zip(x.iter_mut()) {
+                    *l = wa * *l + ws * to_log(y);
+                    *x = from_log(*l);
                 }
-                Zeros::OffsetOne => (wa * x.ln_1p() + ws * y.ln_1p()).exp_m1(),
-            };
-        }
+            });
         shifts.push(d);
         observe(i + 1, &a);
+    }
+    if a.data.iter().all(|&v| v == 0.0) {
+        let zero = order.iter().find(|&&t| frames[t].data.iter().all(|&v| v == 0.0));
+        return Err(BlindError::Video(match zero {
+            Some(t) => format!(
+                "the estimate vanished: colour-frame {t}, drawn, is zero everywhere and zeros are absorbing under the printed geometric mean; use the offset-one zeros or a video without static frames"
+            ),
+            None => "the estimate vanished: the drawn frames' zeros cover every pixel (absorbing under the printed geometric mean); use the offset-one zeros".into(),
+        }));
     }
     Ok(Estimate {
         estimate: a,
@@ -329,6 +374,10 @@ pub fn estimate(
         shifts,
     })
 }
+
+/// The most work Algorithm 1 may do, in correlation-grid points (iterations times the padded
+/// grid plus 4096 for each iteration's fixed cost): about a minute on this kind of machine.
+pub const MAX_WORK: f64 = 1.2e9;
 
 /// The `m_r x m_c` window of `estimate` with the largest sum (how the research code extracts the
 /// occluder from the frame-sized estimate), with its corner. Ties go to the first in row-major

@@ -103,6 +103,58 @@ pub fn convolve_full(occluder: &Image, scene: &Image) -> Image {
     }
 }
 
+/// The wall's albedo (`None` when white): seeded tiles `1 +- c`.
+fn albedo(side: usize, e: &Effects, rng: &mut rand_chacha::ChaCha8Rng) -> Option<Vec<f64>> {
+    if e.albedo_contrast == 0.0 {
+        return None;
+    }
+    let tile = if e.albedo_tile == 0 { 4 } else { e.albedo_tile };
+    let tiles = side.div_ceil(tile);
+    let signs: Vec<f64> = (0..tiles * tiles)
+        .map(|_| if rng.random_bool(0.5) { 1.0 } else { -1.0 })
+        .collect();
+    Some(
+        (0..side * side)
+            .map(|p| 1.0 + e.albedo_contrast * signs[(p / side / tile) * tiles + (p % side) / tile])
+            .collect(),
+    )
+}
+
+/// The observation of a nearby scene (thesis 4.5.10, eq. 4.5): the shadow of scene pixel `j` is
+/// the occluder at `j`, weighed at wall pixel `i` by `z^3 / (u^2 + z^2)^(3/2)` with
+/// `u = (i - c_F) + (j - c_s)` per axis (`c_F`, `c_s` the frame's and the scene's centres: the
+/// discrete model's scene index runs opposite to the physical source position, so a source and
+/// the shadow it casts sit on opposite sides). As `z -> inf` it is [`convolve_full`]. Direct sum
+/// over the lit scene pixels, `O(lit m^2)`.
+pub fn convolve_nearby(occluder: &Image, scene: &Image, z: f64) -> Image {
+    let (mr, mc) = (occluder.rows, occluder.cols);
+    let (fr, fc) = (scene.rows + mr - 1, scene.cols + mc - 1);
+    let mut y = Image::zeros(fr, fc);
+    let (cfr, cfc) = ((fr as f64 - 1.0) / 2.0, (fc as f64 - 1.0) / 2.0);
+    let (csr, csc) = ((scene.rows as f64 - 1.0) / 2.0, (scene.cols as f64 - 1.0) / 2.0);
+    for jr in 0..scene.rows {
+        for jc in 0..scene.cols {
+            let x = scene.at(jr, jc);
+            if x == 0.0 {
+                continue;
+            }
+            for ar in 0..mr {
+                for ac in 0..mc {
+                    let a = occluder.at(ar, ac);
+                    if a == 0.0 {
+                        continue;
+                    }
+                    let (ir, ic) = (jr + ar, jc + ac);
+                    let (ur, uc) = (ir as f64 - cfr + jr as f64 - csr, ic as f64 - cfc + jc as f64 - csc);
+                    let g = z.powi(3) / (ur * ur + uc * uc + z * z).powf(1.5);
+                    y.data[ir * fc + ic] += a * x * g;
+                }
+            }
+        }
+    }
+    y
+}
+
 /// The mean-subtracted video `Y_mu[t] = Y[t] - mean_t Y[t]` (4.5.4).
 pub fn mean_subtracted(frames: &[Image]) -> Vec<Image> {
     let Some(first) = frames.first() else { return vec![] };
@@ -199,9 +251,60 @@ pub struct Simulation {
     /// Where the SNR is measured.
     #[serde(default = "raw")]
     pub snr_on: SnrOn,
+    /// Departures from the model (thesis 4.5.8-4.5.11), all off by default.
+    #[serde(default)]
+    pub effects: Effects,
     /// Fixes the occluder, the scene and the noise.
     #[serde(default)]
     pub seed: u64,
+}
+
+/// Departures from the convolution model (thesis 4.5.10-4.5.11).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Effects {
+    /// A wall that is not white: each frame is multiplied by a seeded albedo of tiles `1 +- c`
+    /// (4.5.11), `0 <= c < 1`.
+    #[serde(default)]
+    pub albedo_contrast: f64,
+    /// Side of the albedo's tiles (pixels; 0 means 4).
+    #[serde(default)]
+    pub albedo_tile: usize,
+    /// A nearby scene (4.5.10): the distance `z` from the scene plane to the wall, in pixels.
+    /// Each scene pixel's light on wall pixel `i` is weighed by `z^3 / (u^2 + z^2)^(3/2)` (eq. 4.5
+    /// relative to the head-on value), `u` the lateral offset between the wall pixel and the
+    /// source; `None` is the paraxial limit (no falloff).
+    #[serde(default)]
+    pub distance: Option<f64>,
+}
+
+impl Effects {
+    fn validate(&self) -> Result<(), BlindError> {
+        if self.albedo_contrast.is_nan() || !(0.0..1.0).contains(&self.albedo_contrast) {
+            return Err(bad(
+                "effects.albedo_contrast",
+                crate::display::num(self.albedo_contrast),
+                "a contrast c with 0 <= c < 1",
+            ));
+        }
+        if self.albedo_tile > 4096 {
+            return Err(bad(
+                "effects.albedo_tile",
+                self.albedo_tile,
+                "a tile side of 1 to 4096 pixels (0 for 4)",
+            ));
+        }
+        if let Some(z) = self.distance {
+            if z.is_nan() || !(1.0..=1e9).contains(&z) {
+                return Err(bad(
+                    "effects.distance",
+                    crate::display::num(z),
+                    "a distance from 1 to 1e9 pixels (omit it for the paraxial limit)",
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 fn half() -> f64 {
@@ -240,7 +343,11 @@ impl Simulation {
             return Err(bad("occluder", self.occluder, "an occluder side of 2 to 512 cells"));
         }
         if self.open.is_nan() || self.open <= 0.0 || self.open >= 1.0 {
-            return Err(bad("open", self.open, "a probability strictly between 0 and 1"));
+            return Err(bad(
+                "open",
+                crate::display::num(self.open),
+                "a probability strictly between 0 and 1",
+            ));
         }
         if self.correlation_rounds > 100 {
             return Err(bad("correlation_rounds", self.correlation_rounds, "0 to 100 rounds"));
@@ -253,7 +360,11 @@ impl Simulation {
         }
         if let Some(s) = self.snr_db {
             if !s.is_finite() || !(-60.0..=200.0).contains(&s) {
-                return Err(bad("snr_db", s, "an SNR from -60 to 200 dB (omit it for no noise)"));
+                return Err(bad(
+                    "snr_db",
+                    crate::display::num(s),
+                    "an SNR from -60 to 200 dB (omit it for no noise)",
+                ));
             }
         }
         match &self.motion {
@@ -264,14 +375,14 @@ impl Simulation {
                 if radius.is_nan() || *radius < 0.5 || *radius > self.scene as f64 {
                     return Err(bad(
                         "motion.blobs.radius",
-                        radius,
+                        crate::display::num(*radius),
                         "a radius from 0.5 pixels to the scene side",
                     ));
                 }
                 if !speed.is_finite() || *speed < 0.0 || *speed > self.scene as f64 {
                     return Err(bad(
                         "motion.blobs.speed",
-                        speed,
+                        crate::display::num(*speed),
                         "a speed from 0 to the scene side per frame",
                     ));
                 }
@@ -286,6 +397,7 @@ impl Simulation {
                 }
             }
         }
+        self.effects.validate()?;
         let side = self.scene + self.occluder - 1;
         let values = side
             .saturating_mul(side)
@@ -315,9 +427,23 @@ impl Simulation {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(self.seed);
         let occluder = random_occluder(self.occluder, self.open, self.correlation_rounds, &mut rng);
         let scene = moving_scene(self, &mut rng);
+        let albedo = albedo(self.frame_side(), &self.effects, &mut rng);
         let mut video: Vec<Vec<Image>> = scene
             .iter()
-            .map(|f| f.iter().map(|x| convolve_full(&occluder, x)).collect())
+            .map(|f| {
+                f.iter()
+                    .map(|x| {
+                        let mut y = match self.effects.distance {
+                            None => convolve_full(&occluder, x),
+                            Some(z) => convolve_nearby(&occluder, x, z),
+                        };
+                        if let Some(a) = &albedo {
+                            y.data.iter_mut().zip(a).for_each(|(v, r)| *v *= r);
+                        }
+                        y
+                    })
+                    .collect()
+            })
             .collect();
         let sigma = match self.snr_db {
             None => 0.0,
@@ -366,9 +492,10 @@ fn noise_sigma(video: &[Vec<Image>], on: SnrOn, db: f64) -> Result<f64, BlindErr
         SnrOn::Difference => 2.0,
     };
     if ps.is_nan() || ps <= 0.0 {
-        return Err(BlindError::Video(
-            "the noiseless frames have no signal on the frames the SNR is measured on (a static scene has none in its mean-subtracted or difference frames): give motion or measure the SNR on the raw frames".into(),
-        ));
+        return Err(BlindError::Video(match on {
+            SnrOn::Raw => "the scene is dark in every frame (a disc with a radius below one pixel can miss every pixel centre), so no noise level gives an SNR: give a larger radius or more discs".into(),
+            _ => "the noiseless frames have no signal on the frames the SNR is measured on (a static scene has none in its mean-subtracted or difference frames): give motion or measure the SNR on the raw frames".into(),
+        }));
     }
     Ok((ps / (factor * 10f64.powf(db / 10.0))).sqrt())
 }
@@ -524,6 +651,7 @@ mod tests {
             motion: Motion::Lights { per_frame: 2 },
             snr_db: None,
             snr_on: SnrOn::Raw,
+            effects: Default::default(),
             seed: 3,
         };
         let sim = s.run().unwrap();
@@ -550,6 +678,7 @@ mod tests {
                 },
                 snr_db: Some(25.0),
                 snr_on: on,
+                effects: Default::default(),
                 seed: 9,
             };
             let noisy = s.run().unwrap();
@@ -578,5 +707,35 @@ mod tests {
             let db = 10.0 * (ps / pn).log10();
             assert!((db - 25.0).abs() < 0.3, "{on:?}: {db} dB");
         }
+    }
+}
+
+#[cfg(test)]
+mod nearby_tests {
+    use super::*;
+
+    #[test]
+    fn a_far_scene_is_the_convolution_and_a_near_one_follows_eq_4_5() {
+        let a = Image::new(3, 3, vec![1.0, 0.0, 1.0, 1.0, 1.0, 0.0, 0.0, 1.0, 1.0]).unwrap();
+        let mut x = Image::zeros(4, 4);
+        x.data[5] = 2.0;
+        x.data[14] = 0.5;
+        let far = convolve_nearby(&a, &x, 1e9);
+        let full = convolve_full(&a, &x);
+        let e = far
+            .data
+            .iter()
+            .zip(&full.data)
+            .map(|(u, v)| (u - v).abs())
+            .fold(0.0, f64::max);
+        assert!(e < 1e-12, "{e}");
+        // One source at scene pixel (1, 1), occluder cell (0, 0): wall pixel (1, 1). Frame centre
+        // 2.5, scene centre 1.5: u = (1 - 2.5) + (1 - 1.5) = -2 on both axes.
+        let mut one = Image::zeros(4, 4);
+        one.data[5] = 1.0;
+        let z = 3.0;
+        let y = convolve_nearby(&a, &one, z);
+        let want = z.powi(3) / (8.0f64 + z * z).powf(1.5);
+        assert!((y.at(1, 1) - want).abs() < 1e-15);
     }
 }

@@ -26,14 +26,15 @@ fn grey_levels(x: &Image) -> Vec<u8> {
         .collect()
 }
 
-/// One image as an 8-bit grey PNG (RGB with equal channels), scaled to its range.
+/// One image as an 8-bit grey PNG, scaled to its range (read back, a folder of these is a grey
+/// video).
 pub fn frame_png(x: &Image) -> Result<Vec<u8>, PlotError> {
-    let g = grey_levels(x);
-    encode(
-        x.cols as u32,
-        x.rows as u32,
-        g.iter().flat_map(|&v| [v, v, v]).collect(),
-    )
+    let img = image::GrayImage::from_raw(x.cols as u32, x.rows as u32, grey_levels(x))
+        .ok_or_else(|| PlotError::Draw("image buffer of the wrong size".into()))?;
+    let mut out = std::io::Cursor::new(Vec::new());
+    img.write_to(&mut out, image::ImageOutputFormat::Png)
+        .map_err(|e| PlotError::Draw(e.to_string()))?;
+    Ok(out.into_inner())
 }
 
 /// A montage: each `(label, image)` in a row of panels, magnified to about 160 pixels, with its

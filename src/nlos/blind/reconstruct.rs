@@ -27,9 +27,15 @@ use serde::Serialize;
 /// 4096-square matrix, 128 MiB, a Cholesky factorisation of about 2e10 operations).
 pub const MAX_SCENE_PIXELS: usize = 4096;
 
+/// The most work forming `A^T A` may take: scene pixels times the padded FFT grid (about ten
+/// seconds on this kind of machine).
+pub const MAX_NORMAL_WORK: f64 = 5e8;
+
 /// The operator of an assumed scene side with an occluder, and how the observation is cut.
 pub struct Inversion {
     conv: Conv2D,
+    /// The occluder was divided by this (its largest magnitude) before forming `A^T A`.
+    scale: f64,
     side: usize,
     /// The observation's window: first row and column, rows, columns.
     obs: (usize, usize, usize, usize),
@@ -71,20 +77,29 @@ impl Inversion {
         }
         let (fr, fc) = (side + occluder.rows - 1, side + occluder.cols - 1);
         let (rows, cols) = (fr.min(h), fc.min(w));
+        let pad = (crate::fft::good_size(fr), crate::fft::good_size(fc));
+        let work = (side * side) as f64 * (pad.0 * pad.1) as f64;
+        if work > MAX_NORMAL_WORK {
+            return Err(bad(
+                "scene size",
+                side,
+                format!(
+                    "a smaller assumed scene or occluder: forming A^T A for a {side} x {side} scene and a {} x {} occluder costs {work:.1e} grid points, above the {MAX_NORMAL_WORK:.0e} accepted",
+                    occluder.rows, occluder.cols
+                ),
+            ));
+        }
+        // Work with the occluder scaled to a largest magnitude of 1 (solve() rescales): A^T A
+        // of an occluder near 1e300 or 1e-170 then stays in range.
+        let scale = occluder.data.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let unit: Vec<f64> = occluder.data.iter().map(|v| v / scale).collect();
         let window = ConvOutput::Window {
             row: (fr - rows) / 2,
             col: (fc - cols) / 2,
             rows,
             cols,
         };
-        let conv = Conv2D::new(
-            (side, side),
-            (occluder.rows, occluder.cols),
-            occluder.data.clone(),
-            window,
-            1.0,
-        )
-        .map_err(|e| {
+        let conv = Conv2D::new((side, side), (occluder.rows, occluder.cols), unit, window, 1.0).map_err(|e| {
             bad(
                 "occluder",
                 format!("{} x {}", occluder.rows, occluder.cols),
@@ -103,20 +118,21 @@ impl Inversion {
         let normal = DMatrix::from_fn(n, n, |i, j| 0.5 * (cols_of[j][i] + cols_of[i][j]));
         Ok(Inversion {
             conv,
+            scale,
             side,
             obs: ((h - rows) / 2, (w - cols) / 2, rows, cols),
             normal,
         })
     }
 
-    /// The normal matrix `A^T A`.
-    pub fn normal(&self) -> &DMatrix<f64> {
-        &self.normal
+    /// The normal matrix `A^T A` (of the occluder as given).
+    pub fn normal(&self) -> DMatrix<f64> {
+        &self.normal * (self.scale * self.scale)
     }
 
     /// `A x` on the observation's window (for tests and residuals).
     pub fn forward(&self, x: &Image) -> Vec<f64> {
-        self.conv.apply(&x.data)
+        self.conv.apply(&x.data).iter().map(|v| v * self.scale).collect()
     }
 
     /// The observation's window of a frame.
@@ -130,10 +146,31 @@ impl Inversion {
         if lambda.is_nan() || lambda <= 0.0 || lambda.is_infinite() {
             return Err(bad("lambda", lambda, "a finite regulariser > 0"));
         }
+        // With A = s U (U the unit-scaled occluder's operator) and frames divided by t:
+        // (A^T A + lambda I) x = A^T y  <=>  (U^T U + lambda / s^2) x' = U^T (y / t), x = t x' / s.
         let n = self.side * self.side;
+        let s2 = self.scale * self.scale;
+        if !s2.is_finite() || s2 == 0.0 {
+            return Err(bad(
+                "occluder",
+                format!("cells up to {}", crate::display::num(self.scale)),
+                "an occluder whose largest cell squared is a finite nonzero number: rescale it (and lambda by the square of the factor)",
+            ));
+        }
+        let lam = lambda / s2;
+        if !lam.is_finite() || lam <= 0.0 {
+            return Err(bad(
+                "lambda",
+                crate::display::num(lambda),
+                format!(
+                    "a regulariser whose ratio to the occluder's largest cell squared ({}) is a positive finite number",
+                    crate::display::num(self.scale * self.scale)
+                ),
+            ));
+        }
         let mut m = self.normal.clone();
         for i in 0..n {
-            m[(i, i)] += lambda;
+            m[(i, i)] += lam;
         }
         let chol = m.clone().cholesky().ok_or_else(|| {
             bad(
@@ -145,14 +182,28 @@ impl Inversion {
         let mut out = Vec::with_capacity(frames.len());
         let mut residual: f64 = 0.0;
         for f in frames {
-            let rhs = DVector::from_vec(self.conv.apply_t(&self.cut(f)));
+            let cut = self.cut(f);
+            let t = cut.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let t = if t > 0.0 { t } else { 1.0 };
+            let rhs = DVector::from_vec(self.conv.apply_t(&cut.iter().map(|v| v / t).collect::<Vec<_>>()));
             let x = chol.solve(&rhs);
-            let r = (&m * &x - &rhs).norm() / rhs.norm().max(f64::MIN_POSITIVE);
-            residual = residual.max(if rhs.norm() == 0.0 { 0.0 } else { r });
+            let rn = rhs.norm();
+            if rn > 0.0 {
+                residual = residual.max((&m * &x - &rhs).norm() / rn);
+            }
+            let k = t / self.scale;
+            let data: Vec<f64> = x.iter().map(|v| v * k).collect();
+            if data.iter().any(|v| !v.is_finite()) {
+                return Err(bad(
+                    "lambda",
+                    crate::display::num(lambda),
+                    "a reconstruction inside the floating-point range: the frames' and the occluder's scales put it beyond 1e308; rescale the video",
+                ));
+            }
             out.push(Image {
                 rows: self.side,
                 cols: self.side,
-                data: x.as_slice().to_vec(),
+                data,
             });
         }
         Ok(Reconstruction { frames: out, residual })

@@ -236,3 +236,37 @@ pub const COMPARED_FRAMES: usize = 24;
 pub fn simulate(s: &Simulation) -> Result<Simulated, BlindError> {
     s.run()
 }
+
+/// What one departure from the model does (thesis 4.5.8-4.5.11, Fig 4-23).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Deviation {
+    /// Algorithm 1's recovery of the occluder (printed readings, `iterations`).
+    pub recovery: f64,
+    /// Relative error of the mean-subtracted video reconstructed with the true occluder under the
+    /// convolution model, at `lambda = sigma^2 / sigma_x^2`.
+    pub reconstruction: f64,
+}
+
+/// Simulate `base` with `effects`, estimate the occluder (difference frames, `iterations`) and
+/// reconstruct with the true occluder assuming the convolution model.
+pub fn deviation(
+    base: &Simulation,
+    effects: super::model::Effects,
+    iterations: usize,
+    seed: u64,
+) -> Result<Deviation, BlindError> {
+    let sim = Simulation {
+        effects,
+        ..base.clone()
+    }
+    .run()?;
+    let curve = iteration_curve(&sim, &Readings::default(), &[iterations], seed)?;
+    let (x, y) = channel0(&sim);
+    let lambda = map_lambda(&sim, 1.0).max(1e-12);
+    let inv = Inversion::new(&sim.occluder, x[0].rows, y[0].rows, y[0].cols)?;
+    let r = inv.solve(&y, lambda)?;
+    Ok(Deviation {
+        recovery: curve[0].correlation,
+        reconstruction: relative_error(&r.frames, &x),
+    })
+}
