@@ -102,6 +102,7 @@ pub fn checkers() -> Vec<Entry> {
         entry::<blind::BlindSceneSize>("blind_scene_size"),
         entry::<blind::BlindRecoveredVsTrue>("blind_recovered_vs_true"),
         entry::<blind::PhaseRetrievalLimit>("phase_retrieval_limit"),
+        entry::<blind::BlindJointDescent>("blind_joint_descent"),
         entry::<blind::OnlineReplacement>("online_replacement"),
         entry::<blind::OnlineUniformity>("online_uniformity"),
         entry::<separable::EquivalentOccluders>("equivalent_occluders"),

@@ -717,3 +717,101 @@ impl Check for OnlineUniformity {
         )))
     }
 }
+
+/// 4.5.15: joint gradient descent over the occluder and the scene "quickly got stuck in a local
+/// optimum, even with relatively favorable initialization".
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BlindJointDescent {
+    video: Video,
+    seeds: Vec<u64>,
+    starts: u64,
+    iterations: u64,
+    data: f64,
+    sparsity: f64,
+    variation: f64,
+    eps: f64,
+    /// The favourable start: the truth with this fraction of cells flipped.
+    flip: f64,
+    /// A descent reaches the occluder when its recovery correlation is at least this.
+    reached: f64,
+    /// "Stuck": random starts reach the occluder at most this often.
+    stuck_rate: f64,
+}
+
+impl Check for BlindJointDescent {
+    fn check_ranges(&self) -> Result<(), ClaimError> {
+        self.video.check()?;
+        in_range("starts", self.starts, 1, 1000)?;
+        in_range("iterations", self.iterations, 1, 1_000_000)?;
+        if self.seeds.is_empty() || !(self.flip > 0.0 && self.flip < 0.5) || self.eps.is_nan() || self.eps <= 0.0 {
+            return Err(out_of_range("flip", "at least one seed, flip in (0, 1/2) and eps > 0"));
+        }
+        Ok(())
+    }
+
+    fn run(&self) -> Result<Outcome, ClaimError> {
+        use crate::nlos::blind::joint::{descend, start, JointSettings};
+        use crate::nlos::blind::metrics::recovery;
+        let s = JointSettings {
+            data: self.data,
+            sparsity: self.sparsity,
+            variation: self.variation,
+            eps: self.eps,
+            iterations: self.iterations as usize,
+        };
+        let (mut random_hits, mut good_hits, mut runs) = (0, 0, 0);
+        let (mut random_corr, mut good_corr, mut drop) = (0.0, 0.0, f64::INFINITY);
+        for &seed in &self.seeds {
+            let sim = self.video.simulation(seed).run()?;
+            let ys: Vec<_> = sim.video.iter().map(|f| f[0].clone()).collect();
+            for k in 0..self.starts {
+                runs += 1;
+                for (flip, hits, corr) in [
+                    (None, &mut random_hits, &mut random_corr),
+                    (Some(self.flip), &mut good_hits, &mut good_corr),
+                ] {
+                    let a0 = start(&sim.occluder, flip, seed.wrapping_mul(1000) + k);
+                    let r = descend(&ys, &a0, self.video.scene as usize, &s)?;
+                    drop = drop.min(r.penalty.0 / r.penalty.1.max(f64::MIN_POSITIVE));
+                    let c = recovery(&r.occluder, &sim.occluder)?.correlation;
+                    *corr += c;
+                    if c >= self.reached {
+                        *hits += 1;
+                    }
+                }
+            }
+        }
+        let n = runs as f64;
+        let (rr, gr) = (random_hits as f64 / n, good_hits as f64 / n);
+        let summary = format!(
+            "{}, {} videos x {} starts, projected gradient descent for {} steps on l1 ||Y - A * X||^2 + l2 ||X_D||_1 + l3 TV(X) (l = {}, {}, {}; |x| smoothed by {}): from uniform random occluders {:.0}% of the descents reach the occluder (recovery correlation >= {}; mean {:.3}), from the truth with {:.0}% of its cells flipped {:.0}% (mean {:.3}); every descent lowered its penalty at least {:.1}-fold",
+            self.video.describe(),
+            self.seeds.len(),
+            self.starts,
+            self.iterations,
+            self.data,
+            self.sparsity,
+            self.variation,
+            self.eps,
+            100.0 * rr,
+            self.reached,
+            random_corr / n,
+            100.0 * self.flip,
+            100.0 * gr,
+            good_corr / n,
+            drop
+        );
+        if rr > self.stuck_rate {
+            return Ok(Outcome::new(Verdict::Refuted, summary));
+        }
+        if gr >= 1.0 - self.stuck_rate {
+            return Ok(Outcome::new(Verdict::HoldsCorrected, summary).with_correction(format!(
+                "random starts get stuck, but a start with {:.0}% of the cells flipped reaches the occluder in {:.0}% of the descents",
+                100.0 * self.flip,
+                100.0 * gr
+            )));
+        }
+        Ok(Outcome::new(Verdict::Supported, summary))
+    }
+}

@@ -12,12 +12,14 @@
 //! - [`metrics`]: recovery modulo the shift, scale and half-turn the problem cannot see.
 //! - [`reconstruct`]: the regularised inversion (4.3) with a given occluder.
 //! - [`phase`]: the phase-retrieval baseline of 4.5.15 (alternating projections).
+//! - [`joint`]: the joint gradient-descent baseline of 4.5.15.
 //! - [`picture`]: montages and frames as PNG.
 //! - [`online`]: the online variant of 4.5.16, its scoring function and replacement rule.
 //! - [`study`]: measured properties (recovery against iterations, the best regulariser, the
 //!   assumed scene size, reconstruction with the recovered occluder) for claims and figures.
 
 pub mod estimate;
+pub mod joint;
 pub mod metrics;
 pub mod model;
 pub mod online;
