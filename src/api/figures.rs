@@ -81,6 +81,7 @@ pub fn figures(progress: &dyn Fn(u64, u64, &str)) -> Result<Files, ApiError> {
     corner_figures(&mut files, &mut md)?;
     progress(5, 6, "Fig 4-23");
     blind_deviation_figures(&mut files, &mut md)?;
+    blind_recovery_table(&mut md)?;
     files.insert(0, ("figures.md".into(), md.into_bytes()));
     Ok(files)
 }
@@ -443,5 +444,48 @@ fn blind_deviation_figures(files: &mut Files, md: &mut String) -> Result<(), Api
         base_d.reconstruction,
         rows.join("\n")
     );
+    Ok(())
+}
+
+/// Reconstruction with the recovered occluder against the true one (Fig 4-24's comparison) as
+/// a function of the frames used and of the occluder's size, at 25 dB on the difference frames
+/// (`nlos::blind::study::recovered_vs_true`, 100 iterations of Algorithm 1).
+fn blind_recovery_table(md: &mut String) -> Result<(), ApiError> {
+    use crate::nlos::blind::estimate::Readings;
+    use crate::nlos::blind::model::{Effects, Motion, Simulation, SnrOn};
+    use crate::nlos::blind::study::recovered_vs_true;
+    use std::fmt::Write;
+    let lambdas: Vec<f64> = (-6..=2).map(|k| 10f64.powi(k)).collect();
+    let _ = write!(
+        md,
+        "\n## Fig 4-24 as numbers: the recovered against the true occluder\n\nSwitching lights (2 per frame) behind a correlated occluder of side m, a scene of the same side, 25 dB on the difference frames, seed 1; Algorithm 1 for 100 iterations (or as many frames as there are, drawn with replacement), its occluder-sized window thresholded at its mean; each reconstruction at its best lambda in 1e-6..1e2 (relative error of the mean-subtracted video, modulo shift and scale).\n\n| m | frames | occluder recovery | cells right | error, true occluder | error, recovered occluder |\n|---|---|---|---|---|---|\n"
+    );
+    for m in [12usize, 16, 24] {
+        for frames in [25usize, 50, 100, 200] {
+            let sim = Simulation {
+                scene: m,
+                occluder: m,
+                open: 0.5,
+                correlation_rounds: 10,
+                frames,
+                channels: 1,
+                motion: Motion::Lights { per_frame: 2 },
+                snr_db: Some(25.0),
+                snr_on: SnrOn::Difference,
+                effects: Effects::default(),
+                seed: 1,
+            }
+            .run()?;
+            let c = recovered_vs_true(&sim, &Readings::default(), 100, &lambdas, 3)?;
+            let _ = writeln!(
+                md,
+                "| {m} | {frames} | {:.3} | {:.1}% | {:.2e} | {:.2e} |",
+                c.occluder_correlation,
+                100.0 * c.occluder_fraction_right,
+                c.with_true.0,
+                c.with_recovered.0
+            );
+        }
+    }
     Ok(())
 }
