@@ -376,23 +376,11 @@ fn corner_figures(files: &mut Files, md: &mut String) -> Result<(), ApiError> {
 /// against Algorithm 1's recovery of the occluder and the reconstruction error under the
 /// convolution model (`nlos::blind::study::deviation`), on the example scene's video.
 fn blind_deviation_figures(files: &mut Files, md: &mut String) -> Result<(), ApiError> {
-    use crate::nlos::blind::model::{Effects, Motion, Simulation, SnrOn};
+    use crate::nlos::blind::model::Effects;
     use crate::nlos::blind::study::deviation;
     use crate::plot::{log_line_chart, Series};
     use std::fmt::Write;
-    let base = Simulation {
-        scene: 24,
-        occluder: 24,
-        open: 0.5,
-        correlation_rounds: 10,
-        frames: 150,
-        channels: 1,
-        motion: Motion::Lights { per_frame: 2 },
-        snr_db: Some(25.0),
-        snr_on: SnrOn::Difference,
-        effects: Effects::default(),
-        seed: 1,
-    };
+    let base = lights_video(24, 150);
     let side = base.frame_side() as f64;
     let contrasts = [0.02, 0.05, 0.1, 0.2, 0.4, 0.8];
     let ratios = [0.05, 0.1, 0.2, 0.5, 1.0, 2.0];
@@ -452,7 +440,6 @@ fn blind_deviation_figures(files: &mut Files, md: &mut String) -> Result<(), Api
 /// (`nlos::blind::study::recovered_vs_true`, 100 iterations of Algorithm 1).
 fn blind_recovery_table(md: &mut String) -> Result<(), ApiError> {
     use crate::nlos::blind::estimate::Readings;
-    use crate::nlos::blind::model::{Effects, Motion, Simulation, SnrOn};
     use crate::nlos::blind::study::recovered_vs_true;
     use std::fmt::Write;
     let lambdas: Vec<f64> = (-6..=2).map(|k| 10f64.powi(k)).collect();
@@ -462,20 +449,7 @@ fn blind_recovery_table(md: &mut String) -> Result<(), ApiError> {
     );
     for m in [12usize, 16, 24] {
         for frames in [25usize, 50, 100, 200] {
-            let sim = Simulation {
-                scene: m,
-                occluder: m,
-                open: 0.5,
-                correlation_rounds: 10,
-                frames,
-                channels: 1,
-                motion: Motion::Lights { per_frame: 2 },
-                snr_db: Some(25.0),
-                snr_on: SnrOn::Difference,
-                effects: Effects::default(),
-                seed: 1,
-            }
-            .run()?;
+            let sim = lights_video(m, frames).run()?;
             let c = recovered_vs_true(&sim, &Readings::default(), 100, &lambdas, 3)?;
             let _ = writeln!(
                 md,
@@ -488,4 +462,23 @@ fn blind_recovery_table(md: &mut String) -> Result<(), ApiError> {
         }
     }
     Ok(())
+}
+
+/// The videos of the blind-deconvolution figures: two lights switching per frame behind a
+/// correlated occluder of the scene's side, 25 dB on the difference frames, seed 1.
+fn lights_video(side: usize, frames: usize) -> crate::nlos::blind::model::Simulation {
+    use crate::nlos::blind::model::{Effects, Motion, Simulation, SnrOn};
+    Simulation {
+        scene: side,
+        occluder: side,
+        open: 0.5,
+        correlation_rounds: 10,
+        frames,
+        channels: 1,
+        motion: Motion::Lights { per_frame: 2 },
+        snr_db: Some(25.0),
+        snr_on: SnrOn::Difference,
+        effects: Effects::default(),
+        seed: 1,
+    }
 }

@@ -86,6 +86,13 @@ pub enum Draws {
     Sequential,
 }
 
+/// The regulariser grid a claim file declares: `10^(k / per_decade)` for `k` in `[lo, hi]`.
+fn lambda_grid(exponents: [i64; 2], per_decade: u64) -> Vec<f64> {
+    (exponents[0]..=exponents[1])
+        .map(|k| 10f64.powf(k as f64 / per_decade as f64))
+        .collect()
+}
+
 fn readings(zeros: Zeros, draws: Draws) -> Readings {
     Readings {
         zeros,
@@ -286,9 +293,7 @@ impl Check for BlindLambda {
     }
 
     fn run(&self) -> Result<Outcome, ClaimError> {
-        let grid: Vec<f64> = (self.exponents[0]..=self.exponents[1])
-            .map(|k| 10f64.powf(k as f64 / self.per_decade as f64))
-            .collect();
+        let grid = lambda_grid(self.exponents, self.per_decade);
         let mut rows = vec![];
         let mut inside = true;
         let (mut ratio_lo, mut ratio_hi, mut in_snrs) = (f64::INFINITY, 0.0f64, vec![]);
@@ -462,9 +467,7 @@ impl Check for BlindRecoveredVsTrue {
     }
 
     fn run(&self) -> Result<Outcome, ClaimError> {
-        let grid: Vec<f64> = (self.exponents[0]..=self.exponents[1])
-            .map(|k| 10f64.powf(k as f64 / self.per_decade as f64))
-            .collect();
+        let grid = lambda_grid(self.exponents, self.per_decade);
         let mut rows = vec![];
         let mut worst: f64 = 0.0;
         for &seed in &self.seeds {

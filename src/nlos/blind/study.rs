@@ -232,11 +232,6 @@ pub fn recovered_vs_true(
 /// `(occluder + 1)^2 s^2` per frame).
 pub const COMPARED_FRAMES: usize = 24;
 
-/// Simulate, naming the simulation in an error.
-pub fn simulate(s: &Simulation) -> Result<Simulated, BlindError> {
-    s.run()
-}
-
 /// What one departure from the model does (thesis 4.5.8-4.5.11, Fig 4-23).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Deviation {
