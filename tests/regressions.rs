@@ -154,3 +154,61 @@ fn exact_spectral_zeros_carry_no_signal_at_huge_snr() {
         );
     }
 }
+
+/// A row of ones with two adjacent zeros: `A_hat(k) = -w^(jk) (1 + w^k)` off DC, so
+/// `min |A_hat| = 2 sin(pi / (2n))` for odd n (invertible) and 0 at `k = n/2` for even n;
+/// in 2D the same holds with `n` the row length.
+fn ones_with_two_adjacent_zeros(rows: usize, cols: usize) -> Mask {
+    let mut cells = vec![1u8; rows * cols];
+    // side by side in the first row (row-major cells)
+    cells[5] = 0;
+    cells[6] = 0;
+    Mask::new(rows, cols, cells).unwrap()
+}
+
+#[test]
+fn a_tiny_nonzero_frequency_is_not_reported_singular() {
+    // n = 20001 is above the 1D determinant limit and the row is not a difference set, so the
+    // spectrum comes from the FFT. min |A_hat|^2 = 2.5e-8 lies under the squared-magnitude
+    // round-off bound (about 6e-6): a threshold there would call this invertible circulant
+    // singular. The exact decision must not.
+    let n = 20001;
+    let r = check_mask(&ones_with_two_adjacent_zeros(1, n), CheckOptions::default());
+    let p = r.power.expect("power spectrum");
+    assert_eq!(p.method, "fft");
+    assert_eq!(p.singular, Some(false));
+    let min = 2.0 * (std::f64::consts::PI / (2.0 * n as f64)).sin();
+    let want = (n as f64 - 2.0) / min;
+    let got = p
+        .condition_number
+        .expect("a condition number for an invertible circulant");
+    assert!(p.condition_relative_error < 1e-3, "{}", p.condition_relative_error);
+    assert!(
+        ((got - want) / want).abs() <= p.condition_relative_error,
+        "{got} vs {want}"
+    );
+    assert!(p.error_bound > p.min_power, "the case must sit under the old threshold");
+    // Even n: 1 + w^(n/2) = 0 exactly, so the circulant is singular.
+    let r = check_mask(&ones_with_two_adjacent_zeros(1, 20002), CheckOptions::default());
+    let p = r.power.expect("power spectrum");
+    assert_eq!((p.singular, p.condition_number, p.min_power), (Some(true), None, 0.0));
+}
+
+#[test]
+fn exact_zeros_of_a_large_2d_mask_are_decided_exactly() {
+    // 70 x 69 = 4830 cells: above the 2D determinant limit, so the FFT path decides. The two
+    // zeros sit side by side in a row of 69 (odd): invertible, min |A_hat| = 2 sin(pi / 138).
+    let r = check_mask(&ones_with_two_adjacent_zeros(70, 69), CheckOptions::default());
+    let p = r.power.expect("power spectrum");
+    assert_eq!((p.method, p.singular), ("fft", Some(false)));
+    let want = (70.0 * 69.0 - 2.0) / (2.0 * (std::f64::consts::PI / 138.0).sin());
+    let got = p.condition_number.unwrap();
+    assert!(
+        ((got - want) / want).abs() <= p.condition_relative_error.max(1e-12),
+        "{got} vs {want}"
+    );
+    // Transposed (69 x 70, zeros side by side in a row of 70, even): 1 + w^35 = 0.
+    let r = check_mask(&ones_with_two_adjacent_zeros(69, 70), CheckOptions::default());
+    let p = r.power.expect("power spectrum");
+    assert_eq!((p.singular, p.condition_number, p.min_power), (Some(true), None, 0.0));
+}

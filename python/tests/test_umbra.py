@@ -755,3 +755,19 @@ def test_stereo_depth_is_exact_on_noiseless_angles():
     xh, zh = umbra.stereo_depth(b, t1, t2, thickness=t)
     np.testing.assert_allclose(xh, xs, atol=1e-12)
     np.testing.assert_allclose(zh, zs, atol=1e-12)
+
+
+def test_check_mask_does_not_call_a_tiny_nonzero_frequency_singular():
+    # A row of ones with two adjacent zeros: |A_hat(k)| = |1 + w^k| off DC, smallest
+    # 2 sin(pi / (2n)) = 1.6e-4 at n = 20001 (invertible), exactly 0 at k = n/2 for even n.
+    for n, singular in ((20001, False), (20002, True)):
+        row = np.ones(n, dtype=np.uint8)
+        row[5:7] = 0
+        p = umbra.check_mask(row)["power"]
+        assert p["method"] == "fft"
+        assert p["singular"] is singular
+        if singular:
+            assert p["condition_number"] is None and p["min_power"] == 0.0
+        else:
+            want = (n - 2) / (2 * np.sin(np.pi / (2 * n)))
+            assert abs(p["condition_number"] - want) / want <= p["condition_relative_error"] < 1e-3

@@ -236,14 +236,30 @@ fn print_report(r: &MaskReport, pad: &str) {
         } else {
             format!("double-precision FFT, each within {:.1e}", p.error_bound)
         };
-        let cond = p
-            .condition_number
-            .map_or("infinite (singular)".to_string(), |c| format!("{c:.6}"));
+        let cond = match (p.singular, p.condition_number) {
+            (Some(true), _) => "infinite (singular)".to_string(),
+            (_, Some(c)) if p.condition_relative_error > 0.0 => {
+                format!(
+                    "{} (relative error at most {:.1e})",
+                    number(c),
+                    p.condition_relative_error
+                )
+            }
+            (_, Some(c)) => number(c),
+            (None, None) => format!(
+                "not stated: {} near-zero frequencies could not be decided exactly within the budget",
+                p.undecided
+            ),
+            (Some(false), None) => format!(
+                "not stated: the circulant is invertible, but min |A_hat| = {:.1e} is within the FFT's round-off",
+                p.min_power.sqrt()
+            ),
+        };
         outln!(
-            "{pad}|A_hat|^2      min {:.6} (off DC {:.6}), max {:.6}; condition number {cond} [{how}]",
-            p.min_power,
-            p.min_power_ac,
-            p.max_power
+            "{pad}|A_hat|^2      min {} (off DC {}), max {}; condition number {cond} [{how}]",
+            number(p.min_power),
+            number(p.min_power_ac),
+            number(p.max_power)
         );
     }
     if let Some(d) = &r.det {
@@ -315,4 +331,14 @@ pub fn run(cmd: MaskCommand) -> Outcome {
     }
     print_report(&report, "");
     Ok(ExitCode::SUCCESS)
+}
+
+/// Six decimals, as before, unless the value is non-zero and below 1e-3: then scientific, so
+/// that a small non-zero value never prints as 0.000000.
+fn number(x: f64) -> String {
+    if x == 0.0 || x.abs() >= 1e-3 {
+        format!("{x:.6}")
+    } else {
+        format!("{x:.6e}")
+    }
 }

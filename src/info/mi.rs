@@ -82,9 +82,15 @@ fn plan(n: usize) -> std::sync::Arc<dyn realfft::RealToComplex<f64>> {
 /// complex FFT), mirrored with `|a_hat_(n-k)| = |a_hat_k|`. Exact zeros of an integer mask
 /// are exactly 0 ([`floor_exact_zeros`]).
 pub fn power_spectrum(a: &[f64]) -> Vec<f64> {
+    power_spectrum_counted(a).0
+}
+
+/// [`power_spectrum`] with the number of near-zero frequencies whose exact decision was beyond
+/// the budget (left as computed; see [`floor_exact_zeros`]).
+pub fn power_spectrum_counted(a: &[f64]) -> (Vec<f64>, usize) {
     let n = a.len();
-    let half = half_power_spectrum(a);
-    (0..n).map(|k| half[k.min(n - k)]).collect()
+    let (half, undecided) = half_power_spectrum_counted(a);
+    ((0..n).map(|k| half[k.min(n - k)]).collect(), undecided)
 }
 
 /// The absolute error bound used to pick the frequencies whose exact value is decided:
@@ -101,19 +107,21 @@ fn fft_zero_bound(a: &[f64]) -> f64 {
 /// order `d = n / gcd(n, k)`). Without this, FFT round-off (about `1e-31` in `|a_hat_k|^2`) in
 /// a zero frequency is counted as signal once `theta` exceeds about `1e30`. Grey (non-integer)
 /// masks are left as computed; so is a candidate whose exact decision is beyond the budget
-/// (about `1e9` operations), which no 0/1 mask of `n <= 2^22` with the usual structure reaches.
-pub fn floor_exact_zeros(a: &[f64], half: &mut [f64]) {
+/// (about `1e9` operations), which no 0/1 mask of `n <= 2^22` with the usual structure reaches;
+/// the number of such candidates is returned.
+pub fn floor_exact_zeros(a: &[f64], half: &mut [f64]) -> usize {
     let n = a.len();
     if n < 2 || !a.iter().all(|x| x.fract() == 0.0 && x.abs() < 9.0e15) {
-        return;
+        return 0;
     }
     let bound = fft_zero_bound(a);
     let bound2 = bound * bound;
     if !half.iter().any(|&s| s <= bound2) {
-        return;
+        return 0;
     }
     let ints: Vec<i64> = a.iter().map(|&x| x as i64).collect();
-    let mut decided: Vec<(usize, bool)> = Vec::new();
+    let mut decided: Vec<(usize, Option<bool>)> = Vec::new();
+    let mut undecided = 0;
     for (k, s) in half.iter_mut().enumerate() {
         if *s > bound2 {
             continue;
@@ -122,15 +130,18 @@ pub fn floor_exact_zeros(a: &[f64], half: &mut [f64]) {
         let zero = match decided.iter().find(|e| e.0 == d) {
             Some(e) => e.1,
             None => {
-                let z = crate::exact::cyclotomic::dft_vanishes(&ints, k, 1_000_000_000).unwrap_or(false);
+                let z = crate::exact::cyclotomic::dft_vanishes(&ints, k, 1_000_000_000).ok();
                 decided.push((d, z));
                 z
             }
         };
-        if zero {
-            *s = 0.0;
+        match zero {
+            Some(true) => *s = 0.0,
+            Some(false) => {}
+            None => undecided += 1,
         }
     }
+    undecided
 }
 
 /// Per-frequency SNRs `s_k = d_k |a_hat_k|^2 / (n (W + p J))`.
@@ -145,6 +156,11 @@ pub fn frequency_snrs(a: &[f64], model: &Model) -> Result<Vec<f64>, InfoError> {
 /// `|a_hat_k|^2` for `k = 0..=n/2` only (the rest mirror them), from a real-input FFT, with
 /// the exact zeros of an integer mask exactly 0 ([`floor_exact_zeros`]).
 pub fn half_power_spectrum(a: &[f64]) -> Vec<f64> {
+    half_power_spectrum_counted(a).0
+}
+
+/// [`half_power_spectrum`] with the number of near-zero frequencies left undecided.
+pub fn half_power_spectrum_counted(a: &[f64]) -> (Vec<f64>, usize) {
     let n = a.len();
     let fft = plan(n);
     let mut input = a.to_vec();
@@ -154,8 +170,8 @@ pub fn half_power_spectrum(a: &[f64]) -> Vec<f64> {
     } else {
         out.iter().map(|c| c.norm_sqr()).collect()
     };
-    floor_exact_zeros(a, &mut half);
-    half
+    let undecided = floor_exact_zeros(a, &mut half);
+    (half, undecided)
 }
 
 /// Exact MI of the circulant mask `a` (FFT).

@@ -39,8 +39,19 @@ pub struct PowerSpectrum {
     pub min_power_ac: f64,
     /// `max |A_hat|^2` over the non-DC frequencies.
     pub max_power_ac: f64,
-    /// `max |A_hat| / min |A_hat|`; `None` when the circulant is singular.
+    /// `max |A_hat| / min |A_hat|`; `None` when the circulant is singular, when a near-zero
+    /// frequency could not be decided exactly, or when `min |A_hat|` is not above the FFT's
+    /// round-off (see `singular` and `condition_relative_error`).
     pub condition_number: Option<f64>,
+    /// `Some(true)` when `det circ(A) = 0` (some `A_hat(k, l)` vanishes exactly), `Some(false)`
+    /// when it is proven non-zero, `None` when a near-zero frequency was beyond the budget of
+    /// the exact decision.
+    pub singular: Option<bool>,
+    /// Near-zero frequencies whose exact decision was beyond the budget (0 when exact).
+    pub undecided: usize,
+    /// Relative error bound of `condition_number`: `e / min |A_hat| + e / max |A_hat|` with the
+    /// per-frequency FFT bound `e` below (0 when exact).
+    pub condition_relative_error: f64,
     /// `exact` (integers from a flat or four-level spectrum) or `fft` (double precision).
     pub method: &'static str,
     /// Bound on the absolute error of each squared magnitude (0 when exact): with the standard
@@ -63,20 +74,36 @@ pub fn power_from_levels(dc: u64, levels: &[i64]) -> PowerSpectrum {
         min_power_ac: min_ac,
         max_power_ac: max_ac,
         condition_number: (min > 0.0).then(|| (max / min).sqrt()),
+        singular: Some(min == 0.0),
+        undecided: 0,
+        condition_relative_error: 0.0,
         method: "exact",
         error_bound: 0.0,
     }
 }
 
-/// The power spectrum by a double-precision 2D FFT. `singular` (from an exact determinant, when
-/// known) decides a zero eigenvalue that rounding would hide.
+/// The power spectrum by a double-precision FFT (2D, or 1D for a single row or column).
+///
+/// Which frequencies vanish is decided exactly, never by a round-off threshold: every frequency
+/// within the FFT's round-off of zero is decided by cyclotomic divisibility
+/// ([`crate::info::mi::floor_exact_zeros`], [`crate::info::mi::floor_exact_zeros_2d`]), so a
+/// tiny but non-zero `|A_hat|` (a 20001-cell row of ones with two adjacent zeros has
+/// `|A_hat| = 2 sin(pi / 40002) = 1.6e-4`, under the squared bound `2 max |A_hat| e`) is not
+/// reported singular. `singular` (from an exact determinant, when known) takes precedence.
+/// With `e = 5 log2(N) u sqrt(N) ||a||_2` bounding each `|fl(A_hat) - A_hat|`, the condition
+/// number is stated with relative error at most `e / min |A_hat| + e / max |A_hat|`, and not at
+/// all when that reaches 1/2.
 pub fn power_fft(mask: &Mask, singular: Option<bool>) -> PowerSpectrum {
-    use rustfft::num_complex::Complex64;
-    let n = mask.cells.len();
-    let mut buf: Vec<Complex64> = mask.cells.iter().map(|&x| Complex64::new(x as f64, 0.0)).collect();
-    crate::fft::forward_2d(&mut buf, mask.rows, mask.cols);
-    let power: Vec<f64> = buf.iter().map(|z| z.norm_sqr()).collect();
-    let weight = mask.cells.iter().map(|&x| x as f64).sum::<f64>();
+    let a: Vec<f64> = mask.cells.iter().map(|&x| x as f64).collect();
+    let n = a.len();
+    let (power, undecided) = if mask.rows == 1 || mask.cols == 1 {
+        let (power, undecided) = crate::info::mi::power_spectrum_counted(&a);
+        (power, undecided)
+    } else {
+        let s = crate::info::mi::power_spectrum_2d(&a, mask.rows, mask.cols);
+        (s.power, s.undecided)
+    };
+    let weight = a.iter().sum::<f64>();
     let e = 5.0 * (n as f64).log2().max(1.0) * f64::EPSILON / 2.0 * (n as f64 * weight).sqrt();
     let max = power.iter().copied().fold(0.0, f64::max);
     let bound = 2.0 * max.sqrt() * e + e * e;
@@ -84,13 +111,27 @@ pub fn power_fft(mask: &Mask, singular: Option<bool>) -> PowerSpectrum {
     let min_ac = ac.iter().copied().fold(f64::INFINITY, f64::min);
     let max_ac = ac.iter().copied().fold(0.0, f64::max);
     let min = min_ac.min(power[0]);
-    let singular = singular.unwrap_or(min <= bound);
+    let floored = min == 0.0;
+    let singular = match singular {
+        Some(s) => Some(s),
+        None if floored => Some(true),
+        None if undecided > 0 => None,
+        None => Some(false),
+    };
+    let rel = if min > 0.0 {
+        e / min.sqrt() + e / max.sqrt()
+    } else {
+        f64::INFINITY
+    };
     PowerSpectrum {
-        min_power: if singular { 0.0 } else { min },
+        min_power: if singular == Some(true) { 0.0 } else { min },
         max_power: max,
-        min_power_ac: if singular && min_ac <= bound { 0.0 } else { min_ac },
+        min_power_ac: min_ac,
         max_power_ac: max_ac,
-        condition_number: (!singular).then(|| (max / min).sqrt()),
+        condition_number: (singular == Some(false) && rel < 0.5).then(|| (max / min).sqrt()),
+        singular,
+        undecided,
+        condition_relative_error: if singular == Some(false) { rel } else { 0.0 },
         method: "fft",
         error_bound: bound,
     }
