@@ -1,13 +1,14 @@
-"""MI of a 2^20-cell mask three ways, side by side in one run (docs/performance.md):
+"""MI of a mask of 2^16 to 2^22 cells three ways, side by side in one run (docs/performance.md):
 
 1. the Rust library call (`umbra mi FILE --repeat R --json` reports `mi_seconds`, the best of R
    calls of the library function inside the command, the mask already read);
 2. the Python package, `umbra.mi(a, theta)` on a float64 numpy array (best of R);
-3. the numpy formula a numpy user would write (best of R):
-   np.sum(np.log1p(theta * abs(np.fft.fft(a))**2 / (n * (w + p j)))) / np.log(2).
+3. the numpy formula a numpy user would write (best of R), with the real FFT (k = 0..n/2, every
+   frequency other than 0 and n/2 counted twice):
+   t = np.log1p(theta * abs(np.fft.rfft(a))**2 / (n * (w + p j))); (2 t.sum() - t[0] - t[-1]) / ln 2.
 
 Run from the repository root after `cargo build --release` and `pip install ./python`:
-    python benches/python_mi.py [--n 1048576] [--repeat 15]
+    python benches/python_mi.py [--n 65536 1048576 ...] [--repeat 15]
 """
 
 import argparse
@@ -33,17 +34,26 @@ def best(f, repeat):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--n", type=int, default=1 << 20)
+    ap.add_argument("--n", type=int, nargs="+", default=[1 << k for k in (16, 18, 20, 22)])
     ap.add_argument("--repeat", type=int, default=15)
     ap.add_argument("--umbra", default=str(Path("target/release/umbra")))
     args = ap.parse_args()
-    n, theta, w, j = args.n, 100.0, 1.0, 1.0
+    print(f"best of {args.repeat}")
+    print("| n | Rust library call (ms) | umbra.mi from Python (ms) | NumPy rfft formula (ms) | NumPy / umbra.mi | rel. difference |")
+    print("|---|---|---|---|---|---|")
+    for n in args.n:
+        row(n, args)
+
+
+def row(n, args):
+    theta, w, j = 100.0, 1.0, 1.0
     rng = np.random.default_rng(7)
     a = (rng.random(n) < 0.5).astype(np.float64)
     p = a.mean()
 
     def numpy_formula():
-        return np.sum(np.log1p(theta * np.abs(np.fft.fft(a)) ** 2 / (n * (w + p * j)))) / np.log(2)
+        t = np.log1p(theta * np.abs(np.fft.rfft(a)) ** 2 / (n * (w + p * j)))
+        return (2.0 * t.sum() - t[0] - (t[-1] if n % 2 == 0 else 0.0)) / np.log(2)
 
     with tempfile.TemporaryDirectory() as d:
         path = Path(d) / "mask.npy"
@@ -59,11 +69,8 @@ def main():
     t_py = best(lambda: umbra.mi(a, theta=theta, w=w, j=j), args.repeat)
     t_np = best(numpy_formula, args.repeat)
     t_rust = rust["mi_seconds"]
-    print(f"n = {n}, best of {args.repeat}")
-    print(f"Rust library call      {t_rust * 1e3:9.2f} ms   MI {rust['mi_bits']:.10f}")
-    print(f"umbra.mi from Python   {t_py * 1e3:9.2f} ms   MI {py_value:.10f}   ratio to Rust {t_py / t_rust:.3f}")
-    print(f"numpy formula          {t_np * 1e3:9.2f} ms   MI {np_value:.10f}   umbra.mi is {t_np / t_py:.2f}x faster")
-    print(f"|umbra - numpy| / MI = {abs(py_value - np_value) / abs(np_value):.1e}")
+    diff = abs(py_value - np_value) / abs(np_value)
+    print(f"| {n} | {t_rust * 1e3:.2f} | {t_py * 1e3:.2f} | {t_np * 1e3:.2f} | {t_np / t_py:.2f} | {diff:.1e} |", flush=True)
 
 
 if __name__ == "__main__":

@@ -138,3 +138,42 @@ fn toeplitz_svd_near_a_vanishing_symbol() {
         assert!(last < 0.02, "rho {rho}: {last}");
     }
 }
+
+#[test]
+fn local_search_from_the_menu_comes_within_half_a_percent_of_the_exhaustive_optimum() {
+    use umbra::design::greedy::greedy_mi;
+    use umbra::design::menu::{best_entry, half_menu, singer_menu};
+    // Over a grid of conditions (SNR, scene correlation, shot noise) at several n, the menu's
+    // best entry refined by local search must come within 0.5% of the best of every nonzero
+    // 0/1 circulant (brute force here), and never fall below greedy flips from the same start.
+    for n in [7usize, 10, 13, 15] {
+        let menu = if (n + 1).is_power_of_two() {
+            singer_menu(n).unwrap()
+        } else {
+            half_menu(n)
+        };
+        for theta in [0.1, 10.0, 1e3, 1e5] {
+            for beta in [0.01, 0.3, 0.9] {
+                for j in [0.0, 1.0] {
+                    let m = umbra::design::design_model(theta, beta, j).unwrap();
+                    let best = (1u64..1 << n)
+                        .map(|b| {
+                            let a: Vec<f64> = (0..n).map(|k| ((b >> k) & 1) as f64).collect();
+                            umbra::info::mi::mi_circulant(&a, &m).unwrap().mi_bits
+                        })
+                        .fold(f64::NEG_INFINITY, f64::max);
+                    let start = &menu[best_entry(&menu, &m).unwrap().0].mask;
+                    let local = umbra::design::local::local_search_menu(&menu, &m, 4 * n, 300, 1).unwrap();
+                    let (_, greedy) = greedy_mi(start, &m, 50).unwrap();
+                    let gap = (best - local.mi_bits) / best;
+                    assert!(gap <= 0.005, "n {n} theta {theta} beta {beta} J {j}: gap {gap}");
+                    assert!(
+                        local.mi_bits >= greedy * (1.0 - 1e-12),
+                        "n {n} theta {theta} beta {beta} J {j}: below greedy"
+                    );
+                    assert!(local.mi_bits <= best * (1.0 + 1e-12), "above the exhaustive optimum");
+                }
+            }
+        }
+    }
+}

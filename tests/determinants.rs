@@ -23,6 +23,15 @@ fn row01() -> impl Strategy<Value = Vec<i64>> {
 proptest! {
     #![proptest_config(config())]
 
+    /// Larger entries and lengths across several NTT sizes (the lazy butterflies keep values
+    /// up to 4p between stages; entries near 2^40 and negative ones exercise the reduction).
+    #[test]
+    fn multimodular_agrees_with_bareiss_on_large_entries(
+        row in prop::collection::vec(prop_oneof![-(1i64 << 40)..(1i64 << 40), -3i64..4], 30..70),
+    ) {
+        prop_assert_eq!(Bareiss.det(&row).unwrap(), Multimodular.det(&row).unwrap());
+    }
+
     #[test]
     fn methods_agree_on_random_rows(row in prop::collection::vec(-5i64..6, 1..30)) {
         let b = Bareiss.det(&row).unwrap();

@@ -235,3 +235,38 @@ fn fft_and_dense_agree_at_n_1000() {
     let (fm, dm) = (mse_circulant(&a, &m, 1.0).unwrap(), mse_dense(&a, &m, 1.0).unwrap());
     assert!((fm - dm).abs() <= 1e-9 * fm, "MSE: fft {fm} dense {dm}");
 }
+
+#[test]
+fn skipping_the_exact_zero_decision_never_moves_the_mi_by_more_than_a_quarter_ulp() {
+    // A tiled row (period 12 inside n = 1200) has exact zeros at every frequency that is not a
+    // multiple of 100. At moderate SNR their round-off is far below an ulp of the MI and the
+    // decision is skipped; at huge SNR it is made. Either way the result must match the MI of
+    // the spectrum with the zeros set to exactly 0, computed here term by term.
+    let tile = [1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 1.0, 0.0];
+    let a: Vec<f64> = (0..1200).map(|i| tile[i % 12]).collect();
+    let n = a.len() as f64;
+    let p = a.iter().sum::<f64>() / n;
+    for theta in [1e-3, 10.0, 1e6, 1e40] {
+        let m = model(theta, 1.0, 1.0, Prior::Iid, Normalisation::PerPixel);
+        let got = mi_circulant(&a, &m).unwrap().mi_bits;
+        // Direct DFT: |a_hat_k|^2 is exactly 0 unless 100 divides k; otherwise sum over one tile.
+        let want: f64 = (0..1200usize)
+            .map(|k| {
+                if k % 100 != 0 {
+                    return 0.0;
+                }
+                let (mut re, mut im) = (0.0f64, 0.0f64);
+                for (j, &x) in a.iter().enumerate() {
+                    let ang = -2.0 * std::f64::consts::PI * ((j * k) % 1200) as f64 / 1200.0;
+                    re += x * ang.cos();
+                    im += x * ang.sin();
+                }
+                (theta * (re * re + im * im) / (n * (1.0 + p))).ln_1p() / std::f64::consts::LN_2
+            })
+            .sum();
+        assert!(
+            (got - want).abs() <= 1e-12 * want.abs(),
+            "theta {theta}: {got} vs {want}"
+        );
+    }
+}

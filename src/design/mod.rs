@@ -5,12 +5,14 @@
 //!   "menus" of 3.4-3.5), and the flat family nearest a requested transmissivity.
 //! - [`pinhole`]: the optimal circulant box ("pinhole") width by exhaustive 1D search (3.13).
 //! - [`edge`]: the edge camera, a non-repeating half-plane occluder (4.1.2), by the dense path.
+//! - [`local`]: first-improvement local search (flips and swaps, incremental spectrum) from a start.
 //! - [`rank`]: every candidate evaluated and ranked; what `umbra design` prints.
 //! - [`rank2d`]: the same for a 2D sensor (3.17): 2D families, separable products, boxes.
 
 pub mod edge;
 pub mod exhaustive;
 pub mod greedy;
+pub mod local;
 pub mod menu;
 pub mod pinhole;
 pub mod rank;

@@ -2,6 +2,7 @@
 //! (thesis 3.4-3.7, 3.13, 4.1.2). This is what `umbra design` prints.
 
 use super::edge::{edge_mi, edge_mse, MAX_EDGE_N};
+use super::local::{local_search_menu, SWAP_MAX_N};
 use super::menu::{best_entry, flat_near, half_menu, singer_menu};
 use super::pinhole::optimal_box;
 use crate::info::apertures::{box_aperture, open};
@@ -13,6 +14,21 @@ use crate::info::InfoError;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
+
+/// Largest `n` at which [`rank`] runs the local search from the menu's winner (one pass over
+/// the flips scores `n` moves of `O(n)` each).
+pub const LOCAL_SEARCH_MAX_N: usize = 4095;
+
+/// Accepted moves allowed per cell in each run of that search.
+pub const LOCAL_SEARCH_MOVES_PER_CELL: usize = 4;
+
+/// Kicks of the iterated local search: `LOCAL_SEARCH_BUDGET` over the cost of one pass
+/// (`n^2`, plus `n^3 / 2` where pair moves are tried), at most [`LOCAL_SEARCH_MAX_KICKS`].
+pub const LOCAL_SEARCH_BUDGET: u64 = 1 << 22;
+
+/// Upper limit on the kicks (300 reach the exhaustive optimum within 0.5% at n <= 15 in
+/// `tests/design.rs`).
+pub const LOCAL_SEARCH_MAX_KICKS: usize = 300;
 
 /// What kind of aperture a candidate is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -30,6 +46,8 @@ pub enum Kind {
     Edge,
     /// No occluder.
     Open,
+    /// The menu's best entry improved by local search (flips and swaps, `design::local`).
+    Local,
     /// The user's own mask (`umbra design --mask`).
     User,
     /// A known 2D family at the sensor's shape (2D MURA, twin-prime URA).
@@ -210,6 +228,37 @@ pub fn rank(n: usize, model: &Model, opt: &Options) -> Result<Ranking, InfoError
             menu.last().map_or(1, |e| e.scale)
         ),
     )?);
+    // Local search from the menu's winner under these conditions.
+    if n <= LOCAL_SEARCH_MAX_N {
+        // One run's pass costs n flips of O(n), plus n^2 / 2 pair moves of O(n) where they are tried.
+        let pass = (n * n) as u64 + if n <= SWAP_MAX_N { (n * n * n / 2) as u64 } else { 0 };
+        let kicks = (LOCAL_SEARCH_BUDGET / pass).min(LOCAL_SEARCH_MAX_KICKS as u64) as usize;
+        let r = local_search_menu(&menu, model, LOCAL_SEARCH_MOVES_PER_CELL * n, kicks, opt.seed)?;
+        if r.cells_changed > 0 {
+            let gain = 100.0 * (r.mi_bits - r.start_mi_bits) / r.start_mi_bits.abs();
+            out.push(circulant(
+                "menu + local search".to_string(),
+                Kind::Local,
+                r.mask,
+                model,
+                t,
+                format!(
+                    "from every menu entry, then {kicks} kicks: {} flips, {} pair moves, {} cells changed from the menu's best, MI +{gain:.3}% ({} moves scored)",
+                    r.flips, r.swaps, r.cells_changed, r.evaluated
+                ),
+            )?);
+        } else {
+            notes.push(format!(
+                "local search from every menu entry ({kicks} kicks) found nothing better than the menu's best: no improving flip{} ({} moves scored)",
+                if n <= SWAP_MAX_N { " or pair move" } else { "" },
+                r.evaluated
+            ));
+        }
+    } else {
+        notes.push(format!(
+            "no local search above n = {LOCAL_SEARCH_MAX_N} (each pass over the flips costs O(n^2))"
+        ));
+    }
     // Flat masks at fixed transmissivities.
     let mut ps = vec![0.5, 0.25, 0.125];
     ps.extend(&opt.p_requests);

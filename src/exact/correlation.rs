@@ -64,34 +64,39 @@ pub fn cross_correlation_ntt(a: &[u8], b: &[u8], rows: usize, cols: usize) -> Ve
     let mg = Montgomery::new(NTT_PRIME);
     // A primitive len-th root of unity: 3^((p-1)/len).
     let root = crate::numtheory::modarith::pow_mod(3, (NTT_PRIME - 1) / len as u64, NTT_PRIME);
-    let plan = NttPlan::new(mg, len, root);
-    let (one, zero) = (mg.to_mont(1), mg.to_mont(0));
-    // x = a reversed in both axes, y = b, both on the padded grid.
-    let mut x = vec![zero; len];
-    let mut y = vec![zero; len];
+    let plan = NttPlan::new(NTT_PRIME, len, root);
+    // x = a reversed in both axes, y = b, both on the padded grid (plain form).
+    let mut x = vec![0u64; len];
+    let mut y = vec![0u64; len];
     for i in 0..r {
         for j in 0..c {
             if a[(r - 1 - i) * c + (c - 1 - j)] != 0 {
-                x[i * w + j] = one;
+                x[i * w + j] = 1;
             }
             if b[i * c + j] != 0 {
-                y[i * w + j] = one;
+                y[i * w + j] = 1;
             }
         }
     }
-    plan.transform(&mut x, false);
-    plan.transform(&mut y, false);
+    plan.forward(&mut x);
+    plan.forward(&mut y);
+    // Montgomery products carry R^-1; entering y's transform into Montgomery form first
+    // (y R) cancels it, so the pointwise products are plain.
     for (xi, yi) in x.iter_mut().zip(&y) {
-        *xi = mg.mul(*xi, *yi);
+        *xi = mg.mul(*xi, mg.to_mont(*yi));
     }
-    plan.transform(&mut x, true);
+    plan.inverse_unscaled(&mut x);
+    let len_inv = crate::numtheory::modarith::inv_mod(len as u64 % NTT_PRIME, NTT_PRIME).expect("len invertible");
+    for xi in x.iter_mut() {
+        *xi = crate::numtheory::mul_mod(*xi, len_inv, NTT_PRIME);
+    }
     // Linear correlation at (s, t) (s < 2r - 1, t < 2c - 1) is shift (s - (r - 1), t - (c - 1)).
     let mut out = vec![0u64; r * c];
     for s in 0..2 * r - 1 {
         let u = (s + 1) % r; // (s - (r - 1)) mod r
         for t in 0..w {
             let v = (t + 1) % c;
-            out[u * c + v] += mg.from_mont(x[s * w + t]);
+            out[u * c + v] += x[s * w + t];
         }
     }
     out

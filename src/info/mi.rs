@@ -43,30 +43,56 @@ impl MiValue {
     }
 }
 
+/// One branch-free pass over a mask: whether every cell lies in `[0, 1]` (NaN and infinities do
+/// not), whether every cell is 0 or 1, and the sum (four lanes, so that the adds do not wait on
+/// each other; exact for 0/1 masks in any order).
+fn scan_mask(a: &[f64]) -> (bool, bool, f64) {
+    let (mut ok, mut binary, mut lanes) = (true, true, [0.0f64; 4]);
+    let chunks = a.chunks_exact(4);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for (acc, &x) in lanes.iter_mut().zip(c) {
+            ok &= (0.0..=1.0).contains(&x);
+            binary &= (x == 0.0) | (x == 1.0);
+            *acc += x;
+        }
+    }
+    for &x in rest {
+        ok &= (0.0..=1.0).contains(&x);
+        binary &= (x == 0.0) | (x == 1.0);
+        lanes[0] += x;
+    }
+    (ok, binary, (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]))
+}
+
 /// Validate a grey mask: length >= 2, entries finite in `[0, 1]`, not all zero.
 pub fn check_mask(a: &[f64]) -> Result<f64, InfoError> {
+    check_mask_binary(a).map(|(p, _)| p)
+}
+
+/// [`check_mask`], also saying whether every cell is 0 or 1 (from the same pass).
+fn check_mask_binary(a: &[f64]) -> Result<(f64, bool), InfoError> {
     if a.len() < 2 {
         return Err(InfoError::Size(format!(
             "mask of length {}: at least 2 cells are needed",
             a.len()
         )));
     }
-    if let Some((i, &x)) = a
-        .iter()
-        .enumerate()
-        .find(|(_, x)| !(x.is_finite() && (0.0..=1.0).contains(*x)))
-    {
-        return Err(InfoError::Size(format!(
-            "mask cell {i} is {x}; cells must lie in [0, 1]"
-        )));
+    let (ok, binary, sum) = scan_mask(a);
+    if !ok {
+        if let Some((i, &x)) = a.iter().enumerate().find(|(_, x)| !(0.0..=1.0).contains(*x)) {
+            return Err(InfoError::Size(format!(
+                "mask cell {i} is {x}; cells must lie in [0, 1]"
+            )));
+        }
     }
-    let p = a.iter().sum::<f64>() / a.len() as f64;
+    let p = sum / a.len() as f64;
     if p == 0.0 {
         return Err(InfoError::Size(
             "the mask is entirely closed (p = 0): no light reaches the sensor".into(),
         ));
     }
-    Ok(p)
+    Ok((p, binary))
 }
 
 thread_local! {
@@ -97,8 +123,12 @@ pub fn power_spectrum_counted(a: &[f64]) -> (Vec<f64>, usize) {
 /// `64 eps (log2 n + 1) sum |a_j|`, far above the FFT's rounding (about
 /// `eps log2 n sum |a_j|`), so that every exact zero is among the candidates.
 fn fft_zero_bound(a: &[f64]) -> f64 {
-    let n = a.len().max(2) as f64;
-    64.0 * f64::EPSILON * (n.log2() + 1.0) * a.iter().map(|x| x.abs()).sum::<f64>()
+    fft_zero_bound_of(a.len(), a.iter().map(|x| x.abs()).sum::<f64>())
+}
+
+/// [`fft_zero_bound`] from the length and `sum |a_j|`.
+fn fft_zero_bound_of(n: usize, abs_sum: f64) -> f64 {
+    64.0 * f64::EPSILON * ((n.max(2) as f64).log2() + 1.0) * abs_sum
 }
 
 /// Set to exactly 0 the entries of a half power spectrum (`k = 0..=n/2`) of an integer mask
@@ -174,14 +204,54 @@ pub fn half_power_spectrum_counted(a: &[f64]) -> (Vec<f64>, usize) {
     (half, undecided)
 }
 
+type MiBuffers = (
+    Vec<f64>,
+    Vec<realfft::num_complex::Complex<f64>>,
+    Vec<realfft::num_complex::Complex<f64>>,
+    Vec<f64>,
+);
+
+thread_local! {
+    /// Buffers [`mi_circulant`] reuses from call to call (FFT input, output and scratch, and the
+    /// half power spectrum), so that a repeated evaluation allocates nothing.
+    static MI_SCRATCH: std::cell::RefCell<MiBuffers> = const { std::cell::RefCell::new((Vec::new(), Vec::new(), Vec::new(), Vec::new())) };
+}
+
+/// `|a_hat_k|^2`, `k = 0..=n/2`, into `half`, without deciding exact zeros, through the
+/// caller's buffers.
+fn raw_half_spectrum(
+    a: &[f64],
+    input: &mut Vec<f64>,
+    out: &mut Vec<realfft::num_complex::Complex<f64>>,
+    scratch: &mut Vec<realfft::num_complex::Complex<f64>>,
+    half: &mut Vec<f64>,
+) {
+    let n = a.len();
+    let fft = plan(n);
+    input.clear();
+    input.extend_from_slice(a);
+    out.resize(n / 2 + 1, Default::default());
+    scratch.resize(fft.get_scratch_len(), Default::default());
+    half.clear();
+    if fft.process_with_scratch(input, out, scratch).is_err() {
+        half.extend(dft(a)[..=n / 2].iter().map(|c| c.norm_sqr()));
+    } else {
+        half.extend(out.iter().map(|c| c.norm_sqr()));
+    }
+}
+
 /// Exact MI of the circulant mask `a` (FFT).
+///
+/// Exact zeros: a frequency within the FFT's round-off of zero ([`fft_zero_bound`]) is decided
+/// exactly ([`floor_exact_zeros`]) whenever such frequencies could add a quarter ulp of the
+/// result or more; below that the decision cannot change the returned double by more than
+/// that quarter ulp, and is skipped.
 ///
 /// Both `|a_hat_k|` and the prior are symmetric under `k -> n - k`, so only `k <= n/2` is
 /// evaluated, each term counted twice except `k = 0` and (even `n`) `k = n/2`.
 pub fn mi_circulant(a: &[f64], model: &Model) -> Result<MiValue, InfoError> {
-    let p = check_mask(a)?;
+    let (p, binary) = check_mask_binary(a)?;
     let n = a.len();
-    let half = half_power_spectrum(a);
     let d: Option<Vec<f64>> = match model.prior {
         super::model::Prior::Iid => None,
         _ => Some(model.scene_spectrum(n)?),
@@ -190,7 +260,33 @@ pub fn mi_circulant(a: &[f64], model: &Model) -> Result<MiValue, InfoError> {
         super::model::Normalisation::Total => model.theta / n as f64,
         super::model::Normalisation::PerPixel => model.theta,
     };
-    let mi_bits = mi_half(&half, n, |k| d.as_ref().map_or(d_iid, |d| d[k]), noise_power(model, p)?);
+    let noise = noise_power(model, p)?;
+    let dk = |k: usize| d.as_ref().map_or(d_iid, |d| d[k]);
+    let mi_bits = MI_SCRATCH.with(|scratch| {
+        let (input, out, fft_scratch, half) = &mut *scratch.borrow_mut();
+        raw_half_spectrum(a, input, out, fft_scratch, half);
+        let mi = mi_half(half, n, dk, noise);
+        // Round-off at an exact zero can only matter if the candidates' terms together reach a
+        // quarter ulp of the sum; only then are they decided exactly and the sum redone.
+        // check_mask put every cell in [0, 1]: integer means 0 or 1, and sum |a| = n p.
+        let bound2 = if binary {
+            let b = fft_zero_bound_of(n, p * n as f64);
+            b * b
+        } else {
+            0.0
+        };
+        let denom = n as f64 * noise;
+        let share: f64 = (0..half.len())
+            .filter(|&k| half[k] <= bound2 && half[k] > 0.0)
+            .map(|k| 2.0 * ln1p_ratio(dk(k), half[k], denom) / std::f64::consts::LN_2)
+            .sum();
+        if share > f64::EPSILON / 4.0 * mi.abs() {
+            floor_exact_zeros(a, half);
+            mi_half(half, n, dk, noise)
+        } else {
+            mi
+        }
+    });
     Ok(MiValue {
         n,
         p,
@@ -217,6 +313,15 @@ pub fn resolved_modes(a: &[f64], model: &Model, threshold: f64) -> Result<usize,
 pub fn ln1p_ratio(a: f64, b: f64, c: f64) -> f64 {
     if a == 0.0 || b == 0.0 {
         return 0.0;
+    }
+    // Fast path: when `a b` and `a b / c` are normal numbers, the two roundings cost at most
+    // 2 eps relative in the ratio, hence in `ln(1 + x)` (whose condition number is below 1).
+    let ab = a * b;
+    if ab.is_normal() {
+        let x = ab / c;
+        if x.is_normal() {
+            return x.ln_1p();
+        }
     }
     let ((ma, ea), (mb, eb), (mc, ec)) = (frexp(a), frexp(b), frexp(c));
     let m = ma * mb / mc;
@@ -266,14 +371,27 @@ fn frexp(x: f64) -> (f64, i32) {
 /// length-`n` mask: `sum_k log2(1 + d_k |a_hat_k|^2 / (n (W + pJ)))`, each `0 < k < n/2` counted
 /// twice (the spectrum and the prior are symmetric). `noise_power` is `W + pJ`. Compensated sum.
 /// Lets a search evaluate many conditions on spectra computed once.
-pub fn mi_half(half: &[f64], n: usize, d: impl Fn(usize) -> f64, noise_power: f64) -> f64 {
+pub fn mi_half(half: &[f64], n: usize, d: impl Fn(usize) -> f64 + Sync, noise_power: f64) -> f64 {
     let denom = n as f64 * noise_power;
     let term = |k: usize| {
         let mult = if k == 0 || 2 * k == n { 1.0 } else { 2.0 };
         mult * ln1p_ratio(d(k), half[k], denom)
     };
-    super::accurate_sum((0..half.len()).map(term)) / std::f64::consts::LN_2
+    let len = half.len();
+    if len < PARALLEL_TERMS {
+        return super::accurate_sum((0..len).map(term)) / std::f64::consts::LN_2;
+    }
+    // Two halves on two threads, merged compensated (same error bound as one sum).
+    let mid = len / 2;
+    let (lo, hi) = rayon::join(
+        || super::accurate_sum_parts((0..mid).map(term)),
+        || super::accurate_sum_parts((mid..len).map(term)),
+    );
+    super::merge_sums(&[lo, hi]) / std::f64::consts::LN_2
 }
+
+/// Below this many terms the MI sum runs on one thread (the hand-off would cost more).
+const PARALLEL_TERMS: usize = 1 << 14;
 
 /// LMMSE error (trace of the posterior covariance) with exposure time `t > 0`.
 pub fn mse_circulant(a: &[f64], model: &Model, t: f64) -> Result<f64, InfoError> {

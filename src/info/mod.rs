@@ -82,6 +82,13 @@ pub fn positive(name: &'static str, x: f64) -> Result<f64, InfoError> {
 /// Compensated (Neumaier) summation: the error is about `2 eps |sum of |x_i||`,
 /// independent of the number of terms (a naive sum of `10^7` terms can lose 1e-9).
 pub fn accurate_sum(values: impl Iterator<Item = f64>) -> f64 {
+    let (s, c) = accurate_sum_parts(values);
+    s + c
+}
+
+/// [`accurate_sum`] before its last rounding: the running sum and its compensation, so that
+/// partial sums from several threads merge ([`merge_sums`]) with the same error bound.
+pub fn accurate_sum_parts(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (mut s, mut c) = (0.0f64, 0.0f64);
     for x in values {
         let t = s + x;
@@ -92,5 +99,12 @@ pub fn accurate_sum(values: impl Iterator<Item = f64>) -> f64 {
         }
         s = t;
     }
-    s + c
+    (s, c)
+}
+
+/// Merge compensated partial sums `(s_i, c_i)` ([`accurate_sum_parts`]): the `s_i` are added
+/// compensated too, so the result is as accurate as one sum over all the terms.
+pub fn merge_sums(parts: &[(f64, f64)]) -> f64 {
+    let (s, c) = accurate_sum_parts(parts.iter().map(|p| p.0));
+    s + (c + parts.iter().map(|p| p.1).sum::<f64>())
 }

@@ -50,10 +50,42 @@ pub struct CirculantCore {
     below: u64,
     hadamard_matrix_max_n: u64,
     crosscheck_max_n: u64,
+    /// Paley lengths (primes 3 mod 4) beyond the range above where the multimodular
+    /// determinant is computed in full and compared with the closed form.
+    large_crosscheck: Vec<u64>,
+}
+
+/// The multimodular determinant of the Paley row at each `n`, against the closed form
+/// `k (k - lambda)^((n-1)/2)` from its certified parameters: `(n, bits, agree)`.
+fn large_paley_crosscheck(ns: &[u64]) -> Result<Vec<(u64, u64, bool)>, ClaimError> {
+    use crate::exact::det::{CirculantDet, ClosedForm, Multimodular};
+    ns.iter()
+        .map(|&n| {
+            Family::Paley
+                .admissible(n)
+                .map_err(|e| ClaimError::Check(format!("large_crosscheck: {n}: {e}")))?;
+            let row: Vec<i64> = paley(n, true).iter().map(|&x| x as i64).collect();
+            let closed = ClosedForm
+                .det(&row)
+                .map_err(|e| ClaimError::Check(format!("n = {n}: {e}")))?;
+            let multi = Multimodular
+                .det(&row)
+                .map_err(|e| ClaimError::Check(format!("n = {n}: {e}")))?;
+            Ok((n, multi.bits(), closed == multi))
+        })
+        .collect()
 }
 
 impl Check for CirculantCore {
     fn run(&self) -> Result<Outcome, ClaimError> {
+        let large = large_paley_crosscheck(&self.large_crosscheck)?;
+        if let Some(&(n, _, _)) = large.iter().find(|l| !l.2) {
+            return Ok(Outcome::new(
+                Verdict::Refuted,
+                format!("the multimodular determinant of the Paley row at n = {n} differs from the closed form"),
+            )
+            .with_correction(format!("n = {n}: multimodular and closed form disagree")));
+        }
         let certs = match all_core(self.below, self.hadamard_matrix_max_n, self.crosscheck_max_n) {
             Ok(c) => c,
             Err(e) => {
@@ -81,6 +113,14 @@ impl Check for CirculantCore {
                 self.hadamard_matrix_max_n,
                 certs.iter().filter(|c| c.multimodular_agrees.is_some()).count(),
                 self.crosscheck_max_n
+            ),
+            format!(
+                "beyond that, the multimodular determinant equals the closed form at n = {}",
+                if large.is_empty() {
+                    "none (no large_crosscheck lengths in this tier)".to_string()
+                } else {
+                    large.iter().map(|(n, bits, _)| format!("{n} ({bits} bits)")).collect::<Vec<_>>().join(", ")
+                }
             ),
             format!(
                 "Hall's remark: every Hall length is a prime = 3 mod 4 ({hall_3mod4}); {hall_new} of {} Hall sets are inequivalent to the Paley set under every multiplier and translation",

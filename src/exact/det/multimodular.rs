@@ -12,9 +12,9 @@
 //! integers (`M` the product of the primes), so the symmetric CRT residue is the
 //! determinant.
 
-use super::ntt::NttPlan;
+use super::ntt::{mul_const, shoup, NttPlan};
 use super::{CirculantDet, DetError, Method};
-use crate::numtheory::{factorize, is_prime, modarith::inv_mod, mul_mod, pow_mod, Montgomery};
+use crate::numtheory::{factorize, is_prime, modarith::inv_mod, mul_mod, Montgomery};
 use num_bigint::BigInt;
 use num_traits::{One, Signed, Zero};
 use rayon::prelude::*;
@@ -104,31 +104,45 @@ impl Multimodular {
 }
 
 /// `det circ(row) mod p` for a prime `p = 1 mod m`, `m = lcm(2n, l)`, `l >= 2n - 1` a power of two.
+///
+/// Bluestein: with `psi` a primitive `2n`-th root and `w = psi^2`,
+/// `a(w^j) = psi^(j^2) sum_k (a_k psi^(k^2)) psi^(-(j-k)^2)`, a cyclic convolution of length `l`
+/// (three NTTs). The chirp factors multiply to `psi^S`, `S = sum_j j^2 mod 2n`, and the
+/// Montgomery factors `R^-1` of the pointwise and running products and the `l` of the unscaled
+/// inverse are divided out once at the end: `det = prod_j c_j l^-n R^(2n) psi^S`.
 pub fn det_mod_prime(row: &[i64], p: u64, m: u64, l: usize, primes_of_m: &[u64]) -> u64 {
     let n = row.len();
     let mg = Montgomery::new(p);
+    // Powers by Montgomery multiplication (no 128-bit division per step).
+    let pow = |b: u64, e: u64| mg.from_mont(mg.pow(mg.to_mont(b), e));
     // An element of order exactly m.
     let x = (2u64..)
-        .map(|h| pow_mod(h, (p - 1) / m, p))
-        .find(|&x| primes_of_m.iter().all(|&q| pow_mod(x, m / q, p) != 1))
+        .map(|h| pow(h, (p - 1) / m))
+        .find(|&x| primes_of_m.iter().all(|&q| pow(x, m / q) != 1))
         .expect("a generator exists");
-    let psi = pow_mod(x, m / (2 * n as u64), p); // primitive 2n-th root
-    let root_l = pow_mod(x, m / l as u64, p); // primitive l-th root
+    let psi = pow(x, m / (2 * n as u64)); // primitive 2n-th root
+    let root_l = pow(x, m / l as u64); // primitive l-th root
     let two_n = 2 * n as u64;
-    // psi^e for e in 0..2n, Montgomery form.
-    let psi_m = mg.to_mont(psi);
+    // psi^e for e in 0..2n, plain form.
+    let psi_sh = shoup(psi, p);
     let mut psi_pow = Vec::with_capacity(2 * n);
-    let mut cur = mg.to_mont(1);
+    let mut cur = 1u64;
     for _ in 0..2 * n {
         psi_pow.push(cur);
-        cur = mg.mul(cur, psi_m);
+        cur = mul_const(cur, psi, psi_sh, p);
     }
     let sq = |k: usize| ((k as u64 * k as u64) % two_n) as usize;
-    let plan = NttPlan::new(mg, l, root_l);
+    let plan = NttPlan::new(p, l, root_l);
     let mut u = vec![0u64; l];
     for (k, &a) in row.iter().enumerate() {
-        let a_mod = (a as i128).rem_euclid(p as i128) as u64;
-        u[k] = mg.mul(mg.to_mont(a_mod), psi_pow[sq(k)]);
+        u[k] = match a {
+            0 => 0,
+            1 => psi_pow[sq(k)],
+            _ => {
+                let a_mod = (a as i128).rem_euclid(p as i128) as u64;
+                mg.mul(mg.to_mont(a_mod), psi_pow[sq(k)])
+            }
+        };
     }
     let mut v = vec![0u64; l];
     for k in 0..n {
@@ -138,17 +152,21 @@ pub fn det_mod_prime(row: &[i64], p: u64, m: u64, l: usize, primes_of_m: &[u64])
             v[l - k] = psi_pow[e];
         }
     }
-    plan.transform(&mut u, false);
-    plan.transform(&mut v, false);
-    for (a, b) in u.iter_mut().zip(&v) {
-        *a = mg.mul(*a, *b);
+    plan.forward(&mut u);
+    plan.forward(&mut v);
+    for (a, &b) in u.iter_mut().zip(&v) {
+        *a = mg.mul(*a, b); // a b R^-1, in [0, p)
     }
-    plan.transform(&mut u, true);
-    let mut det = mg.to_mont(1);
-    for (j, &c) in u.iter().take(n).enumerate() {
-        det = mg.mul(det, mg.mul(c, psi_pow[sq(j)]));
+    plan.inverse_unscaled(&mut u);
+    let mut prod = 1u64;
+    for &c in &u[..n] {
+        prod = mg.mul(prod, c);
     }
-    mg.from_mont(det)
+    let r = mg.to_mont(1); // R mod p
+    let s = ((n as u128 - 1) * n as u128 * (2 * n as u128 - 1) / 6 % two_n as u128) as u64;
+    let l_inv = inv_mod(l as u64 % p, p).expect("l invertible");
+    let correction = mul_mod(mul_mod(pow(r, two_n), pow(l_inv, n as u64), p), pow(psi, s), p);
+    mul_mod(prod, correction, p)
 }
 
 /// Garner's CRT: the `x` with `x = r_i mod p_i` in `(-M/2, M/2]`, `M = prod p_i`.
