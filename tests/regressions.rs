@@ -212,3 +212,31 @@ fn exact_zeros_of_a_large_2d_mask_are_decided_exactly() {
     let p = r.power.expect("power spectrum");
     assert_eq!((p.singular, p.condition_number, p.min_power), (Some(true), None, 0.0));
 }
+
+#[test]
+fn a_mosaic_is_checked_as_its_own_circulant_too() {
+    // 10000110000 is 1.83 periods of 100001. The base is singular (a(-1) = 0 at length 6);
+    // the 11-cell row itself is not: det = prod_j a(w^j), computed here in floating point
+    // from the definition and rounded (|det| is small, so rounding is exact).
+    let cells: Vec<u8> = "10000110000".bytes().map(|b| b - b'0').collect();
+    let n = cells.len();
+    let (mut re, mut im) = (1.0f64, 0.0f64);
+    for j in 0..n {
+        let (mut zr, mut zi) = (0.0, 0.0);
+        for (k, &a) in cells.iter().enumerate() {
+            let ang = 2.0 * std::f64::consts::PI * ((j * k) % n) as f64 / n as f64;
+            zr += a as f64 * ang.cos();
+            zi += a as f64 * ang.sin();
+        }
+        (re, im) = (re * zr - im * zi, re * zi + im * zr);
+    }
+    assert!(im.abs() < 1e-9);
+    let want = re.round() as i64;
+    let r = check_mask(&Mask::new(1, n, cells).unwrap(), CheckOptions::default());
+    assert!(r.tiling.is_some(), "the mosaic must still be reported");
+    let base = r.base.as_ref().expect("the base's checks");
+    assert_eq!(base.power.as_ref().unwrap().singular, Some(true));
+    let own = r.det.as_ref().expect("the mask's own determinant");
+    assert_eq!(own.value.as_deref(), Some(want.to_string().as_str()));
+    assert_eq!(r.power.as_ref().unwrap().singular, Some(want == 0));
+}

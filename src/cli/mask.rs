@@ -165,7 +165,7 @@ fn print_report(r: &MaskReport, pad: &str) {
     }
     if let Some(t) = &r.tiling {
         outln!(
-            "{pad}tiling         {} x {} periods of a {} x {} base{}; the checks below are the base's",
+            "{pad}tiling         {} x {} periods of a {} x {} base{}; the base's checks come first, then the mask's own",
             t.repeats.0,
             t.repeats.1,
             t.base.0,
@@ -181,7 +181,7 @@ fn print_report(r: &MaskReport, pad: &str) {
         let inner = format!("{pad}  ");
         outln!("{pad}base period:");
         print_report(b, &inner);
-        return;
+        outln!("{pad}the mask as its own circulant:");
     }
     if let Some(s) = &r.separable {
         let kind = match s.kind {

@@ -65,7 +65,8 @@ pub struct MaskReport {
     pub reading: Vec<String>,
     /// A degenerate mask, named.
     pub degenerate: Option<&'static str>,
-    /// A tiling or mosaic of a smaller base period; the checks that matter are the base's.
+    /// A tiling or mosaic of a smaller base period. The base's checks ([`MaskReport::base`])
+    /// describe a camera whose sensor spans one period; the other fields are the mask's own.
     pub tiling: Option<Tiling>,
     /// The report of the base period of a tiled mask.
     pub base: Option<Box<MaskReport>>,
@@ -274,7 +275,10 @@ pub fn check_mask(mask: &Mask, opts: CheckOptions) -> MaskReport {
             if base.cells.len() >= 2 {
                 report.base = Some(Box::new(check_mask(&base, opts)));
             }
-            return report;
+            // The base's checks describe the camera that uses the tiling (a sensor of one period
+            // behind a mosaic); the mask's own circulant is another operator, so its checks are
+            // reported too rather than left out (a 1.83-period row can be invertible while its
+            // base is singular, and the reverse).
         }
     }
     report.decoding = vec![decoding(mask, false), decoding(mask, true)];
