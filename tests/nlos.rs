@@ -266,3 +266,32 @@ fn hostile_inputs_are_refused_not_computed() {
     assert!(err.contains("1e6 floor radii"), "{err}");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// An output on the input it reads would destroy it after the read; every spelling of one path
+/// is refused before anything is read or written, with exit code 2, and the input is unchanged.
+#[test]
+fn corner_outputs_on_their_inputs_are_refused() {
+    let d = dir("same-path");
+    let scene = d.join("s.toml");
+    std::fs::write(&scene, SCENE).unwrap();
+    let video = d.join("v.npy");
+    let s = |p: &Path| p.to_str().unwrap().to_string();
+    let (code, _, err) = umbra(&["corner", "simulate", &s(&scene), "--out", &s(&video)]);
+    assert_eq!(code, 0, "{err}");
+    let before = std::fs::read(&video).unwrap();
+    let dotted = format!("{}/./v.npy", d.display());
+    let args = ["--corner", "3,60", "--radius", "58", "--bins", "30"];
+    for out in [s(&video), dotted.clone()] {
+        let mut a = vec!["corner", "reconstruct", video.to_str().unwrap()];
+        a.extend(args);
+        a.extend(["--out", &out]);
+        let (code, _, err) = umbra(&a);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains("is the video being read"), "{err}");
+    }
+    assert_eq!(before, std::fs::read(&video).unwrap(), "the input must be untouched");
+    let (code, _, err) = umbra(&["corner", "simulate", &s(&scene), "--out", &s(&scene)]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("is the scene file being read"), "{err}");
+    assert_eq!(std::fs::read_to_string(&scene).unwrap(), SCENE);
+}

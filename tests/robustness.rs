@@ -877,3 +877,27 @@ fn api_errors_name_their_key_and_keep_their_source() {
         panic!("n = 1 was accepted");
     }
 }
+
+/// A .npy file with bytes after its array (a second array appended with `np.save` on a file
+/// opened for appending, or one stray byte) is refused, naming the extra bytes, rather than
+/// read as its first array alone.
+#[test]
+fn npy_files_with_bytes_after_the_array_are_refused() {
+    let d = scratch("npy-trailing");
+    let one = umbra::mask::npy::f64_npy(&[7], &[1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0]);
+    std::fs::write(d.join("one.npy"), &one).unwrap();
+    let (code, _, err) = run_in(&d, &["mask", "check", "one.npy"]);
+    assert_eq!(code, 0, "{err}");
+    let mut two = one.clone();
+    two.extend(umbra::mask::npy::f64_npy(&[3], &[1.0, 1.0, 0.0]));
+    std::fs::write(d.join("two.npy"), &two).unwrap();
+    let (code, _, err) = run_in(&d, &["mask", "check", "two.npy"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("another .npy array starts there"), "{err}");
+    let mut pad = one;
+    pad.push(b'\n');
+    std::fs::write(d.join("pad.npy"), &pad).unwrap();
+    let (code, _, err) = run_in(&d, &["mask", "check", "pad.npy"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("1 byte follows the data"), "{err}");
+}

@@ -2,7 +2,7 @@
 //! reconstruct the 1D video of the hidden scene from a floor video, and the estimated angle of a
 //! misplaced corner (4.2.1).
 
-use super::{check_writable, outln, print_json, write_file, CliError, Outcome};
+use super::{distinct, outln, print_json, write_file, CliError, Outcome};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -112,26 +112,11 @@ pub fn run(c: CornerCommand) -> Outcome {
 }
 
 /// Refuse two outputs naming the same file (the second would silently replace the first).
-fn distinct(a: (&'static str, &std::path::Path), b: (&'static str, Option<&std::path::Path>)) -> Result<(), CliError> {
-    if let Some(p) = b.1 {
-        let same = p == a.1
-            || (p.exists() && a.1.exists() && std::fs::canonicalize(p).ok() == std::fs::canonicalize(a.1).ok());
-        if same {
-            return Err(CliError::arg(
-                b.0,
-                format!("{} is also the {} file: give two different paths", p.display(), a.0),
-            ));
-        }
-    }
-    Ok(())
-}
-
 fn simulate(a: SimulateArgs) -> Outcome {
-    distinct(("--out", &a.out), ("--truth", a.truth.as_deref()))?;
-    check_writable("--out", &a.out)?;
-    if let Some(t) = &a.truth {
-        check_writable("--truth", t)?;
-    }
+    distinct(
+        &[("scene file", &a.scene)],
+        &[("--out", Some(&a.out)), ("--truth", a.truth.as_deref())],
+    )?;
     let s = umbra::api::nlos::CornerScene::load(&a.scene)?;
     let v = umbra::api::nlos::corner_simulate(&s)?;
     write_file("--out", &a.out, &umbra::mask::npy::f64_npy(&v.shape, &v.video))?;
@@ -160,11 +145,10 @@ fn simulate(a: SimulateArgs) -> Outcome {
 }
 
 fn reconstruct(a: ReconstructArgs) -> Outcome {
-    distinct(("--out", &a.out), ("--png", a.png.as_deref()))?;
-    check_writable("--out", &a.out)?;
-    if let Some(p) = &a.png {
-        check_writable("--png", p)?;
-    }
+    distinct(
+        &[("video", &a.video)],
+        &[("--out", Some(&a.out)), ("--png", a.png.as_deref())],
+    )?;
     let video = umbra::nlos::video::read_video(&a.video).map_err(umbra::api::ApiError::from)?;
     let settings = umbra::nlos::corner::Settings {
         wedges: a.wedges.unwrap_or(a.bins),

@@ -288,3 +288,48 @@ pub fn run() -> ExitCode {
         ExitCode::from(2)
     })
 }
+
+/// Where a path really points: the end of its symlink chain, with its directory made absolute
+/// and canonical (so `a.npy`, `./a.npy` and `$PWD/a.npy` agree before the file exists).
+pub(crate) fn identity(p: &std::path::Path) -> std::path::PathBuf {
+    let t = umbra::io::output_target(p).unwrap_or_else(|_| p.to_path_buf());
+    let dir = match t.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    match (std::fs::canonicalize(&dir), t.file_name()) {
+        (Ok(d), Some(name)) => d.join(name),
+        _ => t,
+    }
+}
+
+/// Refuse two outputs on one path, and an output on an input (the second write would silently
+/// replace the first, or destroy the input); then check each output can be written.
+pub(crate) fn distinct(
+    inputs: &[(&'static str, &std::path::Path)],
+    outputs: &[(&'static str, Option<&std::path::Path>)],
+) -> Result<(), CliError> {
+    let given: Vec<(&'static str, &std::path::Path)> = outputs.iter().filter_map(|(f, p)| p.map(|p| (*f, p))).collect();
+    for (i, (fa, a)) in given.iter().enumerate() {
+        for (fb, b) in &given[i + 1..] {
+            if identity(a) == identity(b) {
+                return Err(CliError::arg(
+                    fb,
+                    format!("{} is also the {fa} file: give two different paths", b.display()),
+                ));
+            }
+        }
+        for (fi, inp) in inputs {
+            if identity(a) == identity(inp) {
+                return Err(CliError::arg(
+                    fa,
+                    format!("{} is the {fi} being read: write the output elsewhere", a.display()),
+                ));
+            }
+        }
+    }
+    for (f, p) in &given {
+        check_writable(f, p)?;
+    }
+    Ok(())
+}

@@ -124,6 +124,22 @@ pub fn parse_npy_nd(
             data.len()
         )));
     }
+    if data.len() > need {
+        // np.save never pads: bytes after the array are a second array appended to the file
+        // (np.save on a file opened for appending) or a header that understates the shape.
+        // Reading only the first array would silently ignore the rest.
+        let extra = data.len() - need;
+        let more = if data[need..].starts_with(MAGIC) {
+            " (another .npy array starts there: several arrays appended with np.save to one file)"
+        } else {
+            ""
+        };
+        return Err(err(format!(
+            "{extra} byte{} follow{} the data of shape {shape:?} of {descr}{more}; a .npy file holds one array: save each array to its own file",
+            if extra == 1 { "" } else { "s" },
+            if extra == 1 { "s" } else { "" }
+        )));
+    }
     // C-order strides of the shape; a Fortran-order file stores the first axis fastest.
     let mut c_strides = vec![1usize; shape.len()];
     for d in (0..shape.len().saturating_sub(1)).rev() {
