@@ -188,6 +188,17 @@ fn a_tiny_nonzero_frequency_is_not_reported_singular() {
         "{got} vs {want}"
     );
     assert!(p.error_bound > p.min_power, "the case must sit under the old threshold");
+    // The same cells as one column (n x 1) take the same route and give the same answer.
+    let column = Mask::new(n, 1, ones_with_two_adjacent_zeros(1, n).cells).unwrap();
+    let q = check_mask(&column, CheckOptions::default())
+        .power
+        .expect("power spectrum");
+    assert_eq!(q.singular, Some(false));
+    let c = q.condition_number.expect("a condition number for the column");
+    assert!(
+        ((c - want) / want).abs() <= q.condition_relative_error,
+        "column: {c} vs {want}"
+    );
     // Even n: 1 + w^(n/2) = 0 exactly, so the circulant is singular.
     let r = check_mask(&ones_with_two_adjacent_zeros(1, 20002), CheckOptions::default());
     let p = r.power.expect("power spectrum");

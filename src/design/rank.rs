@@ -46,7 +46,7 @@ pub enum Kind {
     Edge,
     /// No occluder.
     Open,
-    /// The menu's best entry improved by local search (flips and swaps, `design::local`).
+    /// The menu improved by local search (flips, pair moves and kicks from every entry, `design::local`).
     Local,
     /// The user's own mask (`umbra design --mask`).
     User,

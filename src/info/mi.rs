@@ -191,15 +191,8 @@ pub fn half_power_spectrum(a: &[f64]) -> Vec<f64> {
 
 /// [`half_power_spectrum`] with the number of near-zero frequencies left undecided.
 pub fn half_power_spectrum_counted(a: &[f64]) -> (Vec<f64>, usize) {
-    let n = a.len();
-    let fft = plan(n);
-    let mut input = a.to_vec();
-    let mut out = fft.make_output_vec();
-    let mut half: Vec<f64> = if fft.process(&mut input, &mut out).is_err() {
-        dft(a)[..=n / 2].iter().map(|c| c.norm_sqr()).collect()
-    } else {
-        out.iter().map(|c| c.norm_sqr()).collect()
-    };
+    let (mut input, mut out, mut scratch, mut half) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    raw_half_spectrum(a, &mut input, &mut out, &mut scratch, &mut half);
     let undecided = floor_exact_zeros(a, &mut half);
     (half, undecided)
 }
@@ -269,12 +262,12 @@ pub fn mi_circulant(a: &[f64], model: &Model) -> Result<MiValue, InfoError> {
         // Round-off at an exact zero can only matter if the candidates' terms together reach a
         // quarter ulp of the sum; only then are they decided exactly and the sum redone.
         // check_mask put every cell in [0, 1]: integer means 0 or 1, and sum |a| = n p.
-        let bound2 = if binary {
-            let b = fft_zero_bound_of(n, p * n as f64);
-            b * b
-        } else {
-            0.0
-        };
+        // Grey masks have no exact zeros to decide (floor_exact_zeros leaves them as computed).
+        if !binary {
+            return mi;
+        }
+        let b = fft_zero_bound_of(n, p * n as f64);
+        let bound2 = b * b;
         let denom = n as f64 * noise;
         let share: f64 = (0..half.len())
             .filter(|&k| half[k] <= bound2 && half[k] > 0.0)

@@ -97,8 +97,7 @@ pub fn power_fft(mask: &Mask, singular: Option<bool>) -> PowerSpectrum {
     let a: Vec<f64> = mask.cells.iter().map(|&x| x as f64).collect();
     let n = a.len();
     let (power, undecided) = if mask.rows == 1 || mask.cols == 1 {
-        let (power, undecided) = crate::info::mi::power_spectrum_counted(&a);
-        (power, undecided)
+        crate::info::mi::power_spectrum_counted(&a)
     } else {
         let s = crate::info::mi::power_spectrum_2d(&a, mask.rows, mask.cols);
         (s.power, s.undecided)

@@ -483,6 +483,8 @@ pub struct UraMenu {
     local_kicks: u64,
     /// Seed of those kicks.
     local_seed: u64,
+    /// Relative gap under which local search counts as having reached the optimum.
+    reached_tolerance: f64,
 }
 
 impl UraMenu {
@@ -532,16 +534,26 @@ impl Check for UraMenu {
         let local_gap_at = |t: f64, b: f64| -> Result<(f64, f64, f64, usize), ClaimError> {
             let m = conventions!(self).model(t, b, self.w, self.j)?;
             let (_, best_all) = table.best(&m)?;
-            let r =
-                crate::design::local::local_search_menu(&menu, &m, 4 * n, self.local_kicks as usize, self.local_seed)?;
+            let r = crate::design::local::local_search_menu(
+                &menu,
+                &m,
+                crate::design::rank::LOCAL_SEARCH_MOVES_PER_CELL * n,
+                self.local_kicks as usize,
+                self.local_seed,
+            )?;
             Ok((t, b, (best_all - r.mi_bits) / best_all, r.cells_changed))
         };
-        let over = |thetas: &[f64], betas: &[f64]| -> Result<Vec<(f64, f64, f64, usize)>, ClaimError> {
-            let conds: Vec<(f64, f64)> = thetas
+        let conditions = |thetas: &[f64], betas: &[f64]| -> Vec<(f64, f64)> {
+            thetas
                 .iter()
                 .flat_map(|&t| betas.iter().map(move |&b| (t, b)))
-                .collect();
-            conds.par_iter().map(|&(t, b)| gap_at(t, b)).collect()
+                .collect()
+        };
+        let over = |thetas: &[f64], betas: &[f64]| -> Result<Vec<(f64, f64, f64, usize)>, ClaimError> {
+            conditions(thetas, betas)
+                .par_iter()
+                .map(|&(t, b)| gap_at(t, b))
+                .collect()
         };
         let worst_of = |rows: &[(f64, f64, f64, usize)], start| {
             rows.iter()
@@ -550,19 +562,12 @@ impl Check for UraMenu {
         };
         let rows = over(&thetas, &betas)?;
         let grid_worst = worst_of(&rows, (0.0, 0.0, f64::NEG_INFINITY, 0));
-        let local_rows: Vec<(f64, f64, f64, usize)> = {
-            let conds: Vec<(f64, f64)> = thetas
-                .iter()
-                .flat_map(|&t| betas.iter().map(move |&b| (t, b)))
-                .collect();
-            conds
-                .par_iter()
-                .map(|&(t, b)| local_gap_at(t, b))
-                .collect::<Result<_, _>>()?
-        };
+        let local_rows: Vec<(f64, f64, f64, usize)> = conditions(&thetas, &betas)
+            .par_iter()
+            .map(|&(t, b)| local_gap_at(t, b))
+            .collect::<Result<_, _>>()?;
         let local_worst = worst_of(&local_rows, (0.0, 0.0, f64::NEG_INFINITY, 0));
-        // Reached: equal to the optimum up to the evaluations' round-off (relative 1e-12).
-        let local_optimal = local_rows.iter().filter(|r| r.2 <= 1e-12).count();
+        let local_optimal = local_rows.iter().filter(|r| r.2 <= self.reached_tolerance).count();
         // The same over a grid twice as fine, so that a worst region between the coarse
         // points is not missed; the worse of the two seeds the local refinement.
         let fine = over(
@@ -634,13 +639,14 @@ impl Check for UraMenu {
             ),
             format!("menu scales {scales:?} chosen at {counts:?} conditions"),
             format!(
-                "menu + local search (flips and pair moves from every menu entry, then {} kicks, seed {}: design::local): worst relative gap to the exhaustive optimum {:.2e} at theta = {:.3e}, beta = {:.3e} over the {} grid conditions; the optimum reached (to 1e-12) at {} of them",
+                "menu + local search (flips and pair moves from every menu entry, then {} kicks, seed {}: design::local): worst relative gap to the exhaustive optimum {:.2e} at theta = {:.3e}, beta = {:.3e} over the {} grid conditions; the optimum reached (to {:e}, reached_tolerance) at {} of them",
                 self.local_kicks,
                 self.local_seed,
                 local_worst.2,
                 local_worst.0,
                 local_worst.1,
                 local_rows.len(),
+                self.reached_tolerance,
                 local_optimal
             ),
             format!(

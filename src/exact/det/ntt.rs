@@ -159,6 +159,15 @@ mod tests {
     use super::*;
     use crate::numtheory::{modarith::mul_mod, pow_mod, primitive_root};
 
+    /// The largest prime `1 mod 64` below `2^62` (inputs near it stress the lazy ranges).
+    fn largest_prime_1_mod_64() -> u64 {
+        (0..(1u64 << 56))
+            .rev()
+            .map(|c| c * 64 + 1)
+            .find(|&q| crate::numtheory::is_prime(q))
+            .unwrap()
+    }
+
     fn naive_cyclic(x: &[u64], y: &[u64], p: u64) -> Vec<u64> {
         let len = x.len();
         let mut out = vec![0u64; len];
@@ -173,11 +182,7 @@ mod tests {
     #[test]
     fn convolution_matches_naive_for_small_and_near_2_62_primes() {
         // 998244353 = 119 2^23 + 1, 7340033 = 7 2^20 + 1, and the largest prime 1 mod 64 below 2^62.
-        let big = (0..(1u64 << 56))
-            .rev()
-            .map(|c| c * 64 + 1)
-            .find(|&q| crate::numtheory::is_prime(q))
-            .unwrap();
+        let big = largest_prime_1_mod_64();
         for p in [998_244_353u64, 7_340_033, big] {
             let g = primitive_root(p).unwrap();
             for len in [1usize, 2, 4, 16, 64] {
@@ -203,11 +208,7 @@ mod tests {
 
     #[test]
     fn shoup_quotients_without_division_match_the_division() {
-        let big = (0..(1u64 << 56))
-            .rev()
-            .map(|c| c * 64 + 1)
-            .find(|&q| crate::numtheory::is_prime(q))
-            .unwrap();
+        let big = largest_prime_1_mod_64();
         for p in [3u64, 7_340_033, 998_244_353, big] {
             let q = ShoupQuotient::new(p);
             let mut w = 1u64;
